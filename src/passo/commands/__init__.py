@@ -1,0 +1,1 @@
+"""The CLI's subcommands, one module each; :mod:`passo.cli` registers every module found here."""

@@ -1,0 +1,52 @@
+"""Options shared by many subcommands (world, robot, seed, package paths, output)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from passo.errors import InvalidArgument
+
+
+def add_seed(p: argparse.ArgumentParser) -> None:
+    """``--seed N``: the seed of the run's ``numpy.random.Generator``."""
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0); same seed, same result")
+
+
+def add_package_path(p: argparse.ArgumentParser) -> None:
+    """``--package-path DIR`` (repeatable): where ``package://NAME/`` URIs are looked up."""
+    p.add_argument(
+        "--package-path", action="append", default=[], metavar="DIR",
+        help="folder holding ROS packages for package:// URIs (repeatable; also ROS_PACKAGE_PATH)",
+    )
+
+
+def add_world(p: argparse.ArgumentParser, required: bool = True) -> None:
+    """``--world W``: a mesh, an OctoMap .bt or a built-in world name."""
+    p.add_argument("--world", required=required, metavar="W",
+                   help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, or built-in world name")
+
+
+def add_robot(p: argparse.ArgumentParser, required: bool = True) -> None:
+    """``--robot R``: a URDF/xacro file or a built-in robot name."""
+    p.add_argument("--robot", required=required, metavar="R",
+                   help="URDF or xacro file, or built-in robot name")
+
+
+def parse_floats(text: str, n: int | None, what: str) -> list[float]:
+    """Parse ``"1.0,2,3"`` into floats; ``n`` values exactly when given; NaN/inf rejected."""
+    try:
+        values = [float(t) for t in text.split(",") if t.strip() != ""]
+    except ValueError as e:
+        raise InvalidArgument(f"{what} must be comma-separated numbers, got {text!r}") from e
+    if n is not None and len(values) != n:
+        raise InvalidArgument(f"{what} needs {n} comma-separated numbers, got {len(values)} in {text!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise InvalidArgument(f"{what} must be finite numbers, got {text!r}")
+    return values
+
+
+def parse_pose2d(text: str, what: str = "pose") -> tuple[float, float, float]:
+    """Parse ``x,y,yaw`` [m, m, rad]."""
+    x, y, yaw = parse_floats(text, 3, f"{what} (x,y,yaw)")
+    return x, y, yaw

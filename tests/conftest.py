@@ -1,0 +1,28 @@
+"""Shared fixtures: the shared worlds folder, temporary output dirs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED_WORLDS = ROOT.parent / "shared" / "worlds"
+
+
+@pytest.fixture(scope="session")
+def shared_worlds() -> Path:
+    """``../shared/worlds`` relative to the project root; skips when it is absent."""
+    if not SHARED_WORLDS.is_dir():
+        pytest.skip(f"shared worlds not found at {SHARED_WORLDS} (they are present in CI)")
+    return SHARED_WORLDS
+
+
+@pytest.fixture(scope="session")
+def willow_collision_mesh(shared_worlds: Path) -> Path:
+    return shared_worlds / "willowgarage" / "meshes" / "willowgarage_collision.dae"
+
+
+@pytest.fixture(scope="session")
+def nist_stairs_mesh(shared_worlds: Path) -> Path:
+    return shared_worlds / "nist_stairs_120" / "meshes" / "nist_stairs_120.dae"
