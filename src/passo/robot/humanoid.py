@@ -1,0 +1,248 @@
+"""The humanoid description: legs, feet, soles, arms, head, found from any URDF.
+
+Nothing here knows a robot by its names. The legs are found from the geometry at the neutral
+configuration (every joint at 0, clipped into its limits): the **feet** are the links whose
+collision geometry reaches the lowest point of the robot (within 3 % of its height), reached
+from the root through at least three actuated joints; exactly two such kinematic chains must
+exist, one on the +y side (left) and one on the −y side (right). The **pelvis** is the
+deepest link common to both legs. A **sole** is the bottom face of the foot's collision
+geometry: the points within 1 mm of its lowest point give the rectangle (length along x,
+width along y of the world at the neutral configuration) and its centre the sole frame
+``T_foot_sole``. The **arms** and **head** are the actuated joints that drive only the rigid
+end links of one side (left, right, or the middle, for the head).
+
+Step limits are scaled from the leg length after the footstep planner for the Nao (Garimort
+& Hornung 2011: forward 0.08 m, backward 0.04 m for a leg of about 0.22 m), and turning is
+allowed only when each leg has a joint whose axis is vertical at the neutral configuration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from passo.errors import NotAHumanoid
+
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class StepLimits:
+    """How far one step may go, relative to the stance foot (sole centres) [m, rad]."""
+
+    max_forward: float
+    max_backward: float
+    max_inward: float
+    max_outward: float
+    max_turn_in: float
+    max_turn_out: float
+    max_step_up: float
+    max_step_down: float
+    has_yaw: bool
+
+    def to_dict(self) -> dict[str, float | bool]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class LegSpec:
+    """One leg: its joints (hip → ankle), hip and foot frames and the sole."""
+
+    side: str
+    joints: tuple[str, ...]
+    hip_frame: str
+    foot_frame: str
+    T_foot_sole: pin.SE3
+    sole_size: tuple[float, float]
+
+    @property
+    def sole(self) -> np.ndarray:
+        """``(4, 2)`` sole rectangle corners around the sole centre, counter-clockwise [m]."""
+        lx, ly = self.sole_size[0] / 2, self.sole_size[1] / 2
+        return np.array([[lx, ly], [-lx, ly], [-lx, -ly], [lx, -ly]])
+
+
+@dataclass(frozen=True)
+class HumanoidSpec:
+    """What the walking stack needs to know of a humanoid (see ``docs/interfaces.md``)."""
+
+    pelvis: str
+    legs: dict[str, LegSpec]
+    arms: dict[str, tuple[str, ...]]
+    head: tuple[str, ...]
+    foot_separation: float
+    leg_length: float
+    height: float
+    mass: float
+    standing: dict[str, float]
+    step_limits: StepLimits
+    chains: dict[str, tuple[str, str]] = field(default_factory=dict)  # group → (base link, tip link)
+
+
+# --- finding the parts ----------------------------------------------------------------------
+
+LOOKED_FOR = (
+    "passo looks for two legs: kinematic chains from the root link with at least 3 actuated "
+    "joints, ending in links whose collision geometry reaches the lowest point of the robot at "
+    "q = 0, one on the +y side (left) and one on the -y side (right); give them in an override "
+    "file ([legs.left] joints/foot_frame) if the URDF cannot show them"
+)
+
+
+@dataclass
+class Tree:
+    """The link tree, from the URDF description: parent joint and children of each link."""
+
+    root: str
+    parent: dict[str, str]  # link → parent link
+    parent_joint: dict[str, str]  # link → joint name
+    children: dict[str, list[str]]
+    actuated: set[str]  # joint names that move (not fixed)
+
+    def ancestors(self, link: str) -> list[str]:
+        """The links from ``link`` up to the root (``link`` first)."""
+        out = [link]
+        while out[-1] in self.parent:
+            out.append(self.parent[out[-1]])
+        return out
+
+    def joints_between(self, top: str, link: str) -> list[str]:
+        """Actuated joints on the path from ``top`` down to ``link`` (top first)."""
+        out = []
+        for lk in self.ancestors(link):
+            if lk == top:
+                return out[::-1]
+            j = self.parent_joint[lk]
+            if j in self.actuated:
+                out.append(j)
+        raise ValueError(f"{top} is not above {link}")
+
+    def subtree(self, link: str) -> list[str]:
+        out, stack = [], [link]
+        while stack:
+            lk = stack.pop()
+            out.append(lk)
+            stack.extend(self.children.get(lk, []))
+        return out
+
+
+def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
+    """The left and right foot links (see module docstring); raises :class:`NotAHumanoid`."""
+    if not link_points:
+        raise NotAHumanoid("the robot has no collision geometry; " + LOOKED_FOR)
+    zmin = min(float(p[:, 2].min()) for p in link_points.values())
+    zmax = max(float(p[:, 2].max()) for p in link_points.values())
+    tol = max(0.003, 0.03 * (zmax - zmin))
+    low = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
+    low = [lk for lk in low if len(tree.joints_between(tree.root, lk)) >= 3]
+    # keep the topmost link of each chain (a toe below a foot belongs to that foot)
+    feet = [lk for lk in low if not any(o != lk and o in tree.ancestors(lk) for o in low)]
+    if len(feet) != 2:
+        found = ", ".join(sorted(feet)) or "none"
+        raise NotAHumanoid(f"found {len(feet)} foot-like chain end(s) ({found}) instead of 2; "
+                           + LOOKED_FOR)
+    y = {lk: float(link_points[lk][:, 1].mean()) for lk in feet}
+    left, right = sorted(feet, key=lambda lk: -y[lk])
+    if y[left] - y[right] < 1e-3:
+        raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side in y; "
+                           + LOOKED_FOR)
+    return {"left": left, "right": right}
+
+
+def common_ancestor(tree: Tree, a: str, b: str) -> str:
+    """The deepest link above both ``a`` and ``b``."""
+    above_b = set(tree.ancestors(b))
+    return next(lk for lk in tree.ancestors(a) if lk in above_b)
+
+
+def sole_from_points(points_world: np.ndarray, T_world_foot: pin.SE3, *, link: str) -> tuple[pin.SE3, tuple[float, float]]:
+    """The sole frame ``T_foot_sole`` and size (length, width) from the foot's world points."""
+    z0 = float(points_world[:, 2].min())
+    bottom = points_world[points_world[:, 2] <= z0 + 1e-3]
+    lo, hi = bottom[:, :2].min(axis=0), bottom[:, :2].max(axis=0)
+    size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
+    if min(size) < 0.005:
+        raise NotAHumanoid(f"foot link {link!r} has no flat bottom face (its lowest face is "
+                           f"{size[0]:.3f} x {size[1]:.3f} m); give the sole size in an override "
+                           "file ([legs.left] sole = [length, width])")
+    centre = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, z0])
+    T_world_sole = pin.SE3(np.eye(3), centre)
+    return T_world_foot.actInv(T_world_sole), size
+
+
+def side_of(y: float, half_width: float) -> str:
+    """``left`` (+y), ``right`` (−y) or ``middle`` for a lateral position [m]."""
+    if y > half_width:
+        return "left"
+    if y < -half_width:
+        return "right"
+    return "middle"
+
+
+def find_limbs(
+    tree: Tree, legs: dict[str, list[str]], pelvis: str, link_y: dict[str, float], half_width: float
+) -> tuple[dict[str, tuple[str, ...]], tuple[str, ...], dict[str, tuple[str, str]]]:
+    """Arms (left, right) and head joints, and the (base, tip) link of each limb chain."""
+    leg_joints = {j for js in legs.values() for j in js}
+    leg_links: set[str] = set()
+    for lk, j in tree.parent_joint.items():
+        if j in leg_joints:
+            leg_links.update(tree.subtree(lk))
+    # end links: moved by an actuated joint, with nothing actuated below them
+    ends = []
+    for lk in tree.parent_joint:
+        if lk in leg_links or tree.parent_joint[lk] not in tree.actuated:
+            continue
+        below = [c for c in tree.subtree(lk) if c != lk]
+        if not any(tree.parent_joint[c] in tree.actuated for c in below):
+            ends.append(lk)
+    end_side = {lk: side_of(link_y.get(lk, 0.0), half_width) for lk in ends}
+    groups: dict[str, list[str]] = {"left": [], "right": [], "middle": []}
+    chains: dict[str, tuple[str, str]] = {}
+    for side in groups:
+        tips = [lk for lk in ends if end_side[lk] == side]
+        if not tips:
+            continue
+        exclusive: list[str] = []
+        for lk, j in tree.parent_joint.items():
+            if j not in tree.actuated or j in leg_joints:
+                continue
+            sub_ends = [e for e in tree.subtree(lk) if e in end_side]
+            if sub_ends and all(end_side[e] == side for e in sub_ends):
+                exclusive.append(lk)
+        if not exclusive:
+            continue
+        depth = {lk: len(tree.ancestors(lk)) for lk in exclusive}
+        exclusive.sort(key=lambda lk: depth[lk])
+        top = exclusive[0]
+        tip = tips[0]
+        for t in tips[1:]:
+            tip = common_ancestor(tree, tip, t)
+        base = tree.parent[top]
+        groups[side] = [tree.parent_joint[lk] for lk in exclusive]
+        chains[side] = (base, tip)
+    arms = {"left": tuple(groups["left"]), "right": tuple(groups["right"])}
+    chain_names = {"left": "left_arm", "right": "right_arm", "middle": "head"}
+    return arms, tuple(groups["middle"]), {chain_names[k]: v for k, v in chains.items()}
+
+
+def step_limits_for(leg_length: float, foot_separation: float, sole_width: float,
+                    yaw_range: tuple[float, float] | None) -> StepLimits:
+    """Step limits scaled from the leg geometry (see module docstring).
+
+    ``yaw_range`` is the (inward, outward) range [rad] of the left leg's vertical joint, or
+    ``None`` when the legs cannot turn.
+    """
+    L = leg_length
+    inward = min(foot_separation, max(sole_width + 0.01, 0.75 * foot_separation))
+    turn_in, turn_out = (0.0, 0.0)
+    if yaw_range is not None:
+        turn_in = float(min(0.3, abs(yaw_range[0])))
+        turn_out = float(min(0.5, abs(yaw_range[1])))
+    return StepLimits(
+        max_forward=0.35 * L, max_backward=0.18 * L, max_inward=inward,
+        max_outward=foot_separation + 0.3 * L, max_turn_in=turn_in, max_turn_out=turn_out,
+        max_step_up=0.15 * L, max_step_down=0.15 * L, has_yaw=yaw_range is not None,
+    )

@@ -1,0 +1,223 @@
+"""The robot: a URDF/xacro loaded into pinocchio and coal, with its humanoid description.
+
+``load_robot`` reads and checks the file (:mod:`passo.robot.urdf`), builds the pinocchio
+model with a free-flyer root joint (the virtual floating joint between the world and the
+URDF's root link: the thesis' ``multi_dof_joints``, MoveIt's ``virtual_joint``), the coal
+collision and visual geometry, and finds the humanoid description
+(:mod:`passo.robot.humanoid`) and the standing configuration (:mod:`passo.robot.standing`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from passo.errors import FrameNotFound, InvalidArgument, URDFError
+from passo.robot.urdf import URDFDescription, read_urdf
+
+ROOT_JOINT = "root_joint"
+
+
+@dataclass
+class Robot:
+    """A loaded robot (see ``docs/interfaces.md``); build it with :func:`load_robot`."""
+
+    name: str
+    urdf_path: Path
+    description: URDFDescription
+    model: pin.Model
+    collision_model: pin.GeometryModel
+    visual_model: pin.GeometryModel
+    joint_names: list[str]
+    joint_types: dict[str, str]
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity_limit: np.ndarray
+    effort_limit: np.ndarray
+    package_paths: list[Path] = field(default_factory=list)
+    humanoid: Any = None  # HumanoidSpec, set by load_robot
+    q_standing: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    # --- indices ------------------------------------------------------------------------
+
+    @property
+    def nq(self) -> int:
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        return int(self.model.nv)
+
+    @property
+    def link_names(self) -> list[str]:
+        """Every URDF link name (each is a pinocchio BODY frame)."""
+        return list(self.description.links)
+
+    def joint_q_index(self, name: str) -> int:
+        """Index in ``q`` of a one-DoF joint."""
+        if not self.model.existJointName(name) or name == ROOT_JOINT:
+            raise FrameNotFound(name, self.joint_names, kind="joint")
+        return int(self.model.joints[self.model.getJointId(name)].idx_q)
+
+    def joint_v_index(self, name: str) -> int:
+        """Index in ``v`` of a one-DoF joint."""
+        if not self.model.existJointName(name) or name == ROOT_JOINT:
+            raise FrameNotFound(name, self.joint_names, kind="joint")
+        return int(self.model.joints[self.model.getJointId(name)].idx_v)
+
+    def frame_id(self, name: str) -> int:
+        """The pinocchio frame id of a link, joint or other frame name."""
+        if not self.model.existFrame(name):
+            raise FrameNotFound(name, [f.name for f in self.model.frames])
+        return int(self.model.getFrameId(name))
+
+    def geometry_link(self, geom_model: pin.GeometryModel | None = None) -> list[str]:
+        """For each geometry object (in order), the name of the link it belongs to."""
+        gm = geom_model if geom_model is not None else self.collision_model
+        return [self.model.frames[o.parentFrame].name for o in gm.geometryObjects]
+
+    # --- configurations -----------------------------------------------------------------
+
+    def new_data(self) -> pin.Data:
+        """A fresh ``pin.Data`` for this model."""
+        return self.model.createData()
+
+    def neutral(self) -> np.ndarray:
+        """Root at the origin, every joint at 0 clipped into its limits."""
+        q = pin.neutral(self.model)
+        return np.clip(q, self.model.lowerPositionLimit, self.model.upperPositionLimit) if self.nq > 7 else q
+
+    def joints_vector(self, q: np.ndarray) -> np.ndarray:
+        """The actuated joints' values of ``q``, in :attr:`joint_names` order."""
+        return np.asarray(q)[self._iq]
+
+    def q_from(self, base_pose: Sequence[float] | np.ndarray,
+               joints: Mapping[str, float] | Sequence[float] | np.ndarray | None = None) -> np.ndarray:
+        """A configuration from a base pose and joint values.
+
+        Args:
+            base_pose: ``(x, y, yaw)`` — the robot standing with its feet' midpoint at (x, y)
+                on the floor z = 0, turned by yaw [rad] (the standing height); or
+                ``(x, y, z, qx, qy, qz, qw)`` — the root link's world pose.
+            joints: a ``{joint: value}`` dict (joints not named keep their standing value) or
+                a vector in :attr:`joint_names` order; ``None`` keeps the standing joints.
+        """
+        pose = np.asarray(base_pose, float).ravel()
+        q = self.q_standing.copy()
+        if pose.size == 3:
+            x, y, yaw = pose
+            R = pin.utils.rpyToMatrix(0.0, 0.0, float(yaw))
+            M0 = pin.XYZQUATToSE3(self.q_standing[:7])
+            M = pin.SE3(R, np.array([x, y, 0.0])) * M0
+            q[:7] = pin.SE3ToXYZQUAT(M)
+        elif pose.size == 7:
+            quat = pose[3:]
+            n = np.linalg.norm(quat)
+            if not math.isfinite(n) or n < 1e-9:
+                raise InvalidArgument(f"base quaternion {quat.tolist()} is not a rotation")
+            q[:3] = pose[:3]
+            q[3:7] = quat / n
+        else:
+            raise InvalidArgument(f"base pose needs 3 (x, y, yaw) or 7 (x, y, z, qx, qy, qz, qw) "
+                                  f"numbers, got {pose.size}")
+        if joints is None:
+            return q
+        if isinstance(joints, Mapping):
+            for name, value in joints.items():
+                q[self.joint_q_index(name)] = float(value)
+            return q
+        vals = np.asarray(joints, float).ravel()
+        if vals.size != len(self.joint_names):
+            raise InvalidArgument(f"{len(self.joint_names)} joint values needed "
+                                  f"({', '.join(self.joint_names)}), got {vals.size}")
+        q[self._iq] = vals
+        return q
+
+    @property
+    def _iq(self) -> np.ndarray:
+        return np.array([self.joint_q_index(n) for n in self.joint_names], dtype=int)
+
+
+def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
+    try:
+        model = pin.buildModelFromXML(desc.xml, pin.JointModelFreeFlyer(), ROOT_JOINT)
+    except Exception as e:
+        raise URDFError(f"pinocchio could not build {desc.source}: {e}") from e
+    dirs = [str(p) for p in desc.package_roots]
+    try:
+        collision = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.COLLISION, None, dirs)
+        visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
+    except Exception as e:
+        raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
+    names, lower, upper, vel, eff = [], [], [], [], []
+    for jid in range(2, model.njoints):
+        jm = model.joints[jid]
+        if jm.nq != 1:
+            continue  # planar/floating joints inside the robot: kept in q, not "actuated joints"
+        name = model.names[jid]
+        names.append(name)
+        lower.append(model.lowerPositionLimit[jm.idx_q])
+        upper.append(model.upperPositionLimit[jm.idx_q])
+        vel.append(model.velocityLimit[jm.idx_v])
+        eff.append(model.effortLimit[jm.idx_v])
+    types = {n: j.type for n, j in desc.joints.items()}
+    return Robot(
+        name=desc.name, urdf_path=desc.path, description=desc, model=model, collision_model=collision,
+        visual_model=visual, joint_names=names, joint_types=types, lower=np.array(lower),
+        upper=np.array(upper), velocity_limit=np.array(vel), effort_limit=np.array(eff),
+        package_paths=package_paths,
+    )
+
+
+def load_robot(
+    source: str | os.PathLike[str],
+    *,
+    package_paths: Sequence[str | os.PathLike[str]] = (),
+    overrides: Mapping[str, Any] | str | os.PathLike[str] | None = None,
+    xacro_args: Mapping[str, str] | None = None,
+    humanoid: bool = True,
+) -> Robot:
+    """Load a robot from a URDF or xacro file or a built-in name.
+
+    Args:
+        source: a ``.urdf``/``.xacro`` path or a name from
+            :data:`passo.robot.builtin.BUILTIN_ROBOTS`.
+        package_paths: folders for ``package://`` URIs (before ``ROS_PACKAGE_PATH`` and the
+            folders above the file).
+        overrides: what the humanoid description cannot infer, as a dict or a TOML file
+            (see :mod:`passo.robot.overrides`).
+        xacro_args: values for a xacro file's ``xacro:arg`` arguments.
+        humanoid: find the humanoid description (set ``False`` for arms, test rigs…; then
+            ``robot.humanoid`` is ``None`` and ``q_standing`` is the neutral configuration).
+
+    Raises:
+        UnknownName, FileMissing, URDFError, PackageNotFound, NotAHumanoid.
+    """
+    from passo.robot.builtin import BUILTIN_ROBOTS, builtin_robot_path
+    from passo.robot.description import describe_humanoid
+    from passo.robot.overrides import load_overrides
+
+    text = os.fspath(source)
+    path = Path(text).expanduser()
+    if not path.exists() and text in BUILTIN_ROBOTS:
+        path = builtin_robot_path(text)
+    elif not path.exists() and "/" not in text and not path.suffix:
+        from passo.errors import UnknownName
+
+        raise UnknownName("robot (not a file, nor a built-in robot)", text, BUILTIN_ROBOTS)
+    pkg = [Path(p).expanduser().resolve() for p in package_paths]
+    desc = read_urdf(path, package_paths=pkg, xacro_args=xacro_args)
+    robot = _build(desc, pkg)
+    if humanoid:
+        spec, q = describe_humanoid(robot, load_overrides(overrides))
+        robot.humanoid, robot.q_standing = spec, q
+    else:
+        robot.q_standing = robot.neutral()
+    return robot
