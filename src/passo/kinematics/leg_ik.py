@@ -1,0 +1,228 @@
+"""Leg inverse kinematics for a humanoid: analytic when the geometry allows, numerical otherwise.
+
+:meth:`LegIK.for_leg` reads a leg from a robot's :class:`~passo.robot.HumanoidSpec`, recognizes
+its structure from the URDF's geometry (:mod:`passo.kinematics.leg_structure`) and picks
+
+* ``"analytic6"`` — Kajita's closed form for 6-DoF legs with intersecting hip axes,
+* ``"analytic5"`` — the reduced closed form for 5-DoF legs without hip yaw (the foot's yaw
+  follows the pelvis: position of the ankle centre and the sole normal are matched),
+* ``"numerical"`` — Kajita's Newton–Raphson (:func:`passo.kinematics.solve_ik`) per target,
+  when the structure does not match; :attr:`LegIK.reason` says why.
+
+Targets are ``T_pelvis_foot`` (the foot frame in the pelvis frame), one or a batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from passo.errors import InvalidArgument, UnknownName
+from passo.kinematics._model import data_of, frame_id, model_of
+from passo.kinematics.ik_numerical import FrameTarget, IKOptions, solve_ik
+from passo.kinematics.leg_ik_analytic import fk_batch, solve_analytic
+from passo.kinematics.leg_structure import LegGeometry, leg_geometry
+
+
+@dataclass(frozen=True)
+class LegIKSolution:
+    """Detailed outcome of :meth:`LegIK.solve_detailed`.
+
+    Attributes:
+        q: ``(N, n_leg)`` joint angles in ``LegIK.joints`` order [rad].
+        ok: ``(N,)`` reached within ``tol`` and inside the joint limits.
+        position_error: ``(N,)`` [m] (the ankle centre for ``analytic5``, the foot frame else).
+        rotation_error: ``(N,)`` Frobenius norm of the rotation error (sole normal error for
+            ``analytic5``).
+        kind: the solver used.
+    """
+
+    q: np.ndarray
+    ok: np.ndarray
+    position_error: np.ndarray
+    rotation_error: np.ndarray
+    kind: str
+
+
+def as_transforms(T: Any) -> np.ndarray:
+    """``(N, 4, 4)`` homogeneous matrices from a ``pin.SE3``, a list of them, ``(4,4)`` or ``(N,4,4)``."""
+    if isinstance(T, pin.SE3):
+        return T.homogeneous[None]
+    if isinstance(T, (list, tuple)) and T and isinstance(T[0], pin.SE3):
+        return np.stack([t.homogeneous for t in T])
+    arr = np.asarray(T, dtype=float)
+    if arr.shape == (4, 4):
+        arr = arr[None]
+    if arr.ndim != 3 or arr.shape[1:] != (4, 4):
+        raise InvalidArgument(
+            f"foot targets must be SE3, (4, 4) or (N, 4, 4); got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgument("foot targets contain NaN or infinite values")
+    return arr
+
+
+class LegIK:
+    """Inverse kinematics of one leg: ``T_pelvis_foot`` → leg joint angles, batched.
+
+    Build with :meth:`for_leg` (a passo ``Robot``) or :meth:`from_chain` (any pinocchio model).
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        geometry: LegGeometry,
+        root_frame: str,
+        foot_frame: str,
+        *,
+        q_reference: np.ndarray | None = None,
+        tol: float = 1e-8,
+    ) -> None:
+        self.model = model
+        self.geometry = geometry
+        self.root_frame = root_frame
+        self.foot_frame = foot_frame
+        self.tol = float(tol)
+        n = len(geometry.joints)
+        ref = np.zeros(n) if q_reference is None else np.asarray(q_reference, float).reshape(n)
+        self.q_reference = ref
+
+    @classmethod
+    def for_leg(cls, robot: Any, side: str, *, tol: float = 1e-8) -> LegIK:
+        """The IK of ``robot.humanoid.legs[side]``, targets in the pelvis frame.
+
+        Raises:
+            UnknownName: ``side`` is not a leg of the robot.
+        """
+        humanoid = getattr(robot, "humanoid", None)
+        if humanoid is None:
+            raise InvalidArgument(
+                "LegIK.for_leg needs a passo Robot (with .humanoid); "
+                "use LegIK.from_chain for a bare pinocchio model"
+            )
+        if side not in humanoid.legs:
+            raise UnknownName("leg", side, humanoid.legs.keys())
+        leg = humanoid.legs[side]
+        model = model_of(robot)
+        normal = None
+        T_fs = getattr(leg, "T_foot_sole", None)
+        if isinstance(T_fs, pin.SE3):
+            normal = T_fs.rotation[:, 2]
+        ref = None
+        standing = getattr(humanoid, "standing", None)
+        if standing:
+            ref = np.array([float(standing.get(j, 0.0)) for j in leg.joints])
+        return cls.from_chain(
+            model,
+            leg.joints,
+            humanoid.pelvis,
+            leg.foot_frame,
+            sole_normal=normal,
+            q_reference=ref,
+            tol=tol,
+        )
+
+    @classmethod
+    def from_chain(
+        cls,
+        model: pin.Model,
+        joints: Sequence[str],
+        root_frame: str,
+        foot_frame: str,
+        *,
+        sole_normal: np.ndarray | None = None,
+        q_reference: np.ndarray | None = None,
+        tol: float = 1e-8,
+    ) -> LegIK:
+        """The IK of the chain ``joints`` from ``root_frame`` to ``foot_frame`` of any model."""
+        model = model_of(model)
+        geom = leg_geometry(model, joints, root_frame, foot_frame, sole_normal=sole_normal)
+        return cls(model, geom, root_frame, foot_frame, q_reference=q_reference, tol=tol)
+
+    @property
+    def kind(self) -> str:
+        """``"analytic6"``, ``"analytic5"`` or ``"numerical"``."""
+        return self.geometry.kind
+
+    @property
+    def reason(self) -> str:
+        """Why the numerical solver is used (empty for the analytic ones)."""
+        return self.geometry.reason
+
+    @property
+    def joints(self) -> tuple[str, ...]:
+        return self.geometry.joints
+
+    def fk(self, q_leg: Any) -> np.ndarray:
+        """``T_pelvis_foot`` ``(N, 4, 4)`` for leg angles ``(N, n_leg)`` (batched, numpy)."""
+        q = np.atleast_2d(np.asarray(q_leg, dtype=float))
+        R, p = fk_batch(self.geometry, np.ascontiguousarray(q.T))
+        T = np.zeros((q.shape[0], 4, 4))
+        T[:, :3, :3] = np.transpose(R, (2, 0, 1))
+        T[:, :3, 3] = p.T
+        T[:, 3, 3] = 1.0
+        return T
+
+    def solve(self, T_pelvis_foot: Any) -> tuple[np.ndarray, np.ndarray]:
+        """Leg angles for targets ``T_pelvis_foot`` (SE3, ``(4,4)`` or ``(N,4,4)``).
+
+        Returns:
+            ``(q_leg (N, n_leg), ok (N,))``; ``ok`` is False for targets out of reach or only
+            reachable outside the joint limits (their ``q_leg`` is the best attempt).
+        """
+        sol = self.solve_detailed(T_pelvis_foot)
+        return sol.q, sol.ok
+
+    def solve_detailed(self, T_pelvis_foot: Any, *, chunk: int = 8192) -> LegIKSolution:
+        """Like :meth:`solve`, with residuals and the solver used."""
+        T = as_transforms(T_pelvis_foot)
+        if self.kind == "numerical":
+            return self._solve_numerical(T)
+        n, N = len(self.joints), T.shape[0]
+        q, ok = np.empty((N, n)), np.empty(N, dtype=bool)
+        ep, er = np.empty(N), np.empty(N)
+        for s in range(0, N, chunk):
+            sl = slice(s, min(N, s + chunk))
+            q[sl], ok[sl], ep[sl], er[sl] = solve_analytic(
+                self.geometry, T[sl], self.q_reference, self.tol
+            )
+        return LegIKSolution(q, ok, ep, er, self.kind)
+
+    def _solve_numerical(self, T: np.ndarray) -> LegIKSolution:
+        model = self.model
+        d = data_of(model)
+        q0 = pin.neutral(model)
+        q0[self.geometry.q_index] = np.clip(
+            self.q_reference, self.geometry.lower, self.geometry.upper
+        )
+        pin.framesForwardKinematics(model, d, q0)
+        T_w_root = pin.SE3(d.oMf[frame_id(model, self.root_frame)])
+        opts = IKOptions(tol=self.tol * 0.1, max_iterations=60)
+        fid = frame_id(model, self.foot_frame)
+        n, N = len(self.joints), T.shape[0]
+        q, ok = np.empty((N, n)), np.zeros(N, dtype=bool)
+        ep, er = np.empty(N), np.empty(N)
+        for i in range(N):
+            target = T_w_root * pin.SE3(T[i])
+            res = solve_ik(
+                model,
+                q0,
+                FrameTarget(self.foot_frame, target),
+                joints=self.joints,
+                options=opts,
+                data=d,
+            )
+            q[i] = res.q[self.geometry.q_index]
+            pin.framesForwardKinematics(model, d, res.q)
+            reached = T_w_root.actInv(d.oMf[fid])
+            ep[i] = np.linalg.norm(reached.translation - T[i, :3, 3])
+            er[i] = np.linalg.norm(reached.rotation - T[i, :3, :3])
+            ok[i] = res.success and ep[i] < self.tol and er[i] < self.tol
+        return LegIKSolution(q, ok, ep, er, "numerical")
+
+    def __repr__(self) -> str:
+        return f"LegIK(kind={self.kind!r}, joints={list(self.joints)}, foot={self.foot_frame!r})"

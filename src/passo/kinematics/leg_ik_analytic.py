@@ -1,0 +1,203 @@
+"""Closed-form leg IK, batched over N targets (Kajita's eq. 7.5–7.16, generalized).
+
+Kajita et al. (2014), §2.5.2: for a leg whose three hip axes meet in the hip centre ``H`` and
+whose two ankle axes meet in the ankle centre ``A``, the target foot pose fixes
+
+1. the ankle centre ``p_A = T M⁻¹ A₀`` and the distance ``C = |p_A − H|``, which sets the knee
+   (law of cosines, Kajita's eq. 7.7; here Paden–Kahan SP3 on the knee axis);
+2. the hip centre as seen from the foot, ``r = T⁻¹ H``, which sets the ankle pitch and roll
+   (Kajita's eq. 7.8–7.10; here SP2 on the two ankle axes through ``A``);
+3. the remaining hip rotation ``R_hip = R_T R_ankle⁻¹ R_knee⁻¹``, split into hip yaw, roll and
+   pitch (Kajita's eq. 7.11–7.16; here SP2 + SP1 on the hip axes through ``H``).
+
+Written with the product-of-exponentials axes from :mod:`passo.kinematics.leg_structure`, the
+same steps hold for any axis directions, link offsets and zero positions. For the 5-DoF leg
+(no hip yaw, Robovie-X) the ankle centre fixes knee, hip roll and hip pitch, and the sole
+normal fixes the two ankle angles; the foot's yaw then follows the pelvis.
+
+Each step has two roots; the one inside the joint limits and nearest the reference posture is
+kept. Targets whose greedy pick fails are retried over all 2³ root combinations. Every answer
+is checked by forward kinematics: ``ok`` is False when the target is out of reach or only
+reachable outside the joint limits — nothing is clamped.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from passo.kinematics.leg_structure import LegGeometry
+from passo.kinematics.paden_kahan import cross_const, dot, rotate, sp1, sp2, sp3_const
+
+TWO_PI = 2.0 * np.pi
+LIMIT_WEIGHT = 1e3
+
+
+def _matvec(R: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.stack([R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2] for i in range(3)])
+
+
+def _rot(geom: LegGeometry, k: int, theta: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return rotate(geom.omega[k], np.cos(theta), np.sin(theta), v)
+
+
+def _wrap(theta: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Shift by 2π into ``[lo, hi]`` when possible; returns (angle, violation ≥ 0)."""
+    if not np.isfinite(lo):
+        return np.mod(theta + np.pi, TWO_PI) - np.pi, np.zeros_like(theta)
+    t = lo + np.mod(theta - lo, TWO_PI)
+    over = t - hi
+    under = lo - (t - TWO_PI)
+    use_low = (over > 0.0) & (under < over)
+    t = np.where(use_low, t - TWO_PI, t)
+    return t, np.where(use_low, under, np.maximum(over, 0.0))
+
+
+def _score(geom: LegGeometry, ref: np.ndarray, ks: tuple[int, ...], thetas: list[np.ndarray]):
+    """Wrapped angles and a score: limit violation (weighted) + distance to the reference."""
+    out, score = [], 0.0
+    for k, th in zip(ks, thetas):
+        t, viol = _wrap(th, geom.lower[k], geom.upper[k])
+        out.append(t)
+        score = score + LIMIT_WEIGHT * viol + np.abs(t - ref[k])
+    return out, score
+
+
+def _pick(geom, ref, ks, plus, minus, force):
+    """Choose per target between the ``+`` and ``−`` roots (or the forced one)."""
+    a, sa = _score(geom, ref, ks, plus)
+    b, sb = _score(geom, ref, ks, minus)
+    if force is not None:
+        return a if force > 0 else b
+    take_a = sa <= sb
+    return [np.where(take_a, x, y) for x, y in zip(a, b)]
+
+
+def fk_batch(geom: LegGeometry, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``T_root_foot`` for ``q`` ``(n, N)``: rotation ``(3, 3, N)`` and translation ``(3, N)``."""
+    N = q.shape[1]
+    M = geom.M
+    p = np.repeat(M[:3, 3:4], N, axis=1)
+    cols = [np.repeat(M[:3, j : j + 1], N, axis=1) for j in range(3)]
+    for k in range(len(geom.joints) - 1, -1, -1):
+        c, s = np.cos(q[k]), np.sin(q[k])
+        w, r = geom.omega[k], geom.point[k][:, None]
+        p = r + rotate(w, c, s, p - r)
+        cols = [rotate(w, c, s, col) for col in cols]
+    return np.stack(cols, axis=1), p
+
+
+def _knee(geom, GR, Gt, ref, k, force):
+    """Knee angle from the hip–ankle distance (Kajita eq. 7.7 as SP3): ``(p_A − H, q_k, valid)``."""
+    H, A0 = geom.H, geom.A
+    d = _matvec(GR, A0) + Gt - H[:, None]
+    th0, phi, cphi = sp3_const(geom.omega[k], geom.point[k], A0, H, np.sqrt(dot(d, d)))
+    (qk,) = _pick(geom, ref, (k,), [th0 + phi], [th0 - phi], force)
+    return d, qk, np.abs(cphi) <= 1.0 + 1e-12
+
+
+def _solve6(geom, GR, Gt, ref, force=(None, None, None)):
+    H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
+    _, q4, valid = _knee(geom, GR, Gt, ref, 3, force[0])
+    y = _matvec(np.swapaxes(GR, 0, 1), H[:, None] - Gt)
+    x = r[3][:, None] + _rot(geom, 3, -q4, H - r[3])
+    u, v = x - A0[:, None], y - A0[:, None]
+    ankle = []
+    for sign in (1.0, -1.0):
+        ta, tb, g2 = sp2(w[5], w[4], u, v, sign)
+        ankle.append(([-tb, -ta], g2))
+    valid &= ankle[0][1] >= -1e-12 * np.maximum(1.0, dot(u, u))
+    q5, q6 = _pick(geom, ref, (4, 5), ankle[0][0], ankle[1][0], force[1])
+    e = cross_const(w[2], np.array([1.0, 0.0, 0.0]))
+    if np.linalg.norm(e) < 0.5:
+        e = cross_const(w[2], np.array([0.0, 1.0, 0.0]))
+    e = e / np.linalg.norm(e)
+    chain = []
+    for vec in (w[2], e):
+        z = _rot(geom, 3, -q4, np.broadcast_to(vec[:, None], (3, q4.shape[0])))
+        z = _rot(geom, 5, -q6, _rot(geom, 4, -q5, z))
+        chain.append(_matvec(GR, z))
+    hip = []
+    for sign in (1.0, -1.0):
+        q1, q2, g2 = sp2(w[0], w[1], w[2], chain[0], sign)
+        back = _rot(geom, 0, -q1, chain[1])
+        q3 = sp1(w[2], np.broadcast_to(e[:, None], back.shape), _rot(geom, 1, -q2, back))
+        hip.append([q1, q2, q3])
+    q1, q2, q3 = _pick(geom, ref, (0, 1, 2), hip[0], hip[1], force[2])
+    return np.stack([q1, q2, q3, q4, q5, q6]), valid
+
+
+def _solve5(geom, GR, Gt, ref, force=(None, None, None)):
+    H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
+    d, q3, valid = _knee(geom, GR, Gt, ref, 2, force[0])
+    x = r[2][:, None] + _rot(geom, 2, q3, A0 - r[2])
+    u = x - H[:, None]
+    hip = []
+    for sign in (1.0, -1.0):
+        q1, q2, g2 = sp2(w[0], w[1], u, d, sign)
+        hip.append(([q1, q2], g2))
+    valid &= hip[0][1] >= -1e-12 * np.maximum(1.0, dot(u, u))
+    q1, q2 = _pick(geom, ref, (0, 1), hip[0][0], hip[1][0], force[2])
+    n0 = geom.M[:3, :3] @ geom.sole_normal
+    nt = _matvec(GR, np.broadcast_to(n0[:, None], (3, q1.shape[0])))
+    wv = _rot(geom, 2, -q3, _rot(geom, 1, -q2, _rot(geom, 0, -q1, nt)))
+    ankle = []
+    for sign in (1.0, -1.0):
+        q4, q5, _ = sp2(w[3], w[4], n0, wv, sign)
+        ankle.append([q4, q5])
+    q4, q5 = _pick(geom, ref, (3, 4), ankle[0], ankle[1], force[1])
+    return np.stack([q1, q2, q3, q4, q5]), valid
+
+
+def _errors(geom, q, GR, Gt, TR, Tt):
+    """Residuals of a candidate: position [m] and orientation (or sole normal) error."""
+    R, p = fk_batch(geom, q)
+    if geom.kind == "analytic6":
+        dp = p - Tt
+        dR = R - TR
+        return np.sqrt(dot(dp, dp)), np.sqrt(np.sum(dR * dR, axis=(0, 1)))
+    a_f = np.linalg.solve(geom.M, np.append(geom.A, 1.0))[:3]
+    n_f = geom.sole_normal
+    dp = _matvec(R, a_f) + p - (_matvec(TR, a_f) + Tt)
+    dn = _matvec(R, n_f) - _matvec(TR, n_f)
+    return np.sqrt(dot(dp, dp)), np.sqrt(dot(dn, dn))
+
+
+def solve_analytic(
+    geom: LegGeometry, T: np.ndarray, ref: np.ndarray, tol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Solve ``T_root_foot`` targets ``T`` ``(N, 4, 4)``.
+
+    Returns:
+        ``q (N, n)``, ``ok (N,)``, position error ``(N,)`` [m], rotation error ``(N,)``.
+    """
+    solver = _solve6 if geom.kind == "analytic6" else _solve5
+    Minv = np.linalg.inv(geom.M)
+    TR = np.ascontiguousarray(np.transpose(T[:, :3, :3], (1, 2, 0)))
+    Tt = np.ascontiguousarray(T[:, :3, 3].T)
+    GR = np.einsum("ijn,jk->ikn", TR, Minv[:3, :3], optimize=False)
+    Gt = _matvec(TR, Minv[:3, 3]) + Tt
+    in_limits = np.isfinite(geom.lower)
+    q, valid = solver(geom, GR, Gt, ref)
+    ep, er = _errors(geom, q, GR, Gt, TR, Tt)
+
+    def accept(q, valid, ep, er):
+        lim = np.all((q >= geom.lower[:, None] - 1e-12) | ~in_limits[:, None], axis=0) & np.all(
+            (q <= geom.upper[:, None] + 1e-12) | ~in_limits[:, None], axis=0
+        )
+        return valid & lim & (ep < tol) & (er < tol)
+
+    ok = accept(q, valid, ep, er)
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        for force in itertools.product((1, -1), repeat=3):
+            if bad.size == 0:
+                break
+            qb, vb = solver(geom, GR[..., bad], Gt[:, bad], ref, force)
+            eb, rb = _errors(geom, qb, GR[..., bad], Gt[:, bad], TR[..., bad], Tt[:, bad])
+            good = accept(qb, vb, eb, rb)
+            idx = bad[good]
+            q[:, idx], ep[idx], er[idx], ok[idx] = qb[:, good], eb[good], rb[good], True
+            bad = bad[~good]
+    return q.T, ok, ep, er

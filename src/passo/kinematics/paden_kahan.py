@@ -1,0 +1,103 @@
+"""Paden–Kahan subproblems, batched with numpy (Murray, Li & Sastry 1994, §3.2.2).
+
+The analytic leg solvers reduce Kajita's closed form (thesis eq. 7.5–7.16) to three classic
+geometric subproblems, which hold for any axis directions and link offsets:
+
+* SP1 — the angle θ about a unit axis ω that turns vector u into v:
+  ``θ = atan2(ω·(u×v), u·v − (ω·u)(ω·v))``.
+* SP2 — the angles (θa, θb) about two unit axes through a common point with
+  ``Rot(ωa, θa) Rot(ωb, θb) u = w`` (two solutions, ±γ below).
+* SP3 — the angle θ about an axis (ω through r) that puts point p at distance δ from q
+  (two solutions, ``θ₀ ± φ``; the knee of the leg, Kajita's eq. 7.7).
+
+Vectors are laid out **component first**, ``(3, …)``, so that each operation is a handful of
+contiguous elementwise numpy ops over the whole batch. Axes are constant ``(3,)`` per joint.
+No library offers these batched over N targets, hence written here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Batched dot product of component-first vectors."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``w × v`` for a constant ``w`` (3,) and batched ``v`` (3, …)."""
+    return np.stack(
+        (w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0])
+    )
+
+
+def rotate(w: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rodrigues: ``Rot(w, θ) v`` with ``c = cos θ``, ``s = sin θ`` (batched)."""
+    wv = (w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) * (1.0 - c)
+    x = cross_const(w, v)
+    return np.stack(
+        (
+            v[0] * c + x[0] * s + w[0] * wv,
+            v[1] * c + x[1] * s + w[1] * wv,
+            v[2] * c + x[2] * s + w[2] * wv,
+        )
+    )
+
+
+def sp1(w: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Angle about ``w`` turning ``u`` into ``v`` (their components across ``w``)."""
+    wu, wv = dot_const(w, u), dot_const(w, v)
+    det = dot_const(
+        w,
+        np.stack((u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])),
+    )
+    return np.arctan2(det, dot(u, v) - wu * wv)
+
+
+def dot_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``w · v`` for a constant ``w`` (3,) and batched ``v`` (3, …)."""
+    return w[0] * v[0] + w[1] * v[1] + w[2] * v[2]
+
+
+def sp2(
+    wa: np.ndarray, wb: np.ndarray, u: np.ndarray, w: np.ndarray, sign: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``Rot(wa, θa) Rot(wb, θb) u = w`` for axes through a common point.
+
+    Args:
+        wa, wb: constant unit axes (3,), not parallel.
+        u, w: batched vectors from the common point (3, …).
+        sign: ±1 (broadcastable): which of the two solutions.
+
+    Returns:
+        ``(θa, θb, gamma2)``; ``gamma2 < 0`` means no solution (the vectors cannot be matched).
+    """
+    c = float(wa @ wb)
+    den = c * c - 1.0
+    wbu, waw = dot_const(wb, u), dot_const(wa, w)
+    alpha = (c * wbu - waw) / den
+    beta = (c * waw - wbu) / den
+    n = np.cross(wa, wb)
+    gamma2 = (dot(u, u) - alpha * alpha - beta * beta - 2.0 * c * alpha * beta) / float(n @ n)
+    gamma = sign * np.sqrt(np.maximum(gamma2, 0.0))
+    z = np.stack([alpha * wa[k] + beta * wb[k] + gamma * n[k] for k in range(3)])
+    return sp1(wa, z, w), sp1(wb, u, z), gamma2
+
+
+def sp3_const(
+    w: np.ndarray, r: np.ndarray, p: np.ndarray, q: np.ndarray, delta: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Angle about the line (w through r) putting the constant point p at distance δ of q.
+
+    Returns:
+        ``(θ₀, φ, cos φ)``: the solutions are ``θ₀ ± φ``; ``|cos φ| > 1`` means unreachable.
+    """
+    u, v = p - r, q - r
+    up, vp = u - w * (w @ u), v - w * (w @ v)
+    theta0 = float(np.arctan2(w @ np.cross(up, vp), up @ vp))
+    nu, nv = float(np.linalg.norm(up)), float(np.linalg.norm(vp))
+    dp2 = delta * delta - float(w @ (p - q)) ** 2
+    cphi = (nu * nu + nv * nv - dp2) / (2.0 * nu * nv)
+    phi = np.arccos(np.clip(cphi, -1.0, 1.0))
+    return np.full_like(delta, theta0), phi, cphi
