@@ -1,0 +1,63 @@
+"""``passo simulate DIR``: run the physics simulation of a walk directory."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from passo.commands._common import add_package_path, add_seed
+from passo.errors import FileMissing, ScenarioError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "simulate", help="run the MuJoCo simulation of a walk directory",
+        description="Play a walk directory's trajectory.csv on the robot in MuJoCo (PD joint servos, "
+        "free base, floor and obstacles); write sim.json, plots and keyframes into DIR.",
+    )
+    p.add_argument("dir", metavar="DIR", help="walk directory (from passo walk / passo demo)")
+    p.add_argument("--config", metavar="FILE.toml",
+                   help="a TOML file whose [simulation] table (or top level) sets the options")
+    p.add_argument("--stabilizer", choices=("off", "zmp", "dcm"), help="balance feedback at the ankles")
+    p.add_argument("--feedforward", choices=("none", "velocity", "torque"), help="servo feed-forward")
+    p.add_argument("--timestep", type=float, help="physics step [s] (default 0.001)")
+    p.add_argument("--kp", type=float, help="pgain of every joint [N m/rad]")
+    p.add_argument("--kd", type=float, help="dgain of every joint [N m s/rad]")
+    p.add_argument("--obstacles", choices=("boxes", "mesh", "none"), help="how the world's obstacles enter")
+    p.add_argument("--no-render", action="store_true", help="skip the keyframe pictures")
+    add_package_path(p)
+    add_seed(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from passo.simulation import SimulationParams, simulate_walk_dir
+
+    table: dict = {}
+    if args.config:
+        try:
+            with open(args.config, "rb") as f:
+                data = tomllib.load(f)
+        except FileNotFoundError as e:
+            raise FileMissing(args.config, "simulation config") from e
+        except tomllib.TOMLDecodeError as e:
+            raise ScenarioError(f"{args.config} is not valid TOML ({e})") from e
+        table = dict(data.get("simulation", data))
+    for key in ("stabilizer", "feedforward", "timestep", "kp", "kd", "obstacles"):
+        if getattr(args, key) is not None:
+            table[key] = getattr(args, key)
+    if args.no_render:
+        table["render"] = False
+    params = SimulationParams.from_dict(table)
+    result = simulate_walk_dir(args.dir, params, package_paths=args.package_path)
+    out = result.to_json()
+    out.pop("params", None)
+    print(json.dumps({k: out[k] for k in ("fell", "final_base", "goal_error_m", "max_tilt_rad",
+                                          "realtime_factor", "stabilizer", "cop_zmp_error_rms_m")}))
+    return 0

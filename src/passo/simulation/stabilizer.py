@@ -1,0 +1,78 @@
+"""Balance feedback at the ankles: move the measured centre of pressure to where it should be.
+
+The planned ZMP ``p_ref`` is where the centre of pressure ``p`` should be. The ``"dcm"`` mode
+first moves that target to correct the divergent component of motion
+``xi = c + c_dot / omega``, ``omega = sqrt(g / z_c)`` (Englsberger, Ott & Albu-Schäffer, "Three-
+dimensional bipedal walking control based on divergent component of motion", IEEE T-RO 2015):
+
+    p_des = p_ref + (1 + k_dcm / omega) (xi - xi_ref).
+
+Both modes then turn the ZMP error into a rotation of each loaded foot relative to the pelvis,
+integrated with a leak back to the plan (ankle damping control, Kajita et al., "Biped walking
+stabilization based on linear inverted pendulum tracking", IROS 2010):
+
+    theta_dot = K [-(e_y), e_x] - theta / T,        e = p_des - p,
+
+(toes down moves the pressure forward, outer edge down moves it sideways) and maps the foot
+rotation onto the leg's joints by the leg's own Jacobian, ``dq = J_leg^+ [0, 0, 0, w_x, w_y, 0]``,
+so the sole turns about its centre and does not move. Any leg with at least roll and pitch
+freedom at the foot works; no joint names are assumed.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from passo.simulation.model import SIDES, SimModel
+from passo.simulation.sensing import ContactState
+
+G = 9.81
+
+
+class AnkleStabilizer:
+    """ZMP or DCM feedback through the support legs (see the module docstring)."""
+
+    def __init__(self, sim: SimModel, mode: str, *, gain: float, dcm_gain: float,
+                 max_rad: float, leak_time: float = 0.5) -> None:
+        self.sim = sim
+        self.mode = mode
+        self.gain = gain
+        self.dcm_gain = dcm_gain
+        self.max_rad = max_rad
+        self.leak_time = leak_time
+        self.theta = np.zeros((2, 2))  # per foot: rotation about world x, y [rad]
+        self._jacp = np.zeros((3, sim.model.nv))
+        self._jacr = np.zeros((3, sim.model.nv))
+        self._col = {s: np.array([sim.dof_adr.tolist().index(a) for a in sim.leg_dofs[s]], dtype=int)
+                     for s in SIDES}
+
+    def target_zmp(self, zmp_ref: np.ndarray, com: np.ndarray, com_vel: np.ndarray,
+                   com_ref: np.ndarray, com_vel_ref: np.ndarray) -> np.ndarray:
+        """Where the centre of pressure should be now [m]."""
+        if self.mode != "dcm":
+            return zmp_ref
+        omega = np.sqrt(G / max(com_ref[2] - 0.0, 1e-3))
+        xi = com[:2] + com_vel[:2] / omega
+        xi_ref = com_ref[:2] + com_vel_ref[:2] / omega
+        return zmp_ref + (1.0 + self.dcm_gain / omega) * (xi - xi_ref)
+
+    def update(self, d: mujoco.MjData, contact: ContactState, p_des: np.ndarray, dt: float,
+               weight: float) -> np.ndarray:
+        """Joint set-point corrections ``(n,)`` [rad] after ``dt`` [s] of feedback."""
+        loaded = contact.foot_fz > 0.1 * weight
+        e = p_des - contact.cop if np.all(np.isfinite(contact.cop)) else np.zeros(2)
+        rate = self.gain * np.array([-e[1], e[0]])
+        dq = np.zeros(len(self.sim.joint_names))
+        for k, side in enumerate(SIDES):
+            drive = rate if loaded[k] else np.zeros(2)
+            self.theta[k] += dt * (drive - self.theta[k] / self.leak_time)
+            self.theta[k] = np.clip(self.theta[k], -self.max_rad, self.max_rad)
+            if not np.any(self.theta[k]) or len(self._col[side]) < 2:
+                continue
+            mujoco.mj_jacSite(self.sim.model, d, self._jacp, self._jacr, self.sim.sole_sites[side])
+            dofs = self.sim.leg_dofs[side]
+            J = np.vstack([self._jacp[:, dofs], self._jacr[:, dofs]])
+            twist = np.array([0.0, 0.0, 0.0, self.theta[k, 0], self.theta[k, 1], 0.0])
+            dq[self._col[side]] += np.linalg.lstsq(J, twist, rcond=1e-4)[0]
+        return dq

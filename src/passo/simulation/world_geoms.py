@@ -1,0 +1,127 @@
+"""The world in MuJoCo: a ground plane with friction and the obstacles near the walk.
+
+Obstacles come from the octree as merged axis-aligned boxes (``World.occupied_boxes()``), or
+from the world mesh cut into convex pieces, because MuJoCo collides every mesh as its convex
+hull. No Python library shipped with passo does approximate convex decomposition (CoACD and
+V-HACD are not dependencies), so :func:`convex_pieces` does a simple one: connected
+components, each cut into grid cells by triangle centroid, each piece replaced by its hull.
+Only obstacles within ``margin`` of the walk are added, and the floor slab itself is left to
+the plane (its voxels would otherwise raise the ground by half a voxel).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+import trimesh
+
+from passo.simulation.params import SimulationParams
+
+ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
+WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
+
+
+def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50.0) -> None:
+    """A checkered ground plane at z = 0 with the contact parameters of ``params``."""
+    spec.add_texture(name="passo_grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                     builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
+                     rgb1=[0.82, 0.84, 0.86], rgb2=[0.66, 0.69, 0.72])
+    mat = spec.add_material(name="passo_floor", texrepeat=[20, 20], reflectance=0.0)
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "passo_grid"
+    spec.worldbody.add_geom(
+        name="passo_floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[size, size, 0.05],
+        material="passo_floor", friction=list(params.friction), solref=list(params.solref),
+        solimp=list(params.solimp), contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+    )
+    spec.worldbody.add_light(name="passo_sun", pos=[0, 0, 6], dir=[0.2, 0.3, -1],
+                             type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.7, 0.7, 0.7],
+                             castshadow=False)
+
+
+def near_walk(lo: np.ndarray, hi: np.ndarray, region: np.ndarray | None) -> np.ndarray:
+    """Which axis-aligned boxes ``[lo, hi]`` (N, 3) overlap the xy ``region`` ((2, 2) min/max)."""
+    if region is None:
+        return np.ones(len(lo), dtype=bool)
+    return np.all((hi[:, :2] >= region[0]) & (lo[:, :2] <= region[1]), axis=1)
+
+
+def add_boxes(spec: mujoco.MjSpec, boxes: np.ndarray, params: SimulationParams, *,
+              floor_top: float, region: np.ndarray | None) -> int:
+    """Add static boxes ``cx, cy, cz, sx, sy, sz`` (full sizes [m]); returns how many were added.
+
+    Boxes wholly at or below ``floor_top`` [m] are the floor slab and are skipped.
+    """
+    boxes = np.asarray(boxes, dtype=float).reshape(-1, 6)
+    lo = boxes[:, :3] - boxes[:, 3:] / 2
+    hi = boxes[:, :3] + boxes[:, 3:] / 2
+    keep = (hi[:, 2] > floor_top) & near_walk(lo, hi, region)
+    for i, b in enumerate(boxes[keep]):
+        spec.worldbody.add_geom(
+            name=f"passo_box_{i}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=b[:3].tolist(),
+            size=(b[3:] / 2).tolist(), rgba=[0.55, 0.5, 0.45, 1.0],
+            friction=list(params.friction), solref=list(params.solref), solimp=list(params.solimp),
+            contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+        )
+    return int(keep.sum())
+
+
+def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.5) -> list[np.ndarray]:
+    """Vertex sets whose convex hulls approximate ``mesh`` (components cut into ``cell`` cells)."""
+    pieces: list[np.ndarray] = []
+    for comp in mesh.split(only_watertight=False):
+        tri = comp.vertices[comp.faces]  # (F, 3, 3)
+        key = np.floor(tri.mean(axis=1) / cell).astype(np.int64)
+        _, group = np.unique(key, axis=0, return_inverse=True)
+        group = group.reshape(-1)
+        order = np.argsort(group, kind="stable")
+        splits = np.flatnonzero(np.diff(group[order])) + 1
+        for idx in np.split(order, splits):
+            pts = np.unique(tri[idx].reshape(-1, 3), axis=0)
+            if len(pts) >= 4 and np.linalg.matrix_rank(pts - pts[0], tol=1e-6) == 3:
+                pieces.append(pts)
+    return pieces
+
+
+def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: SimulationParams, *,
+                    floor_top: float, region: np.ndarray | None) -> int:
+    """Add the world mesh as static convex pieces near the walk; returns how many were added."""
+    if region is not None:
+        lo = np.r_[region[0], -np.inf]
+        hi = np.r_[region[1], np.inf]
+        centers = mesh.triangles_center
+        inside = np.all((centers >= lo) & (centers <= hi), axis=1)
+        mesh = mesh.submesh([np.flatnonzero(inside)], append=True) if inside.any() else None
+    if mesh is None or len(mesh.faces) == 0:
+        return 0
+    n = 0
+    for pts in convex_pieces(mesh):
+        if pts[:, 2].max() <= floor_top:
+            continue
+        name = f"passo_piece_{n}"
+        spec.add_mesh(name=name, uservert=pts.reshape(-1).tolist())
+        spec.worldbody.add_geom(
+            name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name, rgba=[0.55, 0.5, 0.45, 1.0],
+            friction=list(params.friction), solref=list(params.solref), solimp=list(params.solimp),
+            contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+        )
+        n += 1
+    return n
+
+
+def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
+              region: np.ndarray | None) -> dict[str, Any]:
+    """Floor plus the world's obstacles as ``params.obstacles`` says; returns what was added."""
+    add_floor(spec, params)
+    info: dict[str, Any] = {"obstacles": params.obstacles if world is not None else "none", "count": 0}
+    if world is None or params.obstacles == "none":
+        return info
+    res = float(getattr(world, "resolution", 0.05))
+    floor_top = 1.01 * res
+    if params.obstacles == "mesh" and getattr(world, "mesh", None) is not None:
+        info["count"] = add_mesh_pieces(spec, world.mesh, params, floor_top=floor_top, region=region)
+    else:
+        info["obstacles"] = "boxes"
+        info["count"] = add_boxes(spec, world.occupied_boxes(), params, floor_top=floor_top, region=region)
+    return info
