@@ -44,6 +44,18 @@ class Robot:
     package_paths: list[Path] = field(default_factory=list)
     humanoid: Any = None  # HumanoidSpec, set by load_robot
     q_standing: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    _matrices: dict[tuple[int, int], Any] = field(default_factory=dict, repr=False)
+
+    def self_collision_matrix(self, *, samples: int = 10_000, seed: int = 0) -> Any:
+        """The self-collision matrix (:class:`passo.robot.srdf.SelfCollisionMatrix`),
+        computed once per ``(samples, seed)`` and cached on the robot."""
+        from passo.robot.self_collision import compute_self_collision_matrix
+
+        key = (int(samples), int(seed))
+        if key not in self._matrices:
+            self._matrices[key] = compute_self_collision_matrix(
+                self, samples=samples, rng=np.random.default_rng(seed))
+        return self._matrices[key]
 
     # --- indices ------------------------------------------------------------------------
 
