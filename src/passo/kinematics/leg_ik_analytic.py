@@ -28,7 +28,7 @@ import itertools
 import numpy as np
 
 from passo.kinematics.leg_structure import LegGeometry
-from passo.kinematics.paden_kahan import cross_const, dot, rotate, sp1, sp2, sp3_const
+from passo.kinematics.paden_kahan import dot, rotate, sp1, sp2, sp3_const
 
 TWO_PI = 2.0 * np.pi
 LIMIT_WEIGHT = 1e3
@@ -46,6 +46,10 @@ def _wrap(theta: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarr
     """Shift by 2π into ``[lo, hi]`` when possible; returns (angle, violation ≥ 0)."""
     if not np.isfinite(lo):
         return np.mod(theta + np.pi, TWO_PI) - np.pi, np.zeros_like(theta)
+    if lo >= -np.pi and hi <= np.pi:
+        # the roots come from atan2 (± one acos), within (−2π, 2π): one shift into (−π, π]
+        t = theta + TWO_PI * ((theta <= -np.pi).astype(float) - (theta > np.pi))
+        return t, np.maximum(t - hi, 0.0) + np.maximum(lo - t, 0.0)
     t = lo + np.mod(theta - lo, TWO_PI)
     over = t - hi
     under = lo - (t - TWO_PI)
@@ -66,26 +70,30 @@ def _score(geom: LegGeometry, ref: np.ndarray, ks: tuple[int, ...], thetas: list
 
 def _pick(geom, ref, ks, plus, minus, force):
     """Choose per target between the ``+`` and ``−`` roots (or the forced one)."""
+    if force is not None:
+        return _score(geom, ref, ks, plus if force > 0 else minus)[0]
     a, sa = _score(geom, ref, ks, plus)
     b, sb = _score(geom, ref, ks, minus)
-    if force is not None:
-        return a if force > 0 else b
     take_a = sa <= sb
     return [np.where(take_a, x, y) for x, y in zip(a, b)]
 
 
 def fk_batch(geom: LegGeometry, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``T_root_foot`` for ``q`` ``(n, N)``: rotation ``(3, 3, N)`` and translation ``(3, N)``."""
+    """``T_root_foot`` for ``q`` ``(n, N)``: rotation ``(3, 3, N)`` and translation ``(3, N)``.
+
+    Product of exponentials applied right to left to the foot origin and two axes of ``M``.
+    """
     N = q.shape[1]
     M = geom.M
-    p = np.repeat(M[:3, 3:4], N, axis=1)
-    cols = [np.repeat(M[:3, j : j + 1], N, axis=1) for j in range(3)]
+    V = np.repeat(M[:3, [3, 0, 1], None], N, axis=2)
     for k in range(len(geom.joints) - 1, -1, -1):
-        c, s = np.cos(q[k]), np.sin(q[k])
-        w, r = geom.omega[k], geom.point[k][:, None]
-        p = r + rotate(w, c, s, p - r)
-        cols = [rotate(w, c, s, col) for col in cols]
-    return np.stack(cols, axis=1), p
+        r = geom.point[k][:, None]
+        V[:, 0] -= r
+        V = rotate(geom.omega[k], np.cos(q[k]), np.sin(q[k]), V)
+        V[:, 0] += r
+    p, x, y = V[:, 0], V[:, 1], V[:, 2]
+    z = np.stack((x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]))
+    return np.stack((x, y, z), axis=1), p
 
 
 def _knee(geom, GR, Gt, ref, k, force):
@@ -100,31 +108,28 @@ def _knee(geom, GR, Gt, ref, k, force):
 def _solve6(geom, GR, Gt, ref, force=(None, None, None)):
     H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
     _, q4, valid = _knee(geom, GR, Gt, ref, 3, force[0])
+    c4, s4 = np.cos(q4), -np.sin(q4)
+    # ankle (Kajita eq. 7.8–7.10): the hip centre seen from the foot
     y = _matvec(np.swapaxes(GR, 0, 1), H[:, None] - Gt)
-    x = r[3][:, None] + _rot(geom, 3, -q4, H - r[3])
+    x = r[3][:, None] + rotate(w[3], c4, s4, H - r[3])
     u, v = x - A0[:, None], y - A0[:, None]
-    ankle = []
-    for sign in (1.0, -1.0):
-        ta, tb, g2 = sp2(w[5], w[4], u, v, sign)
-        ankle.append(([-tb, -ta], g2))
-    valid &= ankle[0][1] >= -1e-12 * np.maximum(1.0, dot(u, u))
-    q5, q6 = _pick(geom, ref, (4, 5), ankle[0][0], ankle[1][0], force[1])
-    e = cross_const(w[2], np.array([1.0, 0.0, 0.0]))
+    ta, tb, g2 = sp2(w[5], w[4], u, v)
+    valid &= g2 >= -1e-12 * np.maximum(1.0, dot(u, u))
+    q5, q6 = _pick(geom, ref, (4, 5), [-tb[0], -ta[0]], [-tb[1], -ta[1]], force[1])
+    # hip (Kajita eq. 7.11–7.16): what is left of the rotation, applied to ω₃ and e ⟂ ω₃
+    e = np.cross(w[2], [1.0, 0.0, 0.0])
     if np.linalg.norm(e) < 0.5:
-        e = cross_const(w[2], np.array([0.0, 1.0, 0.0]))
+        e = np.cross(w[2], [0.0, 1.0, 0.0])
     e = e / np.linalg.norm(e)
-    chain = []
-    for vec in (w[2], e):
-        z = _rot(geom, 3, -q4, np.broadcast_to(vec[:, None], (3, q4.shape[0])))
-        z = _rot(geom, 5, -q6, _rot(geom, 4, -q5, z))
-        chain.append(_matvec(GR, z))
-    hip = []
-    for sign in (1.0, -1.0):
-        q1, q2, g2 = sp2(w[0], w[1], w[2], chain[0], sign)
-        back = _rot(geom, 0, -q1, chain[1])
-        q3 = sp1(w[2], np.broadcast_to(e[:, None], back.shape), _rot(geom, 1, -q2, back))
-        hip.append([q1, q2, q3])
-    q1, q2, q3 = _pick(geom, ref, (0, 1, 2), hip[0], hip[1], force[2])
+    Z = rotate(
+        w[3], c4, s4, np.repeat(np.stack((w[2], e), axis=1)[:, :, None], q4.shape[0], axis=2)
+    )
+    Z = _rot(geom, 5, -q6, _rot(geom, 4, -q5, Z))
+    Z = _matvec(GR, Z)
+    q1, q2, _ = sp2(w[0], w[1], w[2], Z[:, 0])
+    back = _rot(geom, 1, -q2, _rot(geom, 0, -q1, Z[:, 1][:, None]))
+    q3 = sp1(w[2], e, back)
+    q1, q2, q3 = _pick(geom, ref, (0, 1, 2), [q1[0], q2[0], q3[0]], [q1[1], q2[1], q3[1]], force[2])
     return np.stack([q1, q2, q3, q4, q5, q6]), valid
 
 
@@ -133,20 +138,15 @@ def _solve5(geom, GR, Gt, ref, force=(None, None, None)):
     d, q3, valid = _knee(geom, GR, Gt, ref, 2, force[0])
     x = r[2][:, None] + _rot(geom, 2, q3, A0 - r[2])
     u = x - H[:, None]
-    hip = []
-    for sign in (1.0, -1.0):
-        q1, q2, g2 = sp2(w[0], w[1], u, d, sign)
-        hip.append(([q1, q2], g2))
-    valid &= hip[0][1] >= -1e-12 * np.maximum(1.0, dot(u, u))
-    q1, q2 = _pick(geom, ref, (0, 1), hip[0][0], hip[1][0], force[2])
+    q1, q2, g2 = sp2(w[0], w[1], u, d)
+    valid &= g2 >= -1e-12 * np.maximum(1.0, dot(u, u))
+    q1, q2 = _pick(geom, ref, (0, 1), [q1[0], q2[0]], [q1[1], q2[1]], force[2])
+    # ankle: the sole normal; the foot's yaw follows the pelvis
     n0 = geom.M[:3, :3] @ geom.sole_normal
-    nt = _matvec(GR, np.broadcast_to(n0[:, None], (3, q1.shape[0])))
+    nt = _matvec(GR, n0)
     wv = _rot(geom, 2, -q3, _rot(geom, 1, -q2, _rot(geom, 0, -q1, nt)))
-    ankle = []
-    for sign in (1.0, -1.0):
-        q4, q5, _ = sp2(w[3], w[4], n0, wv, sign)
-        ankle.append([q4, q5])
-    q4, q5 = _pick(geom, ref, (3, 4), ankle[0], ankle[1], force[1])
+    q4, q5, _ = sp2(w[3], w[4], n0, wv)
+    q4, q5 = _pick(geom, ref, (3, 4), [q4[0], q5[0]], [q4[1], q5[1]], force[1])
     return np.stack([q1, q2, q3, q4, q5]), valid
 
 
@@ -155,7 +155,7 @@ def _errors(geom, q, GR, Gt, TR, Tt):
     R, p = fk_batch(geom, q)
     if geom.kind == "analytic6":
         dp = p - Tt
-        dR = R - TR
+        dR = R[:, :2] - TR[:, :2]  # the third column follows from the first two
         return np.sqrt(dot(dp, dp)), np.sqrt(np.sum(dR * dR, axis=(0, 1)))
     a_f = np.linalg.solve(geom.M, np.append(geom.A, 1.0))[:3]
     n_f = geom.sole_normal

@@ -25,6 +25,12 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
+def _axis_index(w: np.ndarray) -> int:
+    """``k`` when ``w`` is exactly ``±e_k`` (the common case: URDF axes along x, y or z), else -1."""
+    nz = np.flatnonzero(w)
+    return int(nz[0]) if nz.size == 1 else -1
+
+
 def cross_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``w × v`` for a constant ``w`` (3,) and batched ``v`` (3, …)."""
     return np.stack(
@@ -33,7 +39,19 @@ def cross_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def rotate(w: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rodrigues: ``Rot(w, θ) v`` with ``c = cos θ``, ``s = sin θ`` (batched)."""
+    """Rodrigues: ``Rot(w, θ) v = v cos θ + (w × v) sin θ + w (w·v)(1 − cos θ)`` (batched).
+
+    ``c = cos θ``, ``s = sin θ``. For ``w = ±e_k`` this is a planar rotation (fewer array ops).
+    """
+    k = _axis_index(w)
+    if k >= 0:
+        i, j = (k + 1) % 3, (k + 2) % 3
+        sg = s if w[k] > 0 else -s
+        out = np.empty((3, *np.broadcast_shapes(np.shape(v)[1:], np.shape(c))))
+        out[k] = v[k]
+        out[i] = v[i] * c - v[j] * sg
+        out[j] = v[i] * sg + v[j] * c
+        return out
     wv = (w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) * (1.0 - c)
     x = cross_const(w, v)
     return np.stack(
@@ -47,6 +65,11 @@ def rotate(w: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.nda
 
 def sp1(w: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Angle about ``w`` turning ``u`` into ``v`` (their components across ``w``)."""
+    k = _axis_index(w)
+    if k >= 0:
+        i, j = (k + 1) % 3, (k + 2) % 3
+        ang = np.arctan2(u[i] * v[j] - u[j] * v[i], u[i] * v[i] + u[j] * v[j])
+        return ang if w[k] > 0 else -ang
     wu, wv = dot_const(w, u), dot_const(w, v)
     det = dot_const(
         w,
@@ -57,21 +80,28 @@ def sp1(w: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def dot_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``w · v`` for a constant ``w`` (3,) and batched ``v`` (3, …)."""
+    k = _axis_index(w)
+    if k >= 0:
+        return v[k] if w[k] > 0 else -v[k]
     return w[0] * v[0] + w[1] * v[1] + w[2] * v[2]
 
 
 def sp2(
-    wa: np.ndarray, wb: np.ndarray, u: np.ndarray, w: np.ndarray, sign: np.ndarray | float
+    wa: np.ndarray, wb: np.ndarray, u: np.ndarray, w: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``Rot(wa, θa) Rot(wb, θb) u = w`` for axes through a common point.
+    """Both solutions of ``Rot(wa, θa) Rot(wb, θb) u = w`` for axes through a common point.
+
+    With ``c = wa·wb`` the intermediate vector ``z = Rot(wb, θb) u = Rot(wa, −θa) w`` is
+    ``z = α wa + β wb ± γ (wa × wb)``, ``α = (c wb·u − wa·w)/(c² − 1)``,
+    ``β = (c wa·w − wb·u)/(c² − 1)``, ``γ² = (|u|² − α² − β² − 2cαβ)/|wa × wb|²``.
 
     Args:
         wa, wb: constant unit axes (3,), not parallel.
-        u, w: batched vectors from the common point (3, …).
-        sign: ±1 (broadcastable): which of the two solutions.
+        u, w: vectors from the common point, ``(3, N)`` or constant ``(3,)``.
 
     Returns:
-        ``(θa, θb, gamma2)``; ``gamma2 < 0`` means no solution (the vectors cannot be matched).
+        ``(θa (2, N), θb (2, N), γ² (N,))``; row 0 is the ``+γ`` root; ``γ² < 0`` means no
+        solution (the vectors cannot be matched).
     """
     c = float(wa @ wb)
     den = c * c - 1.0
@@ -80,9 +110,12 @@ def sp2(
     beta = (c * waw - wbu) / den
     n = np.cross(wa, wb)
     gamma2 = (dot(u, u) - alpha * alpha - beta * beta - 2.0 * c * alpha * beta) / float(n @ n)
-    gamma = sign * np.sqrt(np.maximum(gamma2, 0.0))
+    g = np.sqrt(np.maximum(gamma2, 0.0))
+    gamma = np.stack((g, -g))
     z = np.stack([alpha * wa[k] + beta * wb[k] + gamma * n[k] for k in range(3)])
-    return sp1(wa, z, w), sp1(wb, u, z), gamma2
+    u2 = u[:, None] if np.ndim(u) > 1 else u
+    w2 = w[:, None] if np.ndim(w) > 1 else w
+    return sp1(wa, z, w2), sp1(wb, u2, z), gamma2
 
 
 def sp3_const(
