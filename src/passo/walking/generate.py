@@ -1,0 +1,131 @@
+"""``generate(plan, spec, params)``: a footstep plan → a :class:`CentroidalPlan`.
+
+Both generators fill the same timeline (:mod:`passo.walking.timeline`); this module samples
+them at the control rate, adds the swing feet (:mod:`passo.walking.swing`), the CoM height
+above the floor and the pelvis yaw (the mean of the two feet's yaws, which the swing
+interpolates smoothly).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from passo.errors import UnknownName, WalkingError
+from passo.walking.centroidal_plan import CentroidalPlan
+from passo.walking.lip import G
+from passo.walking.lipm_generator import lipm_pattern
+from passo.walking.params import GENERATOR_NAMES, WalkingParams
+from passo.walking.preview_generator import preview_pattern
+from passo.walking.swing import apex_height, swing_trajectory
+from passo.walking.timeline import SIDES, build_timeline, footstep_arrays, support_mask, wrap_angle
+
+
+def _soles(plan: Any, spec: Any) -> dict[str, np.ndarray]:
+    if spec is not None and getattr(spec, "legs", None):
+        return {s: np.asarray(spec.legs[s].sole, dtype=float) for s in SIDES}
+    feet = getattr(plan, "feet", None)
+    if feet:
+        return {s: np.asarray(feet[s]["sole"], dtype=float) for s in SIDES}
+    raise WalkingError("the sole polygons are unknown: pass the robot's HumanoidSpec (spec) "
+                       "or a footstep plan with 'feet'")
+
+
+def _time_grid(t_end: float, dt: float) -> np.ndarray:
+    n = int(np.floor(t_end / dt + 1e-9))
+    t = np.arange(n + 1) * dt
+    if t_end - t[-1] > 1e-9:
+        t = np.append(t, t[-1] + dt)
+    return t
+
+
+def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *,
+             floor_map: Any = None, com_height: float | None = None) -> CentroidalPlan:
+    """The CoM, ZMP and feet of a walk over a footstep plan.
+
+    Args:
+        plan: a :class:`~passo.footsteps.FootstepPlan` or a list of footsteps (sole-centre poses;
+            the first two the start stance, the last two the goal stance).
+        spec: the robot's :class:`~passo.robot.HumanoidSpec` (sole polygons, leg length); may be
+            ``None`` when ``plan`` carries ``feet`` and the heights are given.
+        params: :class:`WalkingParams` (``generator`` picks ``"lipm"`` or ``"preview"``).
+        floor_map: a :class:`~passo.world.FloorMap` whose heights the swing feet clear.
+        com_height: ``z_c`` [m] when ``params.com_height`` is ``None`` (the whole-body stage
+            passes the robot's); else ``spec.leg_length``.
+
+    Returns:
+        The :class:`CentroidalPlan` at ``params.control_rate``.
+
+    Raises:
+        UnknownName: unknown generator. WalkingError: a malformed footstep list.
+    """
+    params = params or WalkingParams()
+    if params.generator not in GENERATOR_NAMES:
+        raise UnknownName("walking generator", params.generator, GENERATOR_NAMES)
+    sides, poses = footstep_arrays(plan)
+    soles = _soles(plan, spec)
+    leg = float(getattr(spec, "leg_length", 0.0) or 0.0)
+    z_c = params.com_height or com_height or leg
+    if not z_c or z_c <= 0:
+        raise WalkingError("the CoM height is unknown: set walking.com_height or pass the robot's spec")
+    step_height = params.step_height or (0.15 * leg if leg > 0 else 0.04)
+    dt = params.dt
+    phases = build_timeline(sides, poses, single=params.single_support, double=params.double_support,
+                            start=params.start_duration, stop=params.stop_duration)
+
+    if params.generator == "lipm":
+        phases, segments = lipm_pattern(phases, soles, params, z_c)
+        time = _time_grid(phases[-1].t1, dt)
+        com = np.empty((len(time), 2))
+        vel = np.empty_like(com)
+        acc = np.empty_like(com)
+        zmp_ref = np.empty_like(com)
+        idx = np.minimum(np.searchsorted([s[1] for s in segments], time, side="right"), len(segments) - 1)
+        for k, (t0, _, ev) in enumerate(segments):
+            m = idx == k
+            if np.any(m):
+                com[m], vel[m], acc[m], zmp_ref[m] = ev(time[m] - t0)
+        zmp = com - z_c / G * acc
+    else:
+        time = _time_grid(phases[-1].t1, dt)
+        com, vel, acc, zmp, zmp_ref = preview_pattern(phases, time, dt, z_c, horizon_s=params.preview_horizon,
+                                                      q_e=params.preview_qe, r=params.preview_r)
+
+    n = len(time)
+    ph_idx = np.minimum(np.searchsorted([p.t1 for p in phases], time, side="right"), len(phases) - 1)
+    feet = {s: np.empty((n, 4)) for s in SIDES}
+    support = np.empty(n, dtype=np.int64)
+    step = np.empty(n, dtype=np.int64)
+    floor_knots_t, floor_knots_z = [], []
+    apexes = []
+    for k, ph in enumerate(phases):
+        m = ph_idx == k
+        support[m] = support_mask(ph.support)
+        step[m] = ph.step
+        for s in SIDES:
+            feet[s][m] = ph.poses[s]
+        if ph.kind == "single" and ph.swing is not None and ph.target is not None:
+            src = ph.poses[ph.swing]
+            apex = apex_height(src, ph.target, step_height, floor_map=floor_map, sole=soles[ph.swing],
+                               clearance=params.swing_clearance)
+            apexes.append(apex)
+            tau = (time[m] - ph.t0) / ph.duration
+            feet[ph.swing][m] = swing_trajectory(src, ph.target, tau, apex)
+            z = 0.5 * (ph.poses[ph.support[0]][2] + ph.target[2])
+        else:
+            z = 0.5 * (ph.poses["left"][2] + ph.poses["right"][2])
+        floor_knots_t.append(0.5 * (ph.t0 + ph.t1))
+        floor_knots_z.append(z)
+    z_floor = np.interp(time, floor_knots_t, floor_knots_z)
+    com3 = np.column_stack([com, z_floor + z_c])
+    vel3 = np.column_stack([vel, np.gradient(com3[:, 2], time) if n > 1 else np.zeros(n)])
+    acc3 = np.column_stack([acc, np.gradient(vel3[:, 2], time) if n > 1 else np.zeros(n)])
+    yl, yr = feet["left"][:, 3], feet["right"][:, 3]
+    pelvis_yaw = np.unwrap(yl + 0.5 * wrap_angle(yr - yl))
+    return CentroidalPlan(
+        time=time, com=com3, com_vel=vel3, com_acc=acc3, zmp=zmp, zmp_ref=zmp_ref, feet=feet,
+        support=support, step=step, pelvis_yaw=pelvis_yaw, phase_list=phases, soles=soles,
+        sides=list(sides), footsteps=poses, generator=params.generator, com_height=float(z_c),
+        meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0},
+    )
