@@ -1,0 +1,183 @@
+"""Anytime Repairing A* (Likhachev, Gordon & Thrun 2003) over integer states.
+
+ARA* runs weighted A* searches with keys ``f(s) = g(s) + ε·h(s)`` for a decreasing ε. Within
+one search a state is expanded at most once; a state whose ``g`` drops after its expansion goes
+to INCONS instead of OPEN, and the next search starts from OPEN ∪ INCONS re-keyed with the new
+ε, reusing every ``g`` found so far. Each search ends when ``g(target) ≤ min f(OPEN)``; with a
+consistent ``h`` its solution costs at most ``ε`` times the optimum. ε starts at
+``initial_epsilon`` and decreases by ``epsilon_decrease`` (SBPL's 0.2) down to ``final_epsilon``
+while time remains. Plain A* is ``initial_epsilon = 1``; weighted A* is a single search
+(``until_first_solution``). If OPEN empties without reaching the target, every reachable state
+has been expanded and the problem is infeasible.
+
+Written by hand because SBPL has no Python binding; the loop is lean (ints in a binary heap,
+dicts for ``g`` and back pointers, lazy deletion of stale heap entries) and the graph supplies
+successors in batches (``expand`` returns all successors of a state at once, computed with numpy).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from passo.errors import InvalidArgument
+
+
+class SearchGraph(Protocol):
+    """What ARA* searches: a root, a target and batched successors in search direction."""
+
+    root: int
+    target: int
+
+    def expand(self, s: int) -> tuple[list[int], list[float], list[float]]:
+        """Successor ids, edge costs and successor heuristic values of state ``s``."""
+        ...
+
+    def heuristic_of_root(self) -> float:
+        """``h`` of the root."""
+        ...
+
+
+@dataclass(frozen=True)
+class Solution:
+    """One solution of the anytime search."""
+
+    epsilon: float
+    cost: float
+    time_s: float
+    expansions: int
+
+
+@dataclass
+class SearchResult:
+    """Outcome of a search: status, the path (root → target) and statistics."""
+
+    status: str
+    path: list[int]
+    cost: float
+    epsilon: float
+    expansions: int
+    time_s: float
+    solutions: list[Solution] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class ARAStarOptions:
+    """ARA* settings (defaults: Hornung's footstep_planner and SBPL's ARAPlanner).
+
+    Attributes:
+        initial_epsilon: ε of the first search (anchor: 8; ≥ 1).
+        epsilon_decrease: ε decrement between searches (SBPL: 0.2).
+        final_epsilon: Smallest ε (1 = optimal).
+        time_limit: Wall-clock budget [s] (anchor: 7 s).
+        until_first_solution: Stop after the first solution (weighted A*).
+    """
+
+    initial_epsilon: float = 8.0
+    epsilon_decrease: float = 0.2
+    final_epsilon: float = 1.0
+    time_limit: float = 7.0
+    until_first_solution: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("initial_epsilon", "final_epsilon", "time_limit", "epsilon_decrease"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InvalidArgument(f"{name} must be a finite number, got {v!r}")
+        if self.final_epsilon < 1.0 or self.initial_epsilon < self.final_epsilon:
+            raise InvalidArgument(
+                f"need 1 ≤ final_epsilon ≤ initial_epsilon, got final {self.final_epsilon}, "
+                f"initial {self.initial_epsilon}")
+        if self.epsilon_decrease <= 0:
+            raise InvalidArgument(f"epsilon_decrease must be positive, got {self.epsilon_decrease}")
+        if self.time_limit <= 0:
+            raise InvalidArgument(f"time limit must be positive seconds, got {self.time_limit}")
+
+
+def ara_star(graph: SearchGraph, options: ARAStarOptions,
+             on_solution: Callable[[Solution], None] | None = None) -> SearchResult:
+    """Run ARA* on ``graph``; every improved solution goes to ``on_solution`` and the result.
+
+    Returns:
+        :class:`SearchResult` with status ``"exact"`` (a solution was found), ``"timeout"``
+        (time ran out first) or ``"infeasible"`` (the reachable space was exhausted).
+    """
+    t0 = time.perf_counter()
+    deadline = t0 + options.time_limit
+    root, target = graph.root, graph.target
+    INF = math.inf
+    g: dict[int, float] = {root: 0.0}
+    h: dict[int, float] = {root: graph.heuristic_of_root(), target: 0.0}
+    bp: dict[int, int] = {}
+    eps = float(options.initial_epsilon)
+    open_heap: list[tuple[float, float, int]] = [(eps * h[root], 0.0, root)]
+    incons: set[int] = set()
+    solutions: list[Solution] = []
+    expansions = 0
+    status = "timeout"
+    expand = graph.expand
+    heappush, heappop = heapq.heappush, heapq.heappop
+    perf = time.perf_counter
+
+    while True:
+        closed: set[int] = set()
+        timed_out = exhausted = False
+        while True:
+            if not open_heap:
+                exhausted = True
+                break
+            f, gs, s = open_heap[0]
+            if gs > g[s] or s in closed:
+                heappop(open_heap)
+                continue
+            if g.get(target, INF) <= f:
+                break
+            heappop(open_heap)
+            closed.add(s)
+            expansions += 1
+            if not expansions & 63 and perf() > deadline:
+                timed_out = True
+                break
+            ids, costs, hs = expand(s)
+            for n, c, hn in zip(ids, costs, hs):
+                ng = gs + c
+                if ng < g.get(n, INF):
+                    g[n] = ng
+                    bp[n] = s
+                    h[n] = hn
+                    if n in closed:
+                        incons.add(n)
+                    else:
+                        heappush(open_heap, (ng + eps * hn, ng, n))
+        found = g.get(target, INF) < INF
+        if found and not timed_out and (not solutions or g[target] < solutions[-1].cost - 1e-12
+                                         or eps < solutions[-1].epsilon):
+            sol = Solution(eps, g[target], perf() - t0, expansions)
+            solutions.append(sol)
+            if on_solution is not None:
+                on_solution(sol)
+        if timed_out:
+            break
+        if exhausted and not found:
+            status = "infeasible"
+            break
+        if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
+            break
+        eps = max(options.final_epsilon, eps - options.epsilon_decrease)
+        live = {s for _, gs, s in open_heap if gs <= g[s]} | incons
+        incons = set()
+        open_heap = [(g[s] + eps * h[s], g[s], s) for s in live]
+        heapq.heapify(open_heap)
+
+    if g.get(target, INF) < INF:
+        path = [target]
+        while path[-1] != root:
+            path.append(bp[path[-1]])
+        path.reverse()
+        last = solutions[-1] if solutions else Solution(eps, g[target], perf() - t0, expansions)
+        return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions)
+    return SearchResult(status, [], INF, eps, expansions, perf() - t0, solutions)

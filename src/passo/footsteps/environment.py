@@ -1,0 +1,266 @@
+"""The footstep graph the search runs on: lattice states, the start and goal stances.
+
+Nodes are placed feet (lattice state ids ``≥ 0``) plus two virtual nodes, ``START`` (the start
+stance, both feet down) and ``GOAL`` (the goal stance). An edge ``t → s`` is one step: ``s``
+is the swing foot placed by a footstep-set step from stance ``t`` (of the other side), its sole
+free and (3D mode) flat and within the step-up/down limits.
+
+* ``START → s``: the first step, from either start foot, onto any lattice pose inside the
+  reachable region of that foot (box limits and reachability polygon), not only the set's.
+* ``t → GOAL``: the exact last step from ``t`` onto the goal foot of the other side — taken
+  when that foot lies in ``t``'s reachable region — followed by the closing step that brings
+  the second goal foot beside it. Its cost is both steps'.
+* ``START → GOAL`` directly when a start foot can step onto the goal.
+
+Forward search expands along edges from ``START``; backward search expands the reversed
+edges from ``GOAL`` (the anchor's default), on exactly the same graph, so both find the same
+optimum. Successors of a lattice state are computed in one batch with numpy from the
+precomputed :class:`~passo.footsteps.lattice.StepTable`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from passo.footsteps.foot_spec import FootSpec
+from passo.footsteps.footstep_set import FootstepSet
+from passo.footsteps.heuristics import Heuristic
+from passo.footsteps.lattice import LEFT, RIGHT, Lattice, StepTable, relative_step, step_cost
+from passo.footsteps.sole_check import SoleChecker
+
+START, GOAL = -1, -2
+Pose = tuple[float, float, float, float]  # x, y, yaw, z of a sole centre
+
+
+class FootstepGraph:
+    """Search graph between two stances (see the module docstring).
+
+    Args:
+        lattice, table, checker, spec, fset: The discretization, step tables, sole checker,
+            robot figures and footstep set.
+        start, goal: ``[left, right]`` sole-centre poses ``(x, y, yaw, z)``.
+        heuristic: Towards the goal feet (forward) or the start feet (backward).
+        forward: Search direction.
+        step_cost_m, turn_cost: Edge cost terms.
+        three_d: Check flatness and step height on the height map.
+    """
+
+    def __init__(self, lattice: Lattice, table: StepTable, checker: SoleChecker, spec: FootSpec,
+                 fset: FootstepSet, start: list[Pose], goal: list[Pose], heuristic: Heuristic, *,
+                 forward: bool, step_cost_m: float, turn_cost: float, three_d: bool) -> None:
+        self.lattice, self.table, self.checker = lattice, table, checker
+        self.spec, self.fset = spec, fset
+        self.start, self.goal = start, goal
+        self.heuristic = heuristic
+        self.forward = forward
+        self.step_cost_m, self.turn_cost = step_cost_m, turn_cost
+        self.three_d = three_d
+        self.root, self.target = (START, GOAL) if forward else (GOAL, START)
+        self.z: dict[int, float] = {}
+        self._sole_cache: dict[int, bool] = {}
+        res = float(checker.res)
+        cs = lattice.cell_size
+        cx = lattice.origin[0] + (np.arange(lattice.nx) + 0.5) * cs
+        cy = lattice.origin[1] + (np.arange(lattice.ny) + 0.5) * cs
+        self._x, self._y = cx, cy
+        self._mx = np.floor((cx - checker.origin[0]) / res).astype(np.int64)
+        self._my = np.floor((cy - checker.origin[1]) / res).astype(np.int64)
+        self._ox = cx - (checker.origin[0] + (self._mx + 0.5) * res)
+        self._oy = cy - (checker.origin[1] + (self._my + 0.5) * res)
+        self.start_edges = self._connect(start, first=True)
+        self.goal_edges = self._connect(goal, first=False)
+        self.direct: tuple[float, int] | None = self._direct()
+
+    # --- edge pieces -------------------------------------------------------------------------
+
+    def edge_cost(self, p0: Pose, p1: Pose, swing: int) -> float:
+        """Cost of the step from stance ``p0`` to swing pose ``p1``."""
+        dx, dy, dt = relative_step(p0[:3], p1[:3], swing)
+        return float(step_cost(np.hypot(dx, dy), dt, self.step_cost_m, self.turn_cost))
+
+    def step_ok(self, p0: Pose, p1: Pose, swing: int, *, polygon: bool = True) -> bool:
+        """Whether the step from ``p0`` to ``p1`` respects the limits (and polygon)."""
+        dx, dy, dt = relative_step(p0[:3], p1[:3], swing)
+        ok = self.fset.reachable(self.spec, dx, dy, dt) if polygon else self.spec.within_limits(dx, dy, dt)
+        if self.three_d:
+            dz = p1[3] - p0[3]
+            ok = ok & (dz <= self.spec.max_step_up + 1e-9) & (dz >= -self.spec.max_step_down - 1e-9)
+        return bool(ok)
+
+    def _connect(self, feet: list[Pose], *, first: bool) -> dict[int, float]:
+        """Lattice states joined to a stance: first steps from it, or last steps onto it."""
+        lat = self.lattice
+        R = self.spec.max_step_length + lat.cell_size
+        n = math.ceil(R / lat.cell_size)
+        edges: dict[int, float] = {}
+        for side in (LEFT, RIGHT):
+            foot = feet[side]
+            other = feet[1 - side]
+            fix, fiy, _ = lat.discretize(foot[0], foot[1], foot[2])
+            g = np.arange(-n, n + 1)
+            ix, iy, b = (a.ravel() for a in np.meshgrid(fix + g, fiy + g, np.arange(lat.bins), indexing="ij"))
+            keep = lat.inside(ix, iy)
+            ix, iy, b = ix[keep], iy[keep], b[keep]
+            x, y, t = lat.pose(ix, iy, b)
+            cand_side = 1 - side
+            if first:  # stance = start foot `side`, swing = candidate of the other side
+                dx, dy, dt = relative_step(foot[:3], (x, y, t), cand_side)
+            else:      # stance = candidate, swing = goal foot `side`
+                dx, dy, dt = relative_step((x, y, t), foot[:3], side)
+            ok = self.fset.reachable(self.spec, dx, dy, dt)
+            if not ok.any():
+                continue
+            ix, iy, b, x, y, t, dx, dy, dt = (v[ok] for v in (ix, iy, b, x, y, t, dx, dy, dt))
+            ok = self.checker.free(x, y, t)
+            z = np.zeros(len(x))
+            if self.three_d:
+                z, flat = self.checker.sole_height(x, y, t)
+                dz = (z - foot[3]) if first else (foot[3] - z)
+                ok &= flat & (dz <= self.spec.max_step_up + 1e-9) & (dz >= -self.spec.max_step_down - 1e-9)
+            cost = step_cost(np.hypot(dx, dy), dt, self.step_cost_m, self.turn_cost)
+            if not first:
+                cost = cost + self.edge_cost(foot, other, 1 - side)
+            ids = lat.encode(ix, iy, b, cand_side)
+            for s, c, zz in zip(np.asarray(ids)[ok].tolist(), cost[ok].tolist(), z[ok].tolist()):
+                edges[s] = c
+                self.z[s] = zz
+        return edges
+
+    def _direct(self) -> tuple[float, int] | None:
+        """``(cost, first swing side)`` of a plan with no lattice step, if any."""
+        best: tuple[float, int] | None = None
+        for a in (LEFT, RIGHT):
+            stance, land, close = self.start[1 - a], self.goal[a], self.goal[1 - a]
+            if self.step_ok(stance, land, a):
+                c = self.edge_cost(stance, land, a) + self.edge_cost(land, close, 1 - a)
+                if best is None or c < best[0]:
+                    best = (c, a)
+        return best
+
+    # --- search interface ---------------------------------------------------------------------
+
+    def heuristic_of_root(self) -> float:
+        """``h`` of the root: towards the target stance, from the root stance's feet."""
+        feet = self.start if self.forward else self.goal
+        return float(np.min(self.heuristic(np.array([f[0] for f in feet]), np.array([f[1] for f in feet]))))
+
+    def expand(self, s: int) -> tuple[list[int], list[float], list[float]]:
+        """All successors of ``s`` in search direction, with edge costs and heuristic values."""
+        if s < 0:
+            return self._expand_virtual(s)
+        lat = self.lattice
+        nx, B = lat.nx, lat.bins
+        side = s & 1
+        rest = s >> 1
+        b = rest % B
+        cell = rest // B
+        iy, ix = divmod(cell, nx)
+        if self.forward:
+            new_side = 1 - side
+            dix, diy, nb, cost, did = self.table.forward[b * 2 + new_side]
+        else:
+            new_side = 1 - side
+            dix, diy, nb, cost, did = self.table.backward[b * 2 + side]
+        nix = dix + ix
+        niy = diy + iy
+        ins = (nix >= 0) & (nix < nx) & (niy >= 0) & (niy < lat.ny)
+        if not ins.all():
+            nix, niy, nb, cost, did = nix[ins], niy[ins], nb[ins], cost[ins], did[ins]
+        ck = self.checker
+        d = ck.D[self._my[niy], self._mx[nix]]
+        off = np.hypot(self._ox[nix], self._oy[niy])
+        ok = d - off - ck.half_cell_diag >= (ck.r_circ if ck.mode != "incircle" else ck.r_in)
+        if ck.mode == "recursive":
+            und = ~ok & (d + off >= ck.r_in)
+            if und.any():
+                self._resolve(ok, np.flatnonzero(und), cell * (2 * B) + did, nix, niy, nb)
+        ids = cell * (2 * B) + did + new_side
+        x, y = self._x[nix], self._y[niy]
+        if self.three_d:
+            z, flat = ck.sole_height(x, y, nb * lat.angle_step)
+            z0 = self.z.get(s, 0.0)
+            dz = (z - z0) if self.forward else (z0 - z)
+            ok &= flat & (dz <= self.spec.max_step_up + 1e-9) & (dz >= -self.spec.max_step_down - 1e-9)
+            for k, zz in zip(ids[ok].tolist(), z[ok].tolist()):
+                self.z[k] = zz
+        if not ok.all():
+            ids, cost, x, y = ids[ok], cost[ok], x[ok], y[ok]
+        out_ids = ids.tolist()
+        out_cost = cost.tolist()
+        out_h = self.heuristic(x, y).tolist()
+        link = self.goal_edges if self.forward else self.start_edges
+        c = link.get(s)
+        if c is not None:
+            out_ids.append(self.target)
+            out_cost.append(c)
+            out_h.append(0.0)
+        return out_ids, out_cost, out_h
+
+    def _resolve(self, ok: np.ndarray, u: np.ndarray, keys: np.ndarray, nix: np.ndarray,
+                 niy: np.ndarray, nb: np.ndarray) -> None:
+        """Recursive sole checks of the undecided successors ``u``, cached per (cell, bin)."""
+        cache = self._sole_cache
+        todo = []
+        for k, key in zip(u.tolist(), keys[u].tolist()):
+            v = cache.get(key)
+            if v is None:
+                todo.append(k)
+            else:
+                ok[k] = v
+        if todo:
+            t = np.array(todo)
+            res = self.checker.free(self._x[nix[t]], self._y[niy[t]], nb[t] * self.lattice.angle_step)
+            ok[t] = res
+            cache.update(zip(keys[t].tolist(), res.tolist()))
+
+    def _expand_virtual(self, s: int) -> tuple[list[int], list[float], list[float]]:
+        edges = self.start_edges if s == START else self.goal_edges
+        if s != self.root:
+            return [], [], []
+        ids = np.fromiter(edges.keys(), dtype=np.int64, count=len(edges))
+        ix, iy, _, _ = self.lattice.decode_array(ids)
+        hs = self.heuristic(self._x[ix], self._y[iy]).tolist() if len(ids) else []
+        out_ids, out_cost = ids.tolist(), list(edges.values())
+        if self.direct is not None:
+            out_ids.append(self.target)
+            out_cost.append(self.direct[0])
+            hs.append(0.0)
+        return out_ids, out_cost, hs
+
+    # --- from a path to footsteps -----------------------------------------------------------
+
+    def footholds(self, path: list[int]) -> list[tuple[int, Pose]]:
+        """``(side, pose)`` of every foot of a root → target path, start stance to goal stance."""
+        order = path if self.forward else path[::-1]
+        inner = [s for s in order if s >= 0]
+        if inner:
+            first = inner[0] & 1
+            last = inner[-1] & 1
+        else:
+            assert self.direct is not None
+            first = self.direct[1]
+            last = 1 - first
+        out: list[tuple[int, Pose]] = [(first, self.start[first]), (1 - first, self.start[1 - first])]
+        for s in inner:
+            ix, iy, b, side = self.lattice.decode(s)
+            x, y, t = self.lattice.pose(ix, iy, b)
+            out.append((side, (float(x), float(y), float(t), float(self.z.get(s, 0.0)))))  # type: ignore[arg-type]
+        if inner:
+            out += [(1 - last, self.goal[1 - last]), (last, self.goal[last])]
+        else:
+            out += [(first, self.goal[first]), (1 - first, self.goal[1 - first])]
+        return out
+
+    def path_cost(self, feet: list[tuple[int, Pose]]) -> float:
+        """Sum of the step costs of a foothold sequence (the start stance is free)."""
+        return sum(self.edge_cost(feet[i - 1][1], feet[i][1], feet[i][0]) for i in range(2, len(feet)))
+
+
+def foot_poses(pose: tuple[float, float, float], separation: float) -> list[tuple[float, float, float]]:
+    """``[left, right]`` sole-centre poses ``(x, y, yaw)`` of a robot pose: ``± separation / 2``."""
+    x, y, t = pose
+    hx, hy = -math.sin(t) * 0.5 * separation, math.cos(t) * 0.5 * separation
+    return [(x + hx, y + hy, t), (x - hx, y - hy, t)]
+

@@ -1,0 +1,113 @@
+"""Heuristics: estimates of the cost from a foothold to the search target.
+
+The three of Hornung's ``footstep_planner``, each vectorized over positions:
+
+* ``"euclidean"`` — ``h = min_k |p - t_k|`` over the target soles ``t_k``. Admissible and
+  consistent: every edge costs at least the distance between its sole centres.
+* ``"euclidean_step"`` — ``h = d · (1 + step_cost / L)`` with ``L`` the longest step: at least
+  ``d / L`` steps remain, each costing ``step_cost`` on top of its length. Still consistent,
+  because an edge of length ``ℓ ≤ L`` costs ``ℓ + step_cost ≥ ℓ · (1 + step_cost / L)``.
+* ``"path_cost"`` — the 2D shortest path length from a Dijkstra on the grid inflated by the
+  sole's inscribed radius (a cell is passable when some point of it keeps the incircle free),
+  times ``(1 + step_cost / L)``, never below the Euclidean value. It sees walls and so
+  guides the search around them; like the anchor's it is not strictly admissible (footsteps may
+  step over obstacles too thin to stop a foot), so ARA*'s ε bound is then indicative only.
+  The Dijkstra runs in :func:`scipy.sparse.csgraph.dijkstra` on a grid of ``cell`` metres
+  (the floor map's resolution or a multiple of it); cells it cannot reach fall back to the
+  Euclidean estimate, so infeasibility is still decided by the footstep search itself.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from passo.errors import UnknownName
+
+HEURISTICS = ("euclidean", "euclidean_step", "path_cost")
+
+
+def _pair_slices(d: int, n: int) -> tuple[slice, slice]:
+    """Slices pairing index ``i`` with ``i + d`` inside ``[0, n)``."""
+    return (slice(0, n - d), slice(d, n)) if d >= 0 else (slice(-d, n), slice(0, n + d))
+
+
+class Heuristic:
+    """Cost-to-target estimate ``h(x, y)`` towards a set of target sole centres.
+
+    Args:
+        kind: One of :data:`HEURISTICS`.
+        targets: ``(K, 2)`` target sole centres [m].
+        step_cost: Per-step cost of the edge model.
+        max_step: Longest distance between consecutive sole centres [m].
+        floor_map: Needed by ``"path_cost"``.
+        inradius: Sole inscribed radius [m] (``"path_cost"``).
+        cell: Grid cell of the 2D Dijkstra [m] (``"path_cost"``); rounded to a multiple of the
+            map resolution.
+    """
+
+    def __init__(self, kind: str, targets: Any, *, step_cost: float, max_step: float,
+                 floor_map: Any = None, inradius: float = 0.0, cell: float = 0.05) -> None:
+        if kind not in HEURISTICS:
+            raise UnknownName("heuristic", kind, HEURISTICS)
+        self.kind = kind
+        self.targets = np.asarray(targets, dtype=float).reshape(-1, 2)
+        self.factor = 1.0 if kind == "euclidean" else 1.0 + step_cost / max(max_step, 1e-9)
+        self.grid: NDArray[np.float64] | None = None
+        if kind == "path_cost":
+            self._dijkstra(floor_map, inradius, cell)
+
+    def _dijkstra(self, fm: Any, inradius: float, cell: float) -> None:
+        res = float(fm.resolution)
+        k = max(1, round(cell / res))
+        h, w = fm.shape
+        H, W = -(-h // k), -(-w // k)
+        d = np.zeros((H * k, W * k))
+        d[:h, :w] = np.where(np.isfinite(fm.distance), fm.distance, 1e9)
+        best = d.reshape(H, k, W, k).max(axis=(1, 3))
+        passable = best >= inradius
+        self.cell = k * res
+        self.origin = np.asarray(fm.origin, dtype=float)
+        idx = np.full((H, W), -1, dtype=np.int64)
+        n = int(passable.sum())
+        idx[passable] = np.arange(n)
+        src_cells = np.floor((self.targets - self.origin) / self.cell).astype(np.int64)
+        rows, cols, wts = [], [], []
+        for dy, dx, wt in ((0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2))):
+            (ya, yb), (xa, xb) = _pair_slices(dy, H), _pair_slices(dx, W)
+            a, b = idx[ya, xa], idx[yb, xb]
+            m = (a >= 0) & (b >= 0)
+            rows.append(a[m])
+            cols.append(b[m])
+            wts.append(np.full(int(m.sum()), wt * self.cell))
+        sources = []
+        for ix, iy in src_cells:
+            if 0 <= iy < H and 0 <= ix < W and idx[iy, ix] >= 0:
+                sources.append(int(idx[iy, ix]))
+        grid = np.full((H, W), np.inf)
+        if sources and n:
+            g = coo_matrix((np.concatenate(wts), (np.concatenate(rows), np.concatenate(cols))),
+                           shape=(n, n)).tocsr()
+            dist = dijkstra(g, directed=False, indices=sources, min_only=True)
+            grid[passable] = dist
+        self.grid = grid
+
+    def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
+        """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        t = self.targets
+        e = np.hypot(x[..., None] - t[:, 0], y[..., None] - t[:, 1]).min(axis=-1)
+        if self.grid is None:
+            return e * self.factor
+        H, W = self.grid.shape
+        ix = np.clip(np.floor((x - self.origin[0]) / self.cell).astype(np.int64), 0, W - 1)
+        iy = np.clip(np.floor((y - self.origin[1]) / self.cell).astype(np.int64), 0, H - 1)
+        p = self.grid[iy, ix] - self.cell * math.sqrt(2)
+        p = np.where(np.isfinite(p), p, e)
+        return np.maximum(e, p) * self.factor

@@ -1,0 +1,270 @@
+"""The footstep planner: from two robot poses to a sequence of alternating footsteps.
+
+Hornung, Dornbush, Likhachev & Bennewitz (2012), "Anytime search-based footstep planning with
+suboptimality bounds": ARA* on a lattice of footholds with a footstep set, sole collision
+checks on a distance map (Sprunk et al.'s recursive split), and heuristics from the Euclidean
+distance or a 2D path. Defaults are the anchor's (``footstep_planner``'s planning_params:
+backward search, ε₀ = 8, 7 s, path-cost heuristic, recursive check, 0.01 m cells, 64 angle
+bins, step cost 0.05).
+
+Replanning (:meth:`FootstepPlanner.replan`) keeps the lattice and step tables, and the
+heuristic whenever its target stance and the map are unchanged (the start moved under a
+forward search, or the goal under a backward one); after a map change it recomputes the sole
+distances and the heuristic, so the new plan avoids what appeared.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from passo.errors import (
+    GoalInCollision,
+    InvalidArgument,
+    OutOfBounds,
+    StartInCollision,
+    Unreachable,
+)
+from passo.footsteps.ara_star import ARAStarOptions, SearchResult, ara_star
+from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
+from passo.footsteps.foot_spec import SIDES, FootSpec
+from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
+from passo.footsteps.footstep_set import FootstepSet, footstep_set_from_limits
+from passo.footsteps.heuristics import HEURISTICS, Heuristic
+from passo.footsteps.lattice import Lattice, StepTable, wrap_angle
+from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
+
+
+@dataclass(frozen=True)
+class FootstepPlannerParams:
+    """Footstep planner settings; defaults from the anchor (see the module docstring).
+
+    Attributes:
+        cell_size: Lattice cell [m].
+        num_angle_bins: Heading bins.
+        collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
+        heuristic: ``"euclidean"``, ``"euclidean_step"`` or ``"path_cost"``.
+        heuristic_cell: Grid cell of the path-cost Dijkstra [m].
+        step_cost: Cost added per step [m-equivalent].
+        turn_cost: Cost per radian of swing-foot turn.
+        initial_epsilon, epsilon_decrease, final_epsilon: ARA* inflation schedule.
+        time_limit: Search budget [s].
+        until_first_solution: Stop at the first solution (weighted A*).
+        forward_search: Search from the start (default: backward, from the goal).
+        three_d: Plan on the height map (flat soles, step up/down limits).
+        flat_tolerance: 3D: largest height spread under a sole [m].
+    """
+
+    cell_size: float = 0.01
+    num_angle_bins: int = 64
+    collision_check: str = "recursive"
+    heuristic: str = "path_cost"
+    heuristic_cell: float = 0.05
+    step_cost: float = 0.05
+    turn_cost: float = 0.0
+    initial_epsilon: float = 8.0
+    epsilon_decrease: float = 0.2
+    final_epsilon: float = 1.0
+    time_limit: float = 7.0
+    until_first_solution: bool = False
+    forward_search: bool = False
+    three_d: bool = False
+    flat_tolerance: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.collision_check not in COLLISION_MODES:
+            raise InvalidArgument(f"collision_check must be one of {', '.join(COLLISION_MODES)}, "
+                                  f"got {self.collision_check!r}")
+        if self.heuristic not in HEURISTICS:
+            raise InvalidArgument(f"heuristic must be one of {', '.join(HEURISTICS)}, got {self.heuristic!r}")
+        for name in ("cell_size", "heuristic_cell", "flat_tolerance"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise InvalidArgument(f"{name} must be a positive number, got {v!r}")
+        for name in ("step_cost", "turn_cost"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise InvalidArgument(f"{name} must be a non-negative number, got {v!r}")
+        if not isinstance(self.num_angle_bins, int) or self.num_angle_bins < 4 or self.num_angle_bins % 2:
+            raise InvalidArgument(f"num_angle_bins must be an even integer ≥ 4, got {self.num_angle_bins!r}")
+        self.search_options()  # validates the ARA* fields
+
+    def search_options(self) -> ARAStarOptions:
+        """The ARA* options these parameters imply."""
+        return ARAStarOptions(self.initial_epsilon, self.epsilon_decrease, self.final_epsilon,
+                              self.time_limit, self.until_first_solution)
+
+
+def _pose3(pose: Any, what: str) -> tuple[float, float, float]:
+    try:
+        x, y, t = (float(v) for v in pose)
+    except (TypeError, ValueError) as e:
+        raise InvalidArgument(f"{what} must be (x, y, yaw), got {pose!r}") from e
+    if not all(math.isfinite(v) for v in (x, y, t)):
+        raise InvalidArgument(f"{what} must be finite numbers (x, y, yaw), got {pose!r}")
+    return x, y, t
+
+
+class FootstepPlanner:
+    """Plans footsteps on a floor map for one robot.
+
+    Args:
+        floor_map: A :class:`~passo.world.floor_map.FloorMap`.
+        robot: A :class:`~passo.robot.HumanoidSpec` or a :class:`FootSpec`.
+        params: Planner settings.
+        footstep_set: Steps to use; default derived from the robot's step limits.
+
+    Raises:
+        Unreachable: A step of the footstep set lies outside the robot's limits.
+        InvalidArgument: Bad parameters, or an empty footstep set.
+    """
+
+    def __init__(self, floor_map: Any, robot: Any, params: FootstepPlannerParams | None = None, *,
+                 footstep_set: FootstepSet | None = None) -> None:
+        self.params = params or FootstepPlannerParams()
+        self.spec = robot if isinstance(robot, FootSpec) else FootSpec.from_humanoid(robot)
+        self.footstep_set = (footstep_set or footstep_set_from_limits(self.spec)).validate(self.spec)
+        p = self.params
+        self.floor_map = floor_map
+        self.lattice = Lattice.over_map(floor_map, p.cell_size, p.num_angle_bins)
+        self.table = StepTable(self.lattice, self.spec, self.footstep_set,
+                               step_cost_m=p.step_cost, turn_cost=p.turn_cost)
+        self.checker = SoleChecker(floor_map, self.spec, mode=p.collision_check,
+                                   flat_tolerance=p.flat_tolerance)
+        self._heuristic_cache: dict[tuple[Any, ...], Heuristic] = {}
+        self.last_graph: FootstepGraph | None = None
+        self.last_result: SearchResult | None = None
+        self._last_poses: tuple[Any, Any] | None = None
+
+    # --- inputs ------------------------------------------------------------------------------
+
+    def feet_of(self, pose: tuple[float, float, float], what: str) -> list[Pose]:
+        """``[left, right]`` sole poses ``(x, y, yaw, z)`` of a robot pose, checked.
+
+        Raises:
+            OutOfBounds: a foot is off the map.
+            StartInCollision / GoalInCollision: a foot's sole touches an obstacle (named).
+        """
+        feet = foot_poses(pose, self.spec.separation)
+        xs = np.array([f[0] for f in feet])
+        ys = np.array([f[1] for f in feet])
+        yaws = np.array([f[2] for f in feet])
+        inside = self.floor_map.in_bounds(np.stack([xs, ys], -1))
+        lo, hi = self.floor_map.bounds
+        for k, side in enumerate(SIDES):
+            if not inside[k]:
+                raise OutOfBounds(
+                    f"{what} {side} foot at ({xs[k]:.3f}, {ys[k]:.3f}) is off the map (x ∈ [{lo[0]:.2f}, "
+                    f"{hi[0]:.2f}], y ∈ [{lo[1]:.2f}, {hi[1]:.2f}]); choose a {what} on the map")
+        free = self.checker.free(xs, ys, yaws)
+        z = np.zeros(2)
+        flat = np.ones(2, dtype=bool)
+        if self.params.three_d:
+            z, flat = self.checker.sole_height(xs, ys, yaws)
+        err = StartInCollision if what == "start" else GoalInCollision
+        for k, side in enumerate(SIDES):
+            if not free[k]:
+                raise err(f"{side} foot at ({xs[k]:.3f}, {ys[k]:.3f}, yaw {yaws[k]:.2f})", [f"{side} sole"])
+            if not flat[k]:
+                raise err(f"{side} foot at ({xs[k]:.3f}, {ys[k]:.3f}) does not rest flat on the floor",
+                          [f"{side} sole"])
+        zz = np.where(np.isfinite(z), z, 0.0)
+        return [(float(xs[k]), float(ys[k]), float(yaws[k]), float(zz[k])) for k in range(2)]
+
+    def _heuristic(self, targets: list[Pose]) -> Heuristic:
+        p = self.params
+        key = (p.heuristic, *[round(v, 6) for t in targets for v in t[:2]])
+        h = self._heuristic_cache.get(key)
+        if h is None:
+            h = Heuristic(p.heuristic, [t[:2] for t in targets], step_cost=p.step_cost,
+                          max_step=max(self.table.max_step, self.spec.max_step_length),
+                          floor_map=self.floor_map, inradius=self.spec.inradius, cell=p.heuristic_cell)
+            self._heuristic_cache = {key: h}
+        return h
+
+    # --- planning ----------------------------------------------------------------------------
+
+    def build(self, start_pose: Any, goal_pose: Any) -> FootstepGraph:
+        """The search graph between two robot poses (inspect it before solving)."""
+        s3 = _pose3(start_pose, "start")
+        g3 = _pose3(goal_pose, "goal")
+        if not self.spec.has_yaw:
+            turn = float(wrap_angle(g3[2] - s3[2]))
+            if abs(turn) > 1e-6:
+                raise Unreachable(
+                    f"{self.spec.name} has no hip yaw and cannot turn, but the goal heading differs from "
+                    f"the start heading by {turn:.3f} rad; give the goal the start's yaw ({s3[2]:.3f})")
+        start = self.feet_of(s3, "start")
+        goal = self.feet_of(g3, "goal")
+        h = self._heuristic(goal if self.params.forward_search else start)
+        p = self.params
+        return FootstepGraph(self.lattice, self.table, self.checker, self.spec, self.footstep_set,
+                             start, goal, h, forward=p.forward_search, step_cost_m=p.step_cost,
+                             turn_cost=p.turn_cost, three_d=p.three_d)
+
+    def plan(self, start_pose: Any, goal_pose: Any, *,
+             on_solution: Any = None) -> FootstepPlan:
+        """Plan from robot pose ``start_pose`` to ``goal_pose`` (each ``(x, y, yaw)``).
+
+        Args:
+            start_pose, goal_pose: Robot poses; the feet stand ``± separation / 2`` beside them.
+            on_solution: Called with each improved :class:`~passo.footsteps.ara_star.Solution`.
+
+        Returns:
+            A :class:`FootstepPlan`; its status is ``"exact"``, ``"timeout"`` or ``"infeasible"``.
+
+        Raises:
+            InvalidArgument, OutOfBounds, StartInCollision, GoalInCollision, Unreachable.
+        """
+        graph = self.build(start_pose, goal_pose)
+        self._last_poses = (start_pose, goal_pose)
+        result = ara_star(graph, self.params.search_options(), on_solution)
+        self.last_graph, self.last_result = graph, result
+        return self._to_plan(graph, result)
+
+    def replan(self, *, start_pose: Any = None, goal_pose: Any = None, floor_map: Any = None,
+               on_solution: Any = None) -> FootstepPlan:
+        """Plan again after the start/goal moved or the map changed (same extent and cells).
+
+        Raises:
+            InvalidArgument: Without a previous plan, or with a map of another shape.
+        """
+        if self._last_poses is None:
+            raise InvalidArgument("replan needs a previous plan; call plan(start, goal) first")
+        if floor_map is not None:
+            same = (tuple(floor_map.shape) == tuple(self.floor_map.shape)
+                    and float(floor_map.resolution) == float(self.floor_map.resolution)
+                    and np.allclose(floor_map.origin, self.floor_map.origin))
+            if not same:
+                raise InvalidArgument("replan with a map of the same shape, resolution and origin; "
+                                      "build a new FootstepPlanner for a different map")
+            self.floor_map = floor_map
+            self.checker.set_distance(np.asarray(floor_map.distance, dtype=float))
+            self.checker.height = np.asarray(floor_map.height, dtype=float)
+            self._heuristic_cache = {}
+        s, g = self._last_poses
+        return self.plan(start_pose if start_pose is not None else s,
+                         goal_pose if goal_pose is not None else g, on_solution=on_solution)
+
+    def _to_plan(self, graph: FootstepGraph, result: SearchResult) -> FootstepPlan:
+        feet = {side: {"frame": self.spec.frames[side], "sole": self.spec.sole_polygon.tolist()}
+                for side in SIDES}
+        sols = [SolutionRecord(s.epsilon, s.cost, s.time_s, s.expansions) for s in result.solutions]
+        if result.status != "exact":
+            msg = ("no footstep sequence exists: every reachable foothold was expanded"
+                   if result.status == "infeasible" else
+                   f"no plan within the time limit of {self.params.time_limit:g} s; raise it")
+            return FootstepPlan(result.status, [], feet, math.inf, result.epsilon, result.expansions,
+                                result.time_s, sols, msg)
+        holds = graph.footholds(result.path)
+        z = [p[3] for _, p in holds]
+        if not self.params.three_d:
+            floor = self.floor_map.height_at(np.array([[p[0], p[1]] for _, p in holds]))
+            z = np.where(np.isfinite(floor), floor, 0.0).tolist()
+        steps = [Footstep(SIDES[side], p[0], p[1], float(zk), float(wrap_angle(p[2])))
+                 for (side, p), zk in zip(holds, z)]
+        return FootstepPlan("exact", steps, feet, graph.path_cost(holds), result.epsilon,
+                            result.expansions, result.time_s, sols)
