@@ -86,3 +86,30 @@ def check_v(model: pin.Model, v: Any, what: str = "v") -> np.ndarray:
 def has_free_flyer(model: pin.Model) -> bool:
     """Whether joint 1 is a free flyer (``nq`` 7, ``nv`` 6)."""
     return model.njoints > 1 and model.joints[1].nq == 7 and model.joints[1].nv == 6
+
+
+class JointTable:
+    """Per-joint index arrays of a model (pinocchio's ``model.joints`` is slow to walk)."""
+
+    def __init__(self, model: pin.Model) -> None:
+        joints = list(model.joints)
+        self.names = list(model.names)
+        self.by_name = {n: i for i, n in enumerate(self.names)}
+        self.idx_q = np.array([j.idx_q for j in joints], dtype=int)
+        self.idx_v = np.array([j.idx_v for j in joints], dtype=int)
+        self.nq = np.array([j.nq for j in joints], dtype=int)
+        self.nv = np.array([j.nv for j in joints], dtype=int)
+
+
+_TABLES: dict[int, tuple[pin.Model, JointTable]] = {}
+
+
+def joint_table(model: pin.Model) -> JointTable:
+    """The cached :class:`JointTable` of ``model``."""
+    entry = _TABLES.get(id(model))
+    if entry is None or entry[0] is not model:
+        if len(_TABLES) > 64:
+            _TABLES.clear()
+        entry = (model, JointTable(model))
+        _TABLES[id(model)] = entry
+    return entry[1]

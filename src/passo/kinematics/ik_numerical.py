@@ -29,7 +29,14 @@ import numpy as np
 import pinocchio as pin
 
 from passo.errors import InvalidArgument
-from passo.kinematics._model import check_q, data_of, frame_id, has_free_flyer, model_of
+from passo.kinematics._model import (
+    check_q,
+    data_of,
+    frame_id,
+    has_free_flyer,
+    joint_table,
+    model_of,
+)
 from passo.kinematics.forward import WORLD_ALIGNED
 from passo.kinematics.velocity import joint_velocity_indices
 
@@ -158,16 +165,13 @@ def _columns(model: pin.Model, joints: Sequence[str] | None, free_base: bool) ->
 
 def _limits(model: pin.Model, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """q-indices, lower and upper bounds of the 1-nq joints among ``cols``."""
-    qi, lo, hi = [], [], []
-    for j in model.joints[1:]:
-        if j.nq == 1 and j.nv == 1 and j.idx_v in cols:
-            lower = model.lowerPositionLimit[j.idx_q]
-            upper = model.upperPositionLimit[j.idx_q]
-            if np.isfinite(lower) and np.isfinite(upper) and lower < upper:
-                qi.append(j.idx_q)
-                lo.append(lower)
-                hi.append(upper)
-    return np.asarray(qi, dtype=int), np.asarray(lo), np.asarray(hi)
+    table = joint_table(model)
+    one = (table.nq == 1) & (table.nv == 1) & np.isin(table.idx_v, cols)
+    one[0] = False
+    qi = table.idx_q[one]
+    lo, hi = model.lowerPositionLimit[qi], model.upperPositionLimit[qi]
+    keep = np.isfinite(lo) & np.isfinite(hi) & (lo < hi)
+    return qi[keep], lo[keep], hi[keep]
 
 
 def _error_and_jacobian(

@@ -20,18 +20,23 @@ import numpy as np
 import pinocchio as pin
 
 from passo.errors import InvalidArgument
-from passo.kinematics._model import check_q, data_of, frame_id, joint_id, model_of
+from passo.kinematics._model import check_q, data_of, frame_id, joint_id, joint_table, model_of
 from passo.kinematics.forward import WORLD_ALIGNED
 
 
 def joint_velocity_indices(model: pin.Model, joints: Sequence[str]) -> np.ndarray:
     """Indices in ``v`` of 1-DoF joints named in ``joints``."""
+    table = joint_table(model)
     idx = []
     for name in joints:
-        j = model.joints[joint_id(model, name)]
-        if j.nv != 1:
-            raise InvalidArgument(f"joint {name!r} has {j.nv} velocity coordinates; expected 1")
-        idx.append(j.idx_v)
+        jid = table.by_name.get(name)
+        if jid is None or jid == 0:
+            jid = joint_id(model, name)  # raises FrameNotFound listing the joints
+        if table.nv[jid] != 1:
+            raise InvalidArgument(
+                f"joint {name!r} has {table.nv[jid]} velocity coordinates; expected 1"
+            )
+        idx.append(table.idx_v[jid])
     return np.asarray(idx, dtype=int)
 
 
