@@ -18,6 +18,7 @@ from passo.robot.humanoid import (
     common_ancestor,
     find_feet,
     find_limbs,
+    lowest_point_sole,
     sole_from_points,
     step_limits_for,
 )
@@ -111,7 +112,12 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
         fid = robot.frame_id(foot)
         T_world_foot = data.oMf[fid]
         if foot in pts:
-            T_foot_sole, size = sole_from_points(pts[foot], T_world_foot, link=foot)
+            try:
+                T_foot_sole, size = sole_from_points(pts[foot], T_world_foot, link=foot)
+            except NotAHumanoid:
+                if "sole" not in over:
+                    raise
+                T_foot_sole, size = lowest_point_sole(pts[foot], T_world_foot), (0.0, 0.0)
         elif "sole" in over:
             T_foot_sole, size = pin.SE3.Identity(), (0.0, 0.0)
         else:

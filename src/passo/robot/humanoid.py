@@ -8,7 +8,8 @@ exist, one on the +y side (left) and one on the −y side (right). The **pelvis*
 deepest link common to both legs. A **sole** is the bottom face of the foot's collision
 geometry: the points within 1 mm of its lowest point give the rectangle (length along x,
 width along y of the world at the neutral configuration) and its centre the sole frame
-``T_foot_sole``. The **arms** and **head** are the actuated joints that drive only the rigid
+``T_foot_sole``; that face must span at least half the foot's footprint each way (a sphere
+or a rounded foot has no sole: give it in the override file). The **arms** and **head** are the actuated joints that drive only the rigid
 end links of one side (left, right, or the middle, for the head).
 
 Step limits are scaled from the leg length after the footstep planner for the Nao (Garimort
@@ -163,13 +164,22 @@ def sole_from_points(points_world: np.ndarray, T_world_foot: pin.SE3, *, link: s
     bottom = points_world[points_world[:, 2] <= z0 + 1e-3]
     lo, hi = bottom[:, :2].min(axis=0), bottom[:, :2].max(axis=0)
     size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
-    if min(size) < 0.005:
+    extent = points_world[:, :2].max(axis=0) - points_world[:, :2].min(axis=0)
+    if min(size) < 0.005 or size[0] < 0.5 * extent[0] or size[1] < 0.5 * extent[1]:
         raise NotAHumanoid(f"foot link {link!r} has no flat bottom face (its lowest face is "
                            f"{size[0]:.3f} x {size[1]:.3f} m); give the sole size in an override "
                            "file ([legs.left] sole = [length, width])")
     centre = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, z0])
     T_world_sole = pin.SE3(np.eye(3), centre)
     return T_world_foot.actInv(T_world_sole), size
+
+
+def lowest_point_sole(points_world: np.ndarray, T_world_foot: pin.SE3) -> pin.SE3:
+    """``T_foot_sole`` at the middle of the foot's lowest points (for a sole size given by hand)."""
+    z0 = float(points_world[:, 2].min())
+    bottom = points_world[points_world[:, 2] <= z0 + 1e-3]
+    centre = np.array([*bottom[:, :2].mean(axis=0), z0])
+    return T_world_foot.actInv(pin.SE3(np.eye(3), centre))
 
 
 def side_of(y: float, half_width: float) -> str:
