@@ -1,0 +1,1 @@
+"""Expansive trees: EST and SBL."""

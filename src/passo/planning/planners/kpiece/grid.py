@@ -1,0 +1,117 @@
+"""The projection grid of KPIECE (Şucan & Kavraki, WAFR 2008) and SBL, cells in numpy arrays.
+
+States are projected (the space's default projection) and binned into cells of
+``projection_cell_sizes()``. A cell is *interior* when all its ``2k`` axis neighbours exist,
+*exterior* otherwise. A cell's importance is OMPL's
+``score / ((neighbours + 1) · coverage · selections)``; a new cell starts with score
+``(1 + ln iteration) / (1 + distance to goal)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from passo.planning.spaces.base import StateSpace
+
+
+class ProjectionGrid:
+    """Cells of projected states, each holding node ids of one tree."""
+
+    def __init__(self, space: StateSpace) -> None:
+        self.space = space
+        self.sizes = space.projection_cell_sizes()
+        self.k = len(self.sizes)
+        self.index: dict[tuple[int, ...], int] = {}
+        self.coords: list[tuple[int, ...]] = []
+        self.motions: list[list[int]] = []
+        cap = 64
+        self.score = np.zeros(cap)
+        self.coverage = np.zeros(cap)
+        self.selections = np.ones(cap)
+        self.neighbors = np.zeros(cap)
+        self.iteration = 1
+
+    def __len__(self) -> int:
+        return len(self.coords)
+
+    def coord(self, x: np.ndarray) -> tuple[int, ...]:
+        """The cell coordinate of one state."""
+        return tuple(np.floor(self.space.project(x) / self.sizes).astype(int).tolist())
+
+    def _grow(self) -> None:
+        n = len(self.coords)
+        if n >= len(self.score):
+            for name in ("score", "coverage", "selections", "neighbors"):
+                old = getattr(self, name)
+                new = np.zeros(2 * len(old)) if name != "selections" else np.ones(2 * len(old))
+                new[: len(old)] = old
+                setattr(self, name, new)
+
+    def add(self, node: int, x: np.ndarray, goal_dist: float = 0.0) -> int:
+        """Put ``node`` (state ``x``) into its cell; return the cell id."""
+        c = self.coord(x)
+        cid = self.index.get(c)
+        if cid is None:
+            self._grow()
+            cid = len(self.coords)
+            self.index[c] = cid
+            self.coords.append(c)
+            self.motions.append([])
+            self.score[cid] = (1.0 + np.log(self.iteration)) / (1.0 + goal_dist)
+            self.selections[cid] = 1.0
+            nb = 0
+            for axis in range(self.k):
+                for step in (-1, 1):
+                    cc = list(c)
+                    cc[axis] += step
+                    other = self.index.get(tuple(cc))
+                    if other is not None:
+                        nb += 1
+                        self.neighbors[other] += 1
+            self.neighbors[cid] = nb
+        self.motions[cid].append(node)
+        self.coverage[cid] += 1.0
+        return cid
+
+    def remove(self, node: int, cid: int) -> None:
+        """Take ``node`` out of cell ``cid`` (an empty cell is never selected)."""
+        m = self.motions[cid]
+        if node in m:
+            m.remove(node)
+            self.coverage[cid] -= 1.0
+
+    def importance(self) -> np.ndarray:
+        n = len(self.coords)
+        cov = self.coverage[:n]
+        imp = self.score[:n] / ((self.neighbors[:n] + 1.0) * np.maximum(cov, 1e-12) * self.selections[:n])
+        imp[cov <= 0] = -np.inf
+        return imp
+
+    def select_cell(self, rng: np.random.Generator, border_fraction: float) -> int:
+        """The most important exterior cell with probability ``max(border, exterior share)``,
+        else the most important interior one; counts the selection."""
+        n = len(self.coords)
+        imp = self.importance()
+        interior = self.neighbors[:n] >= 2 * self.k
+        ext = ~interior & np.isfinite(imp)
+        inn = interior & np.isfinite(imp)
+        frac_ext = ext.sum() / max(1, ext.sum() + inn.sum())
+        use_ext = rng.random() < max(border_fraction, frac_ext)
+        pool = ext if (use_ext and ext.any()) or not inn.any() else inn
+        cid = int(np.argmax(np.where(pool, imp, -np.inf)))
+        if self.score[cid] < 1e-300:
+            self.score[:n] *= 1e100
+        self.selections[cid] += 1.0
+        return cid
+
+    def select_motion(self, rng: np.random.Generator, cid: int) -> int:
+        """A node of cell ``cid``, half-normal biased towards the newest (OMPL's halfNormalInt)."""
+        m = self.motions[cid]
+        n = len(m)
+        v = abs(rng.normal(0.0, n / 3.0))
+        j = n - 1 - int(v) if v < n else int(rng.integers(n))
+        return m[j]
+
+    def cell_of(self, x: np.ndarray) -> int | None:
+        """The cell id holding state ``x``'s coordinate, or ``None``."""
+        return self.index.get(self.coord(x))

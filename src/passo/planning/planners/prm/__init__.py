@@ -1,0 +1,1 @@
+"""Roadmap planners: PRM and PRM*."""

@@ -1,0 +1,1 @@
+"""The RRT family: RRT, RRTConnect, pRRT, LazyRRT, RRT*."""
