@@ -79,7 +79,9 @@ def disabled_link_pairs(
     if acm is None:
         return adjacent_link_pairs(model, geom_model)
     raw: Iterable[Any]
-    if hasattr(acm, "disabled_pairs") and callable(acm.disabled_pairs):
+    if isinstance(getattr(acm, "disabled", None), (dict, set, frozenset, list, tuple)):
+        raw = list(acm.disabled)
+    elif hasattr(acm, "disabled_pairs") and callable(acm.disabled_pairs):
         raw = acm.disabled_pairs()
     elif hasattr(acm, "pairs"):
         raw = acm.pairs.keys() if isinstance(acm.pairs, dict) else acm.pairs
@@ -103,6 +105,15 @@ def disabled_link_pairs(
                 )
         out.add(_pair(a, b))
     return out
+
+
+def robot_acm(robot: Any, acm: Any) -> Any:
+    """``acm`` when given, else the robot's own matrix (``robot.self_collision_matrix``, an
+    attribute or a method as :class:`passo.robot.Robot` has it), else ``None``."""
+    if acm is not None:
+        return acm
+    own = getattr(robot, "self_collision_matrix", None)
+    return own() if callable(own) else own
 
 
 def _endpoints(item: Any) -> tuple[str, str]:

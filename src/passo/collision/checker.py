@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.collision.acm import disabled_link_pairs, geometry_links
+from passo.collision.acm import disabled_link_pairs, geometry_links, robot_acm
 from passo.collision.report import WORLD, CollisionReport, DistanceReport, PairDistance
 from passo.collision.world_geometry import WorldGeometry
 from passo.errors import InvalidArgument
@@ -63,8 +63,7 @@ class RobotCollisionChecker:
         self.geom_model: pin.GeometryModel = robot.collision_model.copy()
         n_robot = self.geom_model.ngeoms
         self.links = geometry_links(self.model, self.geom_model)
-        if acm is None:
-            acm = getattr(robot, "self_collision_matrix", None)
+        acm = robot_acm(robot, acm)
         self.disabled = disabled_link_pairs(acm, self.model, self.geom_model)
 
         self.world: WorldGeometry | None = None

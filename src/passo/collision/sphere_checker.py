@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from passo.collision.acm import disabled_link_pairs
+from passo.collision.acm import disabled_link_pairs, robot_acm
 from passo.collision.batch_fk import BatchKinematics
 from passo.collision.distance_field import VoxelDistanceField
 from passo.collision.sphere_model import SphereModel, SphereModelOptions
@@ -75,8 +75,7 @@ class SphereCollisionChecker:
         self.spheres = spheres if spheres is not None else SphereModel.from_robot(robot, options)
         sm = self.spheres
         self.fk = BatchKinematics(self.model, np.float32)
-        if acm is None:
-            acm = getattr(robot, "self_collision_matrix", None)
+        acm = robot_acm(robot, acm)
         disabled = disabled_link_pairs(acm, self.model, robot.collision_model)
         names = sm.link_names
         self.link_pairs = [

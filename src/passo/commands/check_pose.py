@@ -1,0 +1,65 @@
+"""``passo check-pose``: is the robot standing at x, y, yaw on a world in collision?
+
+Exit status 0 when free, 1 when in collision (the colliding links are printed), 2 on bad input.
+``--png OUT`` also draws the top and side views, the robot green or red.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
+from passo.errors import InvalidArgument
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "check-pose",
+        help="is the robot standing at x,y,yaw in collision, and which links",
+        description="Place the robot in its standing pose at (x, y, yaw) on the world's floor and "
+        "check it exactly against the world and itself. Exit 0 when free, 1 when in collision "
+        "(the colliding links are printed), 2 on bad input.",
+    )
+    add_world(p)
+    add_robot(p)
+    p.add_argument("--pose", required=True, metavar="x,y,yaw",
+                   help="robot pose on the floor: x [m], y [m], yaw [rad]")
+    p.add_argument("--png", metavar="OUT", help="write a PNG with top and side views")
+    p.add_argument("--resolution", type=float, default=None, metavar="M",
+                   help="voxel size [m] when W is a mesh (default: load_world's)")
+    p.add_argument("--json", action="store_true", help="print the answer as JSON")
+    add_package_path(p)
+    add_seed(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from passo.collision.pose import check_pose
+    from passo.robot import load_robot
+    from passo.world import load_world
+
+    pose = parse_pose2d(args.pose, "--pose")
+    if args.png is not None and not str(args.png).lower().endswith(".png"):
+        raise InvalidArgument(f"--png must name a .png file, got {args.png!r}")
+    kw = {} if args.resolution is None else {"resolution": args.resolution}
+    world = load_world(args.world, **kw)
+    robot = load_robot(args.robot, package_paths=args.package_path)
+    result = check_pose(robot, world, pose)
+    if args.png is not None:
+        from passo.collision.pose_plot import render_pose_check
+
+        render_pose_check(robot, world, result, args.png)
+    if args.json:
+        print(json.dumps({
+            "free": result.free, "pose": list(result.pose), "floor_z": result.floor_z,
+            "links": list(result.links), "pairs": [list(p) for p in result.report.pairs],
+        }))
+    elif result.free:
+        print(f"free: {robot.name} at x={pose[0]:g} y={pose[1]:g} yaw={pose[2]:g} "
+              f"(floor z={result.floor_z:g})")
+    else:
+        print(f"in collision: {', '.join(result.links)}")
+        for a, b in result.report.pairs:
+            print(f"  {a} — {b}")
+    return 0 if result.free else 1
