@@ -88,8 +88,11 @@ class LegIK:
         self.foot_frame = foot_frame
         self.tol = float(tol)
         n = len(geometry.joints)
-        ref = np.zeros(n) if q_reference is None else np.asarray(q_reference, float).reshape(n)
-        self.q_reference = ref
+        if q_reference is None:  # the middle of the joint limits (0 where there are none)
+            finite = np.isfinite(geometry.lower) & np.isfinite(geometry.upper)
+            mid = 0.5 * (geometry.lower + geometry.upper)
+            q_reference = np.where(finite, mid, 0.0)
+        self.q_reference = np.asarray(q_reference, float).reshape(n)
 
     @classmethod
     def for_leg(cls, robot: Any, side: str, *, tol: float = 1e-8) -> LegIK:
@@ -206,22 +209,19 @@ class LegIK:
         n, N = len(self.joints), T.shape[0]
         q, ok = np.empty((N, n)), np.zeros(N, dtype=bool)
         ep, er = np.empty(N), np.empty(N)
+        start = q0
         for i in range(N):
-            target = T_w_root * pin.SE3(T[i])
-            res = solve_ik(
-                model,
-                q0,
-                FrameTarget(self.foot_frame, target),
-                joints=self.joints,
-                options=opts,
-                data=d,
-            )
+            target = FrameTarget(self.foot_frame, T_w_root * pin.SE3(T[i]))
+            res = solve_ik(model, start, target, joints=self.joints, options=opts, data=d)
+            if not res.success and start is not q0:  # warm start failed: from the reference
+                res = solve_ik(model, q0, target, joints=self.joints, options=opts, data=d)
             q[i] = res.q[self.geometry.q_index]
             pin.framesForwardKinematics(model, d, res.q)
             reached = T_w_root.actInv(d.oMf[fid])
             ep[i] = np.linalg.norm(reached.translation - T[i, :3, 3])
             er[i] = np.linalg.norm(reached.rotation - T[i, :3, :3])
             ok[i] = res.success and ep[i] < self.tol and er[i] < self.tol
+            start = res.q if ok[i] else q0
         return LegIKSolution(q, ok, ep, er, "numerical")
 
     def __repr__(self) -> str:

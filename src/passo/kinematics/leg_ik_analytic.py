@@ -150,24 +150,29 @@ def _solve5(geom, GR, Gt, ref, force=(None, None, None)):
     return np.stack([q1, q2, q3, q4, q5]), valid
 
 
-def _errors(geom, q, GR, Gt, TR, Tt):
-    """Residuals of a candidate: position [m] and orientation (or sole normal) error."""
+def _errors(geom, q, TR, Tt):
+    """Residuals of a candidate: position [m], orientation (sole normal for 5-DoF) and full
+    orientation error (Frobenius norm of the first two columns; the third follows)."""
     R, p = fk_batch(geom, q)
+    dR = R[:, :2] - TR[:, :2]
+    full = np.sqrt(np.sum(dR * dR, axis=(0, 1)))
     if geom.kind == "analytic6":
         dp = p - Tt
-        dR = R[:, :2] - TR[:, :2]  # the third column follows from the first two
-        return np.sqrt(dot(dp, dp)), np.sqrt(np.sum(dR * dR, axis=(0, 1)))
+        return np.sqrt(dot(dp, dp)), full, full
     a_f = np.linalg.solve(geom.M, np.append(geom.A, 1.0))[:3]
     n_f = geom.sole_normal
     dp = _matvec(R, a_f) + p - (_matvec(TR, a_f) + Tt)
     dn = _matvec(R, n_f) - _matvec(TR, n_f)
-    return np.sqrt(dot(dp, dp)), np.sqrt(dot(dn, dn))
+    return np.sqrt(dot(dp, dp)), np.sqrt(dot(dn, dn)), full
 
 
 def solve_analytic(
     geom: LegGeometry, T: np.ndarray, ref: np.ndarray, tol: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Solve ``T_root_foot`` targets ``T`` ``(N, 4, 4)``.
+
+    Targets that the greedy root choice does not solve (and, for 5-DoF legs, whose full
+    orientation it does not match although another root might) are retried over all roots.
 
     Returns:
         ``q (N, n)``, ``ok (N,)``, position error ``(N,)`` [m], rotation error ``(N,)``.
@@ -178,26 +183,29 @@ def solve_analytic(
     Tt = np.ascontiguousarray(T[:, :3, 3].T)
     GR = np.einsum("ijn,jk->ikn", TR, Minv[:3, :3], optimize=False)
     Gt = _matvec(TR, Minv[:3, 3]) + Tt
-    in_limits = np.isfinite(geom.lower)
-    q, valid = solver(geom, GR, Gt, ref)
-    ep, er = _errors(geom, q, GR, Gt, TR, Tt)
+    finite = np.isfinite(geom.lower)[:, None]
 
     def accept(q, valid, ep, er):
-        lim = np.all((q >= geom.lower[:, None] - 1e-12) | ~in_limits[:, None], axis=0) & np.all(
-            (q <= geom.upper[:, None] + 1e-12) | ~in_limits[:, None], axis=0
-        )
-        return valid & lim & (ep < tol) & (er < tol)
+        inside = (q >= geom.lower[:, None] - 1e-12) & (q <= geom.upper[:, None] + 1e-12)
+        return valid & np.all(inside | ~finite, axis=0) & (ep < tol) & (er < tol)
 
+    q, valid = solver(geom, GR, Gt, ref)
+    ep, er, full = _errors(geom, q, TR, Tt)
     ok = accept(q, valid, ep, er)
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        for force in itertools.product((1, -1), repeat=3):
-            if bad.size == 0:
-                break
-            qb, vb = solver(geom, GR[..., bad], Gt[:, bad], ref, force)
-            eb, rb = _errors(geom, qb, GR[..., bad], Gt[:, bad], TR[..., bad], Tt[:, bad])
-            good = accept(qb, vb, eb, rb)
-            idx = bad[good]
-            q[:, idx], ep[idx], er[idx], ok[idx] = qb[:, good], eb[good], rb[good], True
-            bad = bad[~good]
+    retry = np.flatnonzero(~ok | (full >= tol))
+    for force in itertools.product((1, -1), repeat=3):
+        if retry.size == 0:
+            break
+        qb, vb = solver(geom, GR[..., retry], Gt[:, retry], ref, force)
+        eb, rb, fb = _errors(geom, qb, TR[..., retry], Tt[:, retry])
+        better = accept(qb, vb, eb, rb) & (~ok[retry] | (fb < full[retry]))
+        idx = retry[better]
+        q[:, idx], ep[idx], er[idx], full[idx], ok[idx] = (
+            qb[:, better],
+            eb[better],
+            rb[better],
+            fb[better],
+            True,
+        )
+        retry = retry[~better | (fb >= tol)]
     return q.T, ok, ep, er
