@@ -30,9 +30,9 @@ def _sphere_points(r: float, n: int = 12) -> np.ndarray:
 def shape_points(geom: coal.CollisionGeometry) -> np.ndarray:
     """``(N, 3)`` points on the surface of a coal shape, in its own frame [m]."""
     if isinstance(geom, coal.Box):
-        h = np.asarray(geom.halfSide)
+        half = np.asarray(geom.halfSide)
         signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
-        return signs * h
+        return signs * half
     if isinstance(geom, coal.Sphere):
         return _sphere_points(float(geom.radius))
     if isinstance(geom, coal.Ellipsoid):

@@ -111,7 +111,7 @@ class Tree:
 
     def joints_between(self, top: str, link: str) -> list[str]:
         """Actuated joints on the path from ``top`` down to ``link`` (top first)."""
-        out = []
+        out: list[str] = []
         for lk in self.ancestors(link):
             if lk == top:
                 return out[::-1]

@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from passo.errors import FrameNotFound, InvalidArgument, URDFError
+from passo.robot.humanoid import HumanoidSpec
 from passo.robot.urdf import URDFDescription, read_urdf
 
 ROOT_JOINT = "root_joint"
@@ -42,7 +43,7 @@ class Robot:
     velocity_limit: np.ndarray
     effort_limit: np.ndarray
     package_paths: list[Path] = field(default_factory=list)
-    humanoid: Any = None  # HumanoidSpec, set by load_robot
+    humanoid: HumanoidSpec | None = None  # set by load_robot (None with humanoid=False)
     q_standing: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _matrices: dict[tuple[int, int], Any] = field(default_factory=dict, repr=False)
 

@@ -54,11 +54,13 @@ class SelfCollisionMatrix:
         disabled: ``(link_a, link_b)`` (alphabetical) → reason (``Adjacent``, ``Default``,
             ``Always``, ``Never`` or ``User``).
         samples: random configurations used (0 when read from a file without that figure).
+        always_rounds: how many rounds the ``Always`` step took (not kept in SRDF files).
     """
 
     links: tuple[str, ...]
     disabled: dict[Pair, str] = field(default_factory=dict)
     samples: int = 0
+    always_rounds: int = 0  # rounds of the Always step (each ``always_round`` samples)
 
     def is_disabled(self, a: str, b: str) -> bool:
         """True when the pair ``a``–``b`` is never checked."""
@@ -196,6 +198,7 @@ def compute_self_collision_matrix(
     seen: set[Pair] = set()
     limit = int(always_round * always_fraction)
     while True:
+        m.always_rounds += 1
         checker.set_pairs(m.enabled_pairs())
         count: dict[Pair, int] = {}
         for q in random_configurations(robot, always_round, rng):
