@@ -37,7 +37,7 @@ def _box_link(name: str, mass: float, size: tuple[float, float, float], xyz: str
     return f'<link name="{name}">{_inertial(mass, size, xyz)}<visual>{geo}</visual>{col}</link>'
 
 
-def testbot_urdf(massless_link: bool = False) -> str:
+def make_testbot_urdf(massless_link: bool = False) -> str:
     """A 6-DoF-leg biped of ~0.3 m and ~1.2 kg, feet flat on z = 0 at zero joint angles."""
     parts = ['<robot name="testbot">', _box_link("pelvis", 0.35, (0.06, 0.1, 0.04)),
              _box_link("chest", 0.35, (0.06, 0.1, 0.09), xyz="0 0 0.065", collide=False),
@@ -116,7 +116,7 @@ def hold(robot: SimpleNamespace, joints: np.ndarray, z: float, duration: float, 
 def testbot(tmp_path_factory: pytest.TempPathFactory) -> SimpleNamespace:
     d = tmp_path_factory.mktemp("testbot")
     path = d / "testbot.urdf"
-    path.write_text(testbot_urdf())
+    path.write_text(make_testbot_urdf())
     return standin_robot(path)
 
 
@@ -124,5 +124,5 @@ def testbot(tmp_path_factory: pytest.TempPathFactory) -> SimpleNamespace:
 def massless_bot(tmp_path_factory: pytest.TempPathFactory) -> SimpleNamespace:
     d = tmp_path_factory.mktemp("massless")
     path = d / "massless.urdf"
-    path.write_text(testbot_urdf(massless_link=True))
+    path.write_text(make_testbot_urdf(massless_link=True))
     return standin_robot(path)

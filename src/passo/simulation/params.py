@@ -98,7 +98,7 @@ class SimulationParams:
     fall_height_fraction: float = 0.6
     fall_tilt_rad: float = 0.7
     obstacles: str = "boxes"
-    sample_dt: float = 0.005
+    sample_dt: float = 0.01
     render: bool = True
     keyframes: int = 6
     image_size: tuple[int, int] = (400, 300)

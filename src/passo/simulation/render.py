@@ -1,9 +1,9 @@
 """Keyframes of a simulated run, rendered offscreen on the CPU.
 
-MuJoCo picks its OpenGL back end when it is first imported, from ``MUJOCO_GL``; passo sets
-``MUJOCO_GL=osmesa`` (software rendering through libOSMesa, no display or GPU needed) in
-:mod:`passo.simulation` unless the user chose another. The renderer owns a GL context and is
-closed explicitly after use.
+Rendering uses an OSMesa context (software OpenGL through libOSMesa: no display, no GPU)
+unless ``MUJOCO_GL`` names another back end; :mod:`passo.simulation` also sets
+``MUJOCO_GL=osmesa`` by default for any later ``mujoco.Renderer``. The GL and render
+contexts are freed explicitly after use.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -19,17 +20,42 @@ from passo._io import atomic_path
 from passo.simulation.model import SimModel
 
 
+def _gl_context(width: int, height: int) -> Any:
+    """An offscreen GL context: OSMesa unless the user chose another back end in ``MUJOCO_GL``.
+
+    Asked for explicitly (not through ``mujoco.Renderer``) because MuJoCo fixes its back end
+    at import time, and a process that imported MuJoCo before passo would otherwise try GLFW,
+    which aborts without a display.
+    """
+    backend = os.environ.get("MUJOCO_GL", "osmesa").lower()
+    if backend in ("", "osmesa"):
+        from mujoco.osmesa import GLContext
+    elif backend == "egl":
+        from mujoco.egl import GLContext
+    else:
+        from mujoco.glfw import GLContext
+    return GLContext(width, height)
+
+
 def render_frames(sim: SimModel, keyframes: Sequence[tuple[float, np.ndarray]], *,
                   size: tuple[int, int] = (400, 300)) -> list[np.ndarray]:
     """RGB images ``(H, W, 3) uint8`` of the robot at each keyframe's ``qpos``.
 
-    The camera follows the robot's base from the front-left, at a distance of ~4 robot heights.
+    The camera follows the robot's base from the front-left, at ~5 robot heights. The GL
+    context and MuJoCo's render context are freed before returning.
     """
     m = sim.model
     d = mujoco.MjData(m)
     width, height = int(size[0]), int(size[1])
-    renderer = mujoco.Renderer(m, height=height, width=width)
+    ctx = _gl_context(width, height)
+    ctx.make_current()
+    mjr = None
     try:
+        mjr = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_100)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, mjr)
+        scene = mujoco.MjvScene(m, maxgeom=10000)
+        option, perturb = mujoco.MjvOption(), mujoco.MjvPerturb()
+        rect = mujoco.MjrRect(0, 0, width, height)
         cam = mujoco.MjvCamera()
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         cam.azimuth, cam.elevation = 135.0, -18.0
@@ -38,14 +64,19 @@ def render_frames(sim: SimModel, keyframes: Sequence[tuple[float, np.ndarray]], 
             d.qpos[:] = qpos
             mujoco.mj_forward(m, d)
             base = d.xpos[sim.root_body]
-            soles = np.stack([d.site_xpos[i] for i in sim.sole_sites.values()])
-            height_m = max(float(base[2] - soles[:, 2].min()), 0.05)
-            cam.lookat[:] = [base[0], base[1], soles[:, 2].min() + 0.6 * height_m]
+            floor = min(float(d.site_xpos[i][2]) for i in sim.sole_sites.values())
+            height_m = max(float(base[2]) - floor, 0.05)
+            cam.lookat[:] = [base[0], base[1], floor + 0.6 * height_m]
             cam.distance = 5.0 * height_m
-            renderer.update_scene(d, camera=cam)
-            frames.append(renderer.render().copy())
+            mujoco.mjv_updateScene(m, d, option, perturb, cam, mujoco.mjtCatBit.mjCAT_ALL, scene)
+            mujoco.mjr_render(rect, scene, mjr)
+            rgb = np.empty((height, width, 3), dtype=np.uint8)
+            mujoco.mjr_readPixels(rgb, None, rect, mjr)
+            frames.append(np.flipud(rgb).copy())
     finally:
-        renderer.close()
+        if mjr is not None:
+            mjr.free()
+        ctx.free()
     return frames
 
 

@@ -158,24 +158,26 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         tau = min(max(step * dt - params.settle_time, 0.0), t_end - t0) + t0
         i, a = ref.index(tau)
         j = min(i + 1, len(ref.time) - 1)
+        contact = None
         if stab is not None and step % stab_every == 0:
             contact = sensor.read(d)
-            mujoco.mj_subtreeVel(m, d)
             com = d.subtree_com[sim.root_body]
-            com_vel = d.subtree_linvel[sim.root_body]
+            if params.stabilizer == "dcm":
+                mujoco.mj_subtreeVel(m, d)
+                com_vel = d.subtree_linvel[sim.root_body]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
             dq = stab.update(d, contact, p_des, stab_every * dt, weight)
         d.ctrl[:] = ref.ctrl[i] + a * (ref.ctrl[j] - ref.ctrl[i]) + dq
         if step % sample_every == 0 or step in key_times:
             if step in key_times:
                 keyframes.append((step * dt, d.qpos.copy()))
-            contact = sensor.read(d)
+            contact = contact or sensor.read(d)
             R = d.xmat[sim.root_body].reshape(3, 3)
             tilt = tilt_angle(R, R_plan[i])
             h = d.xpos[sim.root_body][2] - ref.sole[i, :, 2].min()
             rec["t_sim"].append(step * dt)
             rec["time"].append(tau)
-            rec["base"].append(np.r_[d.xpos[sim.root_body], d.xquat[sim.root_body]])
+            rec["base"].append(np.concatenate([d.xpos[sim.root_body], d.xquat[sim.root_body]]))
             rec["tilt"].append(tilt)
             rec["cop"].append(contact.cop)
             rec["zmp_ref"].append(zmp_ref[i] + a * (zmp_ref[j] - zmp_ref[i]))

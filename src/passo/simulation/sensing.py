@@ -4,8 +4,9 @@ The centre of pressure of the robot's contacts with the world is
 
     p_cop = sum_i f_z,i p_i / sum_i f_z,i,
 
-over the contact points ``p_i`` with vertical force ``f_z,i`` (MuJoCo's ``mj_contactForce`` in
-the contact frame, rotated into the world). On flat ground it is the measured ZMP (Vukobratović
+over the contact points ``p_i`` with vertical force ``f_z,i`` (the constraint forces
+``efc_force`` of each contact, in the contact frame, rotated into the world — what
+``mj_contactForce`` returns, read for all contacts at once). On flat ground it is the measured ZMP (Vukobratović
 & Borovac, "Zero-moment point — thirty five years of its life", 2004). The tilt is the angle
 between the base's planned up direction and the world's z axis after the simulated rotation.
 """
@@ -53,36 +54,45 @@ class ContactSensor:
                     a = m.body_parentid[a]
                 if a == foot:
                     self._foot_of_body[b] = k
+        self._geom_body = m.geom_bodyid.copy()
+        self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._f6 = np.zeros(6)
 
     def read(self, d: mujoco.MjData) -> ContactState:
-        """The contact state of ``d`` (after a step or ``mj_forward``)."""
-        m = self.sim.model
-        foot_fz = np.zeros(2)
-        foot_m = np.zeros((2, 2))
-        total_fz = 0.0
-        total_m = np.zeros(2)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = c.geom[0], c.geom[1]
-            r1, r2 = self._robot_geom[g1], self._robot_geom[g2]
-            if r1 == r2:
-                continue
-            mujoco.mj_contactForce(m, d, i, self._f6)
-            frame = c.frame.reshape(3, 3)
-            f_world = frame.T @ self._f6[:3]
-            fz = abs(f_world[2])
-            p = c.pos[:2]
-            total_fz += fz
-            total_m += fz * p
-            k = self._foot_of_body[m.geom_bodyid[g1 if r1 else g2]]
-            if k >= 0:
-                foot_fz[k] += fz
-                foot_m[k] += fz * p
-        cop = total_m / total_fz if total_fz > 1e-9 else np.full(2, np.nan)
+        """The contact state of ``d`` (after a step or ``mj_forward``), vectorized over contacts."""
+        n = d.ncon
+        con = d.contact
+        if n:
+            geom = con.geom
+            adr = con.efc_address
+            rg = self._robot_geom[geom]
+            idx = np.flatnonzero((rg[:, 0] != rg[:, 1]) & (adr >= 0))
+        if n == 0 or len(idx) == 0:
+            return ContactState(cop=np.full(2, np.nan), fz=0.0, foot_fz=np.zeros(2),
+                                foot_cop=np.full((2, 2), np.nan))
+        a = adr[idx]
+        frame = con.frame[idx]
+        ef = d.efc_force
+        if self._elliptic and np.all(con.dim[idx] >= 3):
+            fz = np.abs(ef[a] * frame[:, 2] + ef[a + 1] * frame[:, 5] + ef[a + 2] * frame[:, 8])
+        else:
+            fz = np.array([self._normal_force(d, int(i)) for i in idx]) * np.abs(frame[:, 2])
+        p = con.pos[idx, :2]
+        g = geom[idx]
+        body = self._geom_body[np.where(rg[idx, 0], g[:, 0], g[:, 1])]
+        foot = self._foot_of_body[body] + 1
+        w = np.bincount(foot, weights=fz, minlength=3)
+        mx = np.bincount(foot, weights=fz * p[:, 0], minlength=3)
+        my = np.bincount(foot, weights=fz * p[:, 1], minlength=3)
+        total = w.sum()
+        cop = np.array([mx.sum(), my.sum()]) / total if total > 1e-9 else np.full(2, np.nan)
         with np.errstate(invalid="ignore", divide="ignore"):
-            foot_cop = np.where(foot_fz[:, None] > 1e-9, foot_m / foot_fz[:, None], np.nan)
-        return ContactState(cop=cop, fz=total_fz, foot_fz=foot_fz, foot_cop=foot_cop)
+            foot_cop = np.where(w[1:, None] > 1e-9, np.column_stack([mx[1:], my[1:]]) / w[1:, None], np.nan)
+        return ContactState(cop=cop, fz=float(total), foot_fz=w[1:].copy(), foot_cop=foot_cop)
+
+    def _normal_force(self, d: mujoco.MjData, i: int) -> float:
+        mujoco.mj_contactForce(self.sim.model, d, i, self._f6)
+        return float(self._f6[0])
 
 
 def quat_to_mat(quat_wxyz: np.ndarray) -> np.ndarray:

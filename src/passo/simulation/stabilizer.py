@@ -1,11 +1,17 @@
 """Balance feedback at the ankles: move the measured centre of pressure to where it should be.
 
-The planned ZMP ``p_ref`` is where the centre of pressure ``p`` should be. The ``"dcm"`` mode
-first moves that target to correct the divergent component of motion
-``xi = c + c_dot / omega``, ``omega = sqrt(g / z_c)`` (Englsberger, Ott & Albu-Schäffer, "Three-
-dimensional bipedal walking control based on divergent component of motion", IEEE T-RO 2015):
+The planned ZMP ``p_ref`` is where the centre of pressure ``p`` should be if the robot followed
+the plan; when its centre of mass ``c`` strays, the target moves so that the pressure pushes it
+back. The ``"zmp"`` mode feeds back the CoM position (Sugihara, "Simple control of CoM-ZMP",
+ICRA 2009), the ``"dcm"`` mode the divergent component of motion ``xi = c + c_dot / omega``,
+``omega = sqrt(g / z_c)`` (Englsberger, Ott & Albu-Schäffer, "Three-dimensional bipedal
+walking control based on divergent component of motion", IEEE T-RO 2015):
 
-    p_des = p_ref + (1 + k_dcm / omega) (xi - xi_ref).
+    p_des = p_ref + (1 + k / omega) (c - c_ref)        ("zmp")
+    p_des = p_ref + (1 + k / omega) (xi - xi_ref)      ("dcm")
+
+(tracking ``p_ref`` alone would fight the servos: tilting the feet to move the pressure also
+tilts the body the other way, so the CoM term is what makes the loop converge).
 
 Both modes then turn the ZMP error into a rotation of each loaded foot relative to the pelvis,
 integrated with a leak back to the plan (ankle damping control, Kajita et al., "Biped walking
@@ -41,6 +47,7 @@ class AnkleStabilizer:
         self.dcm_gain = dcm_gain
         self.max_rad = max_rad
         self.leak_time = leak_time
+        self.floor_z = 0.0
         self.theta = np.zeros((2, 2))  # per foot: rotation about world x, y [rad]
         self._jacp = np.zeros((3, sim.model.nv))
         self._jacr = np.zeros((3, sim.model.nv))
@@ -50,12 +57,13 @@ class AnkleStabilizer:
     def target_zmp(self, zmp_ref: np.ndarray, com: np.ndarray, com_vel: np.ndarray,
                    com_ref: np.ndarray, com_vel_ref: np.ndarray) -> np.ndarray:
         """Where the centre of pressure should be now [m]."""
-        if self.mode != "dcm":
-            return zmp_ref
-        omega = np.sqrt(G / max(com_ref[2] - 0.0, 1e-3))
+        omega = np.sqrt(G / max(float(com_ref[2]) - self.floor_z, 1e-3))
+        k = 1.0 + self.dcm_gain / omega
+        if self.mode == "zmp":
+            return zmp_ref + k * (com[:2] - com_ref[:2])
         xi = com[:2] + com_vel[:2] / omega
         xi_ref = com_ref[:2] + com_vel_ref[:2] / omega
-        return zmp_ref + (1.0 + self.dcm_gain / omega) * (xi - xi_ref)
+        return zmp_ref + k * (xi - xi_ref)
 
     def update(self, d: mujoco.MjData, contact: ContactState, p_des: np.ndarray, dt: float,
                weight: float) -> np.ndarray:
@@ -74,5 +82,6 @@ class AnkleStabilizer:
             dofs = self.sim.leg_dofs[side]
             J = np.vstack([self._jacp[:, dofs], self._jacr[:, dofs]])
             twist = np.array([0.0, 0.0, 0.0, self.theta[k, 0], self.theta[k, 1], 0.0])
-            dq[self._col[side]] += np.linalg.lstsq(J, twist, rcond=1e-4)[0]
+            # damped least squares: exact for a 6-DoF leg, best fit for fewer joints
+            dq[self._col[side]] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(J.shape[1]), J.T @ twist)
         return dq

@@ -175,6 +175,7 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
     if world is None and params.obstacles != "none":
         world = _load_world_from(summary)
     traj = JointTrajectory.from_csv(traj_path)
+    traj.check_joints(robot.joint_names)
     com_zmp = read_com_zmp(d / "com_zmp.csv") if (d / "com_zmp.csv").exists() else None
     footsteps = _read_json(d / "footsteps.json") if (d / "footsteps.json").exists() else {}
     with stage("simulation (MuJoCo)"):
