@@ -9,10 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 import trimesh
+from tests.simulation.conftest import hold, make_testbot_urdf, standin_robot
 
 from passo.errors import SimulationError, TrajectoryError
-from passo.simulation import SimulationParams, build_sim_model, build_reference
-from tests.simulation.conftest import hold, standin_robot, make_testbot_urdf
+from passo.simulation import SimulationParams, build_reference, build_sim_model
 
 
 def test_free_base_servos_and_floor(testbot: SimpleNamespace) -> None:

@@ -7,10 +7,10 @@ from types import SimpleNamespace
 import mujoco
 import numpy as np
 import pytest
+from tests.simulation.conftest import crouch, hold
 
 from passo.simulation import SimulationParams, build_reference, build_sim_model, simulate
 from passo.simulation.reference import foot_weights, support_from_phases
-from tests.simulation.conftest import crouch, hold
 
 
 @pytest.fixture(scope="module")
