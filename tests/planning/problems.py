@@ -39,7 +39,7 @@ def boxes_free(p: np.ndarray, boxes: np.ndarray, margin: float) -> np.ndarray:
 
 # --- 2D narrow passage ----------------------------------------------------------------------
 
-PASSAGE = np.array([[0.45, 0.0, 0.55, 0.46], [0.45, 0.54, 0.55, 1.0]])  # wall, gap 0.46..0.54
+PASSAGE = np.array([[0.45, -0.1, 0.55, 0.46], [0.45, 0.54, 0.55, 1.1]])  # wall, gap 0.46..0.54
 
 
 def narrow_passage(margin: float = 0.015) -> Case:
@@ -58,7 +58,7 @@ def narrow_passage(margin: float = 0.015) -> Case:
 def infeasible() -> Case:
     """The goal is walled in."""
     sp = RealVectorSpace([0, 0], [1, 1])
-    cage = np.array([[0.6, 0.6, 1.0, 0.65], [0.6, 0.6, 0.65, 1.0]])
+    cage = np.array([[0.6, 0.6, 1.1, 0.65], [0.6, 0.6, 0.65, 1.1]])
 
     def valid(x: np.ndarray) -> np.ndarray:
         return boxes_free(np.atleast_2d(x), cage, 0.0)
@@ -105,7 +105,7 @@ def arm_table(margin: float = 0.03) -> Case:
 # --- SE(3) rod through a hole ------------------------------------------------------------------
 
 WALL = np.array([[-0.05, -2, -2, 0.05, 2, 2]])
-HOLE = 0.25
+HOLE = 0.32
 
 
 def rod_points(x: np.ndarray, step: float) -> np.ndarray:
