@@ -149,7 +149,11 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
     standing_over = dict(overrides.get("standing", {}))
     q = q0.copy()
     if not all(j in standing_over for js in leg_joints.values() for j in js):
-        q, _ = solve_standing(model, q0, chains, leg_length=leg_length)
+        q, residual = solve_standing(model, q0, chains, leg_length=leg_length)
+        if residual > 1e-4:
+            raise NotAHumanoid(
+                f"no standing pose with flat feet under the hips found (pose error {residual:.2g}); "
+                "give the leg joints' standing values in an override file (standing = {joint = value})")
     for j, v in standing_over.items():
         q[robot.joint_q_index(j)] = float(v)
     pin.framesForwardKinematics(model, data, q)

@@ -254,5 +254,5 @@ def step_limits_for(leg_length: float, foot_separation: float, sole_width: float
     return StepLimits(
         max_forward=0.35 * L, max_backward=0.18 * L, max_inward=inward,
         max_outward=foot_separation + 0.3 * L, max_turn_in=turn_in, max_turn_out=turn_out,
-        max_step_up=0.15 * L, max_step_down=0.15 * L, has_yaw=yaw_range is not None,
+        max_step_up=0.2 * L, max_step_down=0.2 * L, has_yaw=yaw_range is not None,
     )
