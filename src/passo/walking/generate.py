@@ -69,8 +69,11 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     z_c = params.com_height or com_height or leg
     if not z_c or z_c <= 0:
         raise WalkingError("the CoM height is unknown: set walking.com_height or pass the robot's spec")
-    step_height = params.step_height or (0.15 * leg if leg > 0 else 0.04)
+    step_height = params.step_height or (0.12 * leg if leg > 0 else 0.03)
     dt = params.dt
+    if params.zmp_inward is None:
+        half_width = min(float(np.ptp(soles[s][:, 1])) / 2 for s in SIDES)
+        params = params.with_(zmp_inward=max(0.0, 0.5 * (half_width - params.zmp_margin)))
     phases = build_timeline(sides, poses, single=params.single_support, double=params.double_support,
                             start=params.start_duration, stop=params.stop_duration)
 
@@ -90,7 +93,8 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     else:
         time = _time_grid(phases[-1].t1, dt)
         com, vel, acc, zmp, zmp_ref = preview_pattern(phases, time, dt, z_c, horizon_s=params.preview_horizon,
-                                                      q_e=params.preview_qe, r=params.preview_r)
+                                                      q_e=params.preview_qe, r=params.preview_r,
+                                                      inward=params.zmp_inward)
 
     n = len(time)
     ph_idx = np.minimum(np.searchsorted([p.t1 for p in phases], time, side="right"), len(phases) - 1)

@@ -28,7 +28,7 @@ from passo.errors import WalkingError
 from passo.walking.lip import best_support_point, lip_state, primitive, time_constant
 from passo.walking.params import WalkingParams
 from passo.walking.polygons import clamp_into, place_sole, signed_distance, support_hull
-from passo.walking.timeline import Phase, wrap_angle
+from passo.walking.timeline import Phase, support_point, wrap_angle
 
 Evaluator = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 
@@ -40,6 +40,7 @@ def _rot(yaw: float) -> np.ndarray:
 
 def _target(support: np.ndarray, next_point: np.ndarray, params: WalkingParams, t_c: float,
             xi_d: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    # support / next_point: (x, y, yaw) of the support points (see timeline.support_point)
     """Desired end-of-single-support state: the walking primitive toward ``next_point``.
 
     As in Kajita's turning walk the primitive (eq. 9.17/9.18, with the double support of
@@ -50,7 +51,7 @@ def _target(support: np.ndarray, next_point: np.ndarray, params: WalkingParams, 
     turns, starts and stops ``xi_d`` (:func:`_dcm_targets`) is consistent with the steps that
     follow, where the periodic primitive of one stride is not.
     """
-    yaw = float(support[3] + 0.5 * wrap_angle(next_point[3] - support[3]))
+    yaw = float(support[2] + 0.5 * wrap_angle(next_point[2] - support[2]))
     r = _rot(yaw)
     stride = r.T @ (next_point[:2] - support[:2])
     x_bar, v_bar = primitive(stride, params.single_support, params.double_support, t_c)
@@ -61,7 +62,15 @@ def _target(support: np.ndarray, next_point: np.ndarray, params: WalkingParams, 
     return x_d, v_d
 
 
-def _dcm_targets(phases: list[Phase], t_c: float) -> dict[int, np.ndarray]:
+def _point(ph: Phase, inward: float, *, landing: bool = False) -> np.ndarray:
+    """``(x, y, yaw)`` support point of a single support's stance foot (or its landing foot)."""
+    side = ph.swing if landing else ph.support[0]
+    pose = ph.target if landing else ph.poses[side]
+    assert side is not None and pose is not None
+    return np.r_[support_point(pose, side, inward), pose[3]]
+
+
+def _dcm_targets(phases: list[Phase], t_c: float, inward: float) -> dict[int, np.ndarray]:
     """Divergent component ``ξ = x + T_c ẋ`` at the end of each single support, read backward.
 
     With the ZMP at the sole centres, moving linearly in double support and to the goal
@@ -82,16 +91,16 @@ def _dcm_targets(phases: list[Phase], t_c: float) -> dict[int, np.ndarray]:
     for idx in range(len(phases) - 1, 0, -1):
         ph = phases[idx]
         if ph.kind == "stop":
-            p_sup = phases[idx - 1].poses[phases[idx - 1].support[0]][:2]
+            p_sup = _point(phases[idx - 1], inward)[:2]
             xi = back(xi, p_sup, p_next, ph.duration)
             p_next = p_sup
         elif ph.kind == "double":
-            p_sup = phases[idx - 1].poses[phases[idx - 1].support[0]][:2]
+            p_sup = _point(phases[idx - 1], inward)[:2]
             xi = back(xi, p_sup, p_next, ph.duration)
             p_next = p_sup
         elif ph.kind == "single":
             out[idx] = xi.copy()
-            p_sup = ph.poses[ph.support[0]][:2]
+            p_sup = _point(ph, inward)[:2]
             xi = back(xi, p_sup, p_sup, ph.duration)
             p_next = p_sup
     return out
@@ -187,10 +196,11 @@ def _transition(x0: np.ndarray, v0: np.ndarray, p_first: np.ndarray, x1: np.ndar
     """A double support taking the LIP from ``(x0, v0)`` to ``(x1, v1)`` in ``duration``.
 
     The ZMP is piecewise linear, pinned to ``p_first`` at the start and ``p_last`` at the end;
-    its free knots minimize the squared second differences (the smoothest ZMP path) while the
-    end state's divergent component ``ξ = x + T_c ẋ`` is reached (a heavily weighted row), the
-    convergent component ``x − T_c ẋ`` (which decays by itself) too when ``exact`` (else
-    lightly weighted), and the knots stay in ``box`` (the stance frame's inner box, see
+    its free knots minimize the squared second differences (the smoothest ZMP path) and their
+    distance to a ramp between the ends (over the later half of a start, the earlier half of a
+    stop) while the end state's divergent component ``ξ = x + T_c ẋ`` is reached (a heavily
+    weighted row) — and the convergent component ``x − T_c ẋ`` too when ``exact`` (a stop at
+    rest); a start leaves it free, since it decays by itself — and the knots stay in ``box`` (the stance frame's inner box, see
     :func:`_inner_box`). Both components are affine in the knots (:func:`_knot_weights`) and
     the LIP is isotropic, so in the stance frame this is one bounded linear least squares per
     axis (scipy's BVLS).
@@ -213,12 +223,17 @@ def _transition(x0: np.ndarray, v0: np.ndarray, p_first: np.ndarray, x1: np.ndar
     d2 = np.zeros((k - 1, k + 1))
     for i in range(k - 1):
         d2[i, i:i + 3] = (1.0, -2.0, 1.0)
-    hard, soft = 1e4, (1e4 if exact else 3.0)
-    a_mat = np.vstack([d2[:, 1:-1], hard * w_xi[1:-1], soft * w_s[1:-1]])
+    hard, soft = 1e4, (1e4 if exact else 0.0)
+    # The nominal ZMP path: a ramp between the pinned ends over the later (start) or the
+    # earlier (stop) half of the phase.
+    u = np.clip((knot_t / duration - 0.5) * 2.0 if not exact else knot_t / duration * 2.0, 0.0, 1.0)
+    nominal = base[0] + u[:, None] * (base[-1] - base[0])
+    w_nom = 0.3
+    a_mat = np.vstack([d2[:, 1:-1], w_nom * np.eye(k - 1), hard * w_xi[1:-1], soft * w_s[1:-1]])
     knots = base.copy()
     lo, hi = box
     for ax in range(2):
-        b_vec = np.concatenate([-(d2 @ base[:, ax]),
+        b_vec = np.concatenate([-(d2 @ base[:, ax]), w_nom * nominal[1:-1, ax],
                                 [hard * (xi0[ax] - ek * xi1[ax] - w_xi @ base[:, ax])],
                                 [soft * (s1[ax] - ek * s0[ax] - w_s @ base[:, ax])]])
         lb = np.full(k - 1, lo[ax])
@@ -287,11 +302,11 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
     lengths: list[float] = []
 
     # Start: rest → the initial state of the first primitive on the first support foot.
-    xi_d = _dcm_targets(phases, t_c)
+    inward = params.zmp_inward
+    xi_d = _dcm_targets(phases, t_c, inward)
     first = phases[singles[0]]
-    sup_side = first.support[0]
-    p1 = first.poses[sup_side]
-    x_d, v_d = _target(p1, first.target, params, t_c, xi_d[singles[0]])
+    p1 = _point(first, inward)
+    x_d, v_d = _target(p1, _point(first, inward, landing=True), params, t_c, xi_d[singles[0]])
     xb, vb, _, _ = lip_state(np.array([-params.single_support]), x_d, v_d, p1[:2], t_c)
     xb, vb = xb[0], vb[0]
     both = [soles["left"], soles["right"]]
@@ -309,7 +324,7 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
             continue  # built together with the following single support
         if ph.kind == "single":
             sup = ph.poses[ph.support[0]]
-            x_d, v_d = _target(sup, ph.target, params, t_c, xi_d[idx])
+            x_d, v_d = _target(_point(ph, inward), _point(ph, inward, landing=True), params, t_c, xi_d[idx])
             has_ds = phases[idx - 1].kind == "double"
             t_dbl = phases[idx - 1].duration if has_ds else 0.0
             if idx == singles[0]:

@@ -34,10 +34,12 @@ class WalkingParams:
             height lowered by ``com_drop`` × leg length (so the knees bend).
         com_drop: fraction of the leg length the CoM is lowered from standing when
             ``com_height`` is ``None``.
-        step_height: swing foot lift [m]; ``None``: 0.15 × leg length.
+        step_height: swing foot lift [m]; ``None``: 0.12 × leg length.
         swing_clearance: height kept above obstacles under the swinging sole [m].
         control_rate: ticks per second of the plan and the joint trajectory [Hz].
         zmp_margin: distance kept between the planned ZMP and the support polygon edge [m].
+        zmp_inward: how far inside the sole centre, toward the other foot, the single-support
+            ZMP is aimed [m] (less lateral sway); ``None``: half of (half the sole width − margin).
         placement_weights: ``(a, b)`` of the modified foot placement (eq. 9.28).
         preview_horizon: preview time of the ZMP preview controller [s].
         preview_qe: weight of the ZMP tracking error (Kajita 2003).
@@ -56,6 +58,7 @@ class WalkingParams:
     swing_clearance: float = 0.01
     control_rate: float = 200.0
     zmp_margin: float = 0.01
+    zmp_inward: float | None = None
     placement_weights: tuple[float, float] = (10.0, 1.0)
     preview_horizon: float = 1.6
     preview_qe: float = 1.0
@@ -76,6 +79,8 @@ class WalkingParams:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InvalidArgument(f"walking.{name} must be a number ≥ 0, got {value!r}")
+        if self.zmp_inward is not None and not (math.isfinite(self.zmp_inward) and self.zmp_inward >= 0):
+            raise InvalidArgument(f"walking.zmp_inward must be a number ≥ 0 [m], got {self.zmp_inward!r}")
         for name in ("com_height", "step_height"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):

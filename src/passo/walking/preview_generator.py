@@ -28,7 +28,7 @@ import numpy as np
 from scipy.linalg import solve_discrete_are
 
 from passo.walking.lip import G
-from passo.walking.timeline import Phase
+from passo.walking.timeline import Phase, support_point
 
 
 @lru_cache(maxsize=16)
@@ -57,7 +57,7 @@ def preview_gains(dt: float, z_c: float, horizon: int, q_e: float, r: float) -> 
     return g_i, g_x, g_p
 
 
-def zmp_reference(phases: list[Phase], time: np.ndarray) -> np.ndarray:
+def zmp_reference(phases: list[Phase], time: np.ndarray, inward: float = 0.0) -> np.ndarray:
     """The ``(N, 2)`` ZMP reference at ``time`` (see the module docstring)."""
     ref = np.zeros((len(time), 2))
     start = phases[0]
@@ -70,7 +70,7 @@ def zmp_reference(phases: list[Phase], time: np.ndarray) -> np.ndarray:
             knots_t.append(hold)
             knots_p.append(c0)
         elif ph.kind == "single":
-            p = ph.poses[ph.support[0]][:2]
+            p = support_point(ph.poses[ph.support[0]], ph.support[0], inward)
             knots_t += [ph.t0, ph.t1]
             knots_p += [p, p]
         elif ph.kind == "stop":
@@ -85,12 +85,12 @@ def zmp_reference(phases: list[Phase], time: np.ndarray) -> np.ndarray:
 
 
 def preview_pattern(phases: list[Phase], time: np.ndarray, dt: float, com_height: float, *,
-                    horizon_s: float = 1.6, q_e: float = 1.0, r: float = 1e-6
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                    horizon_s: float = 1.6, q_e: float = 1.0, r: float = 1e-6,
+                    inward: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """CoM position, velocity, acceleration, ZMP and ZMP reference (each ``(N, 2)``) at ``time``."""
     n_prev = max(1, round(horizon_s / dt))
     g_i, g_x, g_p = preview_gains(float(dt), float(com_height), int(n_prev), float(q_e), float(r))
-    ref = zmp_reference(phases, time)
+    ref = zmp_reference(phases, time, inward)
     n = len(time)
     padded = np.vstack([ref, np.repeat(ref[-1:], n_prev + 1, axis=0)])
     # Preview term for every tick at once: f_k = Σ_j G_p(j) ref_{k+j}, j = 1..N.

@@ -18,7 +18,7 @@ import numpy as np
 from passo.walking.polygons import place_sole
 from passo.walking.timeline import wrap_angle
 
-LIFT_FRACTION = 0.2
+LIFT_FRACTION = 0.1
 """Fraction ``r`` of the swing spent lifting (landing) before (after) moving horizontally."""
 
 

@@ -112,6 +112,17 @@ def build_timeline(sides: Sequence[str], poses: np.ndarray, *, single: float, do
     return phases
 
 
+def support_point(pose: np.ndarray, side: str, inward: float) -> np.ndarray:
+    """Where the ZMP is aimed on a supporting sole: its centre moved ``inward`` [m] toward the other foot.
+
+    Aiming the ZMP a little inside the sole's centre reduces the lateral sway of the CoM (and
+    of the pelvis, which small robots' hip-roll limits bound) without leaving the sole.
+    """
+    c, s = np.cos(pose[3]), np.sin(pose[3])
+    d = -inward if side == "left" else inward  # the other foot is at −y (left) / +y (right)
+    return np.array([pose[0] - s * d, pose[1] + c * d])
+
+
 def support_mask(support: Sequence[str]) -> int:
     """Bitmask of a support set (``LEFT | RIGHT`` for double support)."""
     return (LEFT if "left" in support else 0) | (RIGHT if "right" in support else 0)

@@ -1,0 +1,222 @@
+"""Whole-body trajectory: the centroidal plan → joint angles at the control rate (thesis eq. 9.3).
+
+Per tick the pelvis takes the planned yaw (roll and pitch as when standing), the feet their
+planned sole poses (``T_world_foot = T_world_sole · T_foot_sole⁻¹``) and the arms and head
+their standing angles; the legs come from the analytic leg IK
+(:class:`passo.kinematics.LegIK`, batched over all ticks). What is left free is the pelvis
+position, and it is chosen so that the **full model's** CoM — legs, arms and all — follows
+the planned CoM, not the pelvis: a Newton fixed point
+
+.. math:: p_{pelvis}^{k+1} = p_{pelvis}^{k} + J^{-1} (c^{plan} - c(q^k)),
+
+with ``J = ∂c/∂p_pelvis`` (feet held) measured once by finite differences at the standing
+pose; every iteration is vectorized across all ticks (leg IK and the CoM by batched forward
+kinematics, :class:`passo.collision.BatchKinematics`). A few iterations bring the CoM error
+under a micrometre.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from passo.collision import BatchKinematics
+from passo.errors import WalkingError
+from passo.kinematics import LegIK
+from passo.trajectory import JointTrajectory
+from passo.walking.centroidal_plan import CentroidalPlan
+from passo.walking.params import WalkingParams
+from passo.walking.timeline import SIDES
+
+
+def _rz(yaw: np.ndarray) -> np.ndarray:
+    """``(N, 3, 3)`` rotations about z."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    R = np.zeros((len(yaw), 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+    return R
+
+
+def _quat_xyzw(R: np.ndarray) -> np.ndarray:
+    """``(N, 4)`` unit quaternions ``x, y, z, w`` of rotation matrices ``(N, 3, 3)``."""
+    return np.array([pin.Quaternion(r).coeffs() for r in R])
+
+
+@dataclass
+class WholeBodyResult:
+    """The joint trajectory and how well it follows the plan.
+
+    Attributes:
+        trajectory: the :class:`~passo.trajectory.JointTrajectory` (``trajectory.csv``).
+        q: ``(N, nq)`` pinocchio configurations.
+        com: ``(N, 3)`` the full model's CoM [m].
+        com_error: ``(N,)`` distance to the planned CoM [m].
+        foot_error: ``{side: (N,)}`` foot position error [m] (the leg IK's own residual).
+        ik_ok: ``(N,)`` both legs solved within their limits.
+        iterations: fixed-point iterations run.
+    """
+
+    trajectory: JointTrajectory
+    q: np.ndarray
+    com: np.ndarray
+    com_error: np.ndarray
+    foot_error: dict[str, np.ndarray]
+    ik_ok: np.ndarray
+    iterations: int
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+class WholeBodyIK:
+    """Joint trajectories of a robot following centroidal plans.
+
+    Args:
+        robot: a passo :class:`~passo.robot.Robot` (free-flyer model, ``humanoid`` spec).
+        params: walking parameters (``com_iterations``, ``com_drop``).
+    """
+
+    def __init__(self, robot: Any, params: WalkingParams | None = None) -> None:
+        self.robot = robot
+        self.params = params or WalkingParams()
+        self.model = robot.model
+        self.spec = robot.humanoid
+        self.legs = {s: LegIK.for_leg(robot, s) for s in SIDES}
+        self.leg_q_index = {s: np.array([robot.joint_q_index(j) for j in self.legs[s].joints]) for s in SIDES}
+        self.T_sole_foot = {s: self.spec.legs[s].T_foot_sole.inverse().homogeneous for s in SIDES}
+        self.q_nominal = np.asarray(robot.q_standing, dtype=float).copy()
+        self.fk = BatchKinematics(self.model)
+        self.masses = np.array([self.model.inertias[i].mass for i in range(self.model.njoints)])
+        self.levers = np.array([self.model.inertias[i].lever for i in range(self.model.njoints)])
+        self.total_mass = float(self.masses.sum())
+        data = self.model.createData()
+        pin.framesForwardKinematics(self.model, data, self.q_nominal)
+        T_w_base = pin.XYZQUATToSE3(self.q_nominal[:7])
+        T_w_pelvis = data.oMf[self.model.getFrameId(self.spec.pelvis)]
+        self.T_pelvis_base = (T_w_pelvis.inverse() * T_w_base).homogeneous
+        self.R_pelvis0 = T_w_pelvis.rotation.copy()  # standing orientation (yaw 0)
+        self.com_standing = self.com_of(self.q_nominal[None])[0]
+        self.pelvis_minus_com = T_w_pelvis.translation - self.com_standing
+        self.sole_z = min(float((data.oMf[self.model.getFrameId(self.spec.legs[s].foot_frame)]
+                                 * self.spec.legs[s].T_foot_sole).translation[2]) for s in SIDES)
+        self._J_inv: np.ndarray | None = None
+
+    # --- pieces --------------------------------------------------------------------------
+
+    def default_com_height(self) -> float:
+        """Standing CoM height above the soles, lowered by ``com_drop`` × leg length [m]."""
+        return float(self.com_standing[2] - self.sole_z - self.params.com_drop * self.spec.leg_length)
+
+    def com_of(self, Q: np.ndarray) -> np.ndarray:
+        """``(N, 3)`` CoM of configurations ``(N, nq)`` (batched forward kinematics)."""
+        R, p = self.fk.joint_placements(Q)
+        world = np.einsum("jabn,jb->jan", R, self.levers) + p  # (njoints, 3, N)
+        return (np.einsum("j,jan->an", self.masses, world) / self.total_mass).T
+
+    def configurations(self, p_pelvis: np.ndarray, R_pelvis: np.ndarray,
+                       T_world_foot: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """``q (N, nq)``, ``ok (N,)`` and foot errors for pelvis poses and foot targets."""
+        n = len(p_pelvis)
+        T_wp = np.zeros((n, 4, 4))
+        T_wp[:, :3, :3] = R_pelvis
+        T_wp[:, :3, 3] = p_pelvis
+        T_wp[:, 3, 3] = 1.0
+        T_pw = np.linalg.inv(T_wp)
+        T_wb = T_wp @ self.T_pelvis_base
+        q = np.tile(self.q_nominal, (n, 1))
+        q[:, :3] = T_wb[:, :3, 3]
+        q[:, 3:7] = _quat_xyzw(T_wb[:, :3, :3])
+        ok = np.ones(n, dtype=bool)
+        err: dict[str, np.ndarray] = {}
+        for s in SIDES:
+            sol = self.legs[s].solve_detailed(T_pw @ T_world_foot[s])
+            q[:, self.leg_q_index[s]] = sol.q
+            ok &= sol.ok
+            err[s] = sol.position_error
+        return q, ok, err
+
+    def _com_jacobian_inv(self, T_world_foot0: dict[str, np.ndarray]) -> np.ndarray:
+        """``J⁻¹``, ``J = ∂c/∂p_pelvis`` with the feet held, at the standing pose (finite differences)."""
+        if self._J_inv is None:
+            p0 = (self.com_standing + self.pelvis_minus_com)[None]
+            R0 = self.R_pelvis0[None]
+            h = 1e-3
+            P = np.vstack([p0, p0 + h * np.eye(3)])
+            Rs = np.repeat(R0, 4, axis=0)
+            feet = {s: np.repeat(T_world_foot0[s][:1], 4, axis=0) for s in SIDES}
+            q, _, _ = self.configurations(P, Rs, feet)
+            c = self.com_of(q)
+            J = (c[1:] - c[0]).T / h
+            self._J_inv = np.linalg.inv(J)
+        return self._J_inv
+
+    def foot_targets(self, plan: CentroidalPlan) -> dict[str, np.ndarray]:
+        """``{side: (N, 4, 4)}`` foot-frame targets from the planned sole poses."""
+        out = {}
+        for s in SIDES:
+            f = plan.feet[s]
+            T = np.zeros((len(f), 4, 4))
+            T[:, :3, :3] = _rz(f[:, 3])
+            T[:, :3, 3] = f[:, :3]
+            T[:, 3, 3] = 1.0
+            out[s] = T @ self.T_sole_foot[s]
+        return out
+
+    # --- the whole thing ----------------------------------------------------------------
+
+    def solve(self, plan: CentroidalPlan) -> WholeBodyResult:
+        """The joint trajectory that realizes ``plan``.
+
+        Raises:
+            WalkingError: a step the legs cannot reach (named: index, side, pose, time).
+        """
+        feet = self.foot_targets(plan)
+        R_pelvis = _rz(plan.pelvis_yaw) @ self.R_pelvis0
+        offset = np.einsum("nij,j->ni", _rz(plan.pelvis_yaw), self.pelvis_minus_com)
+        p = plan.com + offset
+        # J at the standing pose, with the standing feet.
+        stand_feet = {s: self._standing_foot(s) for s in SIDES}
+        J_inv = self._com_jacobian_inv(stand_feet)
+        iterations = int(self.params.com_iterations)
+        for _ in range(iterations):
+            q, ok, err = self.configurations(p, R_pelvis, feet)
+            c = self.com_of(q)
+            p = p + (plan.com - c) @ J_inv.T
+        q, ok, err = self.configurations(p, R_pelvis, feet)
+        c = self.com_of(q)
+        if not np.all(ok):
+            self._raise_unreachable(plan, ok, q, feet)
+        joints = q[:, [self.robot.joint_q_index(j) for j in self.robot.joint_names]]
+        traj = JointTrajectory(time=plan.time, base=q[:, :7], joint_names=list(self.robot.joint_names),
+                               positions=joints)
+        return WholeBodyResult(traj, q, c, np.linalg.norm(c - plan.com, axis=1), err, ok, iterations)
+
+    def _standing_foot(self, side: str) -> np.ndarray:
+        data = self.model.createData()
+        pin.framesForwardKinematics(self.model, data, self.q_nominal)
+        return data.oMf[self.model.getFrameId(self.spec.legs[side].foot_frame)].homogeneous[None]
+
+    def _raise_unreachable(self, plan: CentroidalPlan, ok: np.ndarray, q: np.ndarray,
+                           feet: dict[str, np.ndarray]) -> None:
+        i = int(np.flatnonzero(~ok)[0])
+        step = int(plan.step[i])
+        bad_sides = []
+        for s in SIDES:
+            qi = q[i, self.leg_q_index[s]]
+            lo = self.model.lowerPositionLimit[self.leg_q_index[s]]
+            hi = self.model.upperPositionLimit[self.leg_q_index[s]]
+            if np.any(qi < lo - 1e-9) or np.any(qi > hi + 1e-9):
+                bad_sides.append(s)
+        if not bad_sides:
+            bad_sides = list(SIDES)
+        where = "the start stance" if step < 0 else f"step {step}"
+        if step >= 0:
+            side = plan.sides[step]
+            x, y, z, yaw = plan.footsteps[step]
+            where += f" ({side} foot to x={x:.3f}, y={y:.3f}, z={z:.3f}, yaw={yaw:.3f})"
+        raise WalkingError(
+            f"{where} cannot be reached by the {' and '.join(bad_sides)} leg at t={plan.time[i]:.3f} s "
+            f"(inverse kinematics out of reach or out of joint limits); shorten the step, lower "
+            f"walking.com_height (now {plan.com_height:.3f} m) or plan footsteps within the robot's step limits"
+        )
