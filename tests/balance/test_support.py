@@ -40,8 +40,6 @@ def test_double_support_hull():
     assert _area(hull) > 0  # counter-clockwise
     assert len(hull) == 6
     assert np.isclose(_area(hull), 0.2 * 0.16 - 2 * 0.5 * 0.1 * 0.1)  # box minus two corners
-        hull
-    ) > _area(left)
     inside = Path(np.vstack([hull, hull[:1]]))
     assert inside.contains_points(
         np.vstack([left, right]) * 0.999 + 0.001 * hull.mean(axis=0)
