@@ -38,8 +38,12 @@ def plot_base(result: SimResult, params: SimulationParams, path: str | os.PathLi
     axes[0].plot(t, s["base"][:, 2], color="C0", label="simulated")
     axes[0].set_ylabel("base height [m]")
     axes[0].legend(loc="best", fontsize=8)
-    axes[1].plot(t, np.degrees(s["tilt"]), color="C1", label="tilt vs plan")
-    axes[1].axhline(np.degrees(params.fall_tilt_rad), color="C3", ls=":", label="fall threshold")
+    axes[1].plot(t, np.degrees(s["tilt"]), color="C1",
+                 label=f"tilt vs plan (a fall past {np.degrees(params.fall_tilt_rad):.0f} deg)")
+    if result.fell:
+        axes[1].axhline(np.degrees(params.fall_tilt_rad), color="C3", ls=":", label="fall threshold")
+    else:
+        axes[1].set_ylim(0.0, max(2.0, 1.5 * float(np.degrees(s["tilt"]).max())))
     axes[1].set_ylabel("tilt [deg]")
     axes[1].legend(loc="best", fontsize=8)
     axes[2].plot(t, s["foot_fz"][:, 0], color="C2", label="left")

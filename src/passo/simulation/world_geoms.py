@@ -24,7 +24,10 @@ WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
 
 
 def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50.0) -> None:
-    """A checkered ground plane at z = 0 with the contact parameters of ``params``."""
+    """A checkered ground plane at z = 0 with the contact parameters of ``params``, and a sky."""
+    spec.add_texture(name="passo_sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+                     builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, width=64, height=64,
+                     rgb1=[0.62, 0.76, 0.92], rgb2=[0.95, 0.96, 0.98])
     spec.add_texture(name="passo_grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
                      builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
                      rgb1=[0.82, 0.84, 0.86], rgb2=[0.66, 0.69, 0.72])
