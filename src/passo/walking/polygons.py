@@ -1,9 +1,8 @@
-"""Sole and support polygons for the walk: placing soles, shrinking them, clamping a ZMP.
+"""Support polygons for the walk, on :mod:`passo.balance`: placing soles, hulls, clamping a ZMP.
 
-The support polygon is the convex hull of the soles in contact (scipy's Qhull); the distance
-of a point to a convex polygon's edges is a few lines of numpy written here because the
-generators need the closest point inside a shrunk polygon (to clamp the modified foot
-placement), which no library offers for 2D polygons directly.
+:func:`clamp_into` (the closest point at least a margin inside a convex polygon) is written
+here because the generators need it to keep the modified foot placement inside the planned
+sole, and neither :mod:`passo.balance` nor scipy offer the projection onto a shrunk polygon.
 """
 
 from __future__ import annotations
@@ -11,50 +10,32 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.spatial import ConvexHull
+
+from passo.balance import signed_distance as _signed_distance
+from passo.balance import sole_polygon_from_pose, support_polygon
 
 
 def place_sole(pose: np.ndarray, sole: np.ndarray) -> np.ndarray:
     """The sole polygon ``(K, 2)`` (around the sole centre) placed at ``pose = (x, y, z, yaw)``."""
-    c, s = np.cos(pose[3]), np.sin(pose[3])
-    r = np.array([[c, -s], [s, c]])
-    return np.asarray(sole, dtype=float) @ r.T + np.asarray(pose[:2], dtype=float)
-
-
-def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Counter-clockwise convex hull ``(M, 2)`` of 2D points."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    hull = ConvexHull(pts)
-    return pts[hull.vertices]  # Qhull gives 2D hull vertices counter-clockwise
+    return sole_polygon_from_pose(sole, pose)
 
 
 def support_hull(poses: Sequence[np.ndarray], soles: Sequence[np.ndarray]) -> np.ndarray:
-    """Convex hull of the soles at ``poses``."""
-    return convex_hull(np.vstack([place_sole(p, s) for p, s in zip(poses, soles, strict=True)]))
+    """Counter-clockwise convex hull of the soles at ``poses``."""
+    return support_polygon([place_sole(p, s) for p, s in zip(poses, soles, strict=True)])
 
 
 def signed_distance(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
-    """Signed distance [m] of ``(N, 2)`` points to a counter-clockwise convex polygon, > 0 inside."""
-    pts = np.atleast_2d(np.asarray(points, dtype=float))
-    a = np.asarray(polygon, dtype=float)
-    b = np.roll(a, -1, axis=0)
-    e = b - a
-    length = np.linalg.norm(e, axis=1)
-    n = np.column_stack([-e[:, 1], e[:, 0]]) / length[:, None]  # inward normals (CCW)
-    d_plane = np.einsum("nkj,kj->nk", pts[:, None, :] - a[None], n)
-    inside = d_plane.min(axis=1)
-    # Outside: the Euclidean distance to the nearest edge segment.
-    t = np.clip(np.einsum("nkj,kj->nk", pts[:, None, :] - a[None], e) / length**2, 0.0, 1.0)
-    closest = a[None] + t[..., None] * e[None]
-    dist = np.linalg.norm(pts[:, None, :] - closest, axis=2).min(axis=1)
-    return np.where(inside >= 0, inside, -dist)
+    """Signed distance [m] of ``(N, 2)`` points to a convex polygon, > 0 inside (always an array)."""
+    return np.atleast_1d(_signed_distance(np.atleast_2d(points), polygon))
 
 
 def clamp_into(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:
     """The point itself if at least ``margin`` inside the convex polygon, else the closest such point.
 
-    The polygon is shrunk by ``margin`` (each edge moved inward; for the rectangles and hulls
-    used here the shrunk polygon is the intersection of the moved half-planes); if the
+    The shrunk polygon is the intersection of the half-planes ``n_i · x ≥ n_i · a_i + margin``
+    (each edge moved inward). The closest point of a convex polygon lies on one edge or at a
+    vertex, i.e. has one or two active constraints, so every such candidate is tried; if the
     polygon is thinner than ``2 margin`` its centroid is returned.
     """
     p = np.asarray(point, dtype=float)
@@ -64,7 +45,6 @@ def clamp_into(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndar
     off = np.einsum("kj,kj->k", a, n) + margin  # half-planes n·x ≥ off
     if np.all(n @ p >= off - 1e-12):
         return p
-    # Small QP: min |x - p|² s.t. n x ≥ off, by projecting onto active sets of one or two edges.
     best, best_d = None, np.inf
     k = len(a)
     for i in range(k):
