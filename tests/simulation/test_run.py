@@ -9,20 +9,13 @@ import pytest
 from passo.robot import BUILTIN_ROBOTS, load_robot
 from passo.simulation import SimulationParams, simulate_trajectory
 from passo.simulation.run import foot_slip
+from passo.simulation.scenarios import ankle_pitch_joint, leaning, standing
 from passo.simulation.sensing import ContactSensor
-from passo.trajectory import JointTrajectory
 
 
 @pytest.fixture(scope="session", params=sorted(BUILTIN_ROBOTS))
 def builtin_robot(request):
     return load_robot(request.param)
-
-
-def standing(robot, duration: float, dt: float = 0.01) -> JointTrajectory:
-    q = robot.q_standing
-    t = np.arange(0.0, duration + 1e-9, dt)
-    return JointTrajectory(time=t, base=np.tile(q[:7], (len(t), 1)), joint_names=robot.joint_names,
-                           positions=np.tile(q[7:], (len(t), 1)))
 
 
 def test_builtin_robot_stands_five_seconds(builtin_robot) -> None:
@@ -41,13 +34,9 @@ def test_builtin_robot_stands_five_seconds(builtin_robot) -> None:
 
 def test_leaning_far_past_the_feet_is_a_fall(builtin_robot) -> None:
     """Pitch both ankles 0.8 rad within 1 s: the CoM leaves the support polygon."""
-    traj = standing(builtin_robot, 2.0)
-    ramp = np.clip(traj.time, 0.0, 1.0)
+    traj = leaning(builtin_robot, 0.8, duration=2.0, ramp=1.0)
     for side in ("left", "right"):
-        leg = builtin_robot.humanoid.legs[side]
-        pitch = _ankle_pitch_joint(builtin_robot, side)
-        assert pitch in leg.joints
-        traj.positions[:, builtin_robot.joint_names.index(pitch)] += 0.8 * ramp
+        assert ankle_pitch_joint(builtin_robot, side) in builtin_robot.humanoid.legs[side].joints
     for stab in ("off", "dcm"):
         res, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, stabilizer=stab))
         assert res.fell, stab
@@ -56,25 +45,8 @@ def test_leaning_far_past_the_feet_is_a_fall(builtin_robot) -> None:
         assert res.stabilizer == stab
 
 
-def _ankle_pitch_joint(robot, side: str) -> str:
-    """The leg joint nearest the foot that turns the foot about the world y axis when standing."""
-    import pinocchio as pin
-
-    model, data = robot.model, robot.model.createData()
-    leg = robot.humanoid.legs[side]
-    J = pin.computeFrameJacobian(model, data, robot.q_standing, model.getFrameId(leg.foot_frame),
-                                 pin.LOCAL_WORLD_ALIGNED)
-    for name in reversed(leg.joints):
-        axis = J[3:, model.joints[model.getJointId(name)].idx_v]
-        if abs(axis[1]) > 0.9:
-            return name
-    raise AssertionError("no ankle pitch joint")
-
-
 def test_stabilizer_reduces_tilt_of_a_slightly_wrong_plan(builtin_robot) -> None:
-    traj = standing(builtin_robot, 2.0)
-    for side in ("left", "right"):
-        traj.positions[:, builtin_robot.joint_names.index(_ankle_pitch_joint(builtin_robot, side))] += 0.03
+    traj = leaning(builtin_robot, 0.03, duration=2.0, ramp=0.5)
     tilt = {}
     for stab in ("off", "zmp", "dcm"):
         res, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, stabilizer=stab))
