@@ -66,12 +66,12 @@ def test_xacro_missing_argument(tmp_path: Path) -> None:
          URDFError, "child of two joints|loop"),
         (robot("x", link("a"), link("b"), joint("j", "a", "b", lower=1.0, upper=-1.0)), URDFError,
          "lower limit 1.0 is above the upper limit -1.0"),
-        (robot("x", link("a"), link("b", mass=0.0), joint("j", "a", "b")), URDFError, "mass 0.0 kg is not positive"),
+        (robot("x", link("a"), link("b", mass=0.0), joint("j", "a", "b")), URDFError, "mass 0.0 kg is not positive"),  # with an inertia
         (robot("x", link("a"), link("b", mass=-1.0), joint("j", "a", "b")), URDFError, "not positive"),
+        (robot("x", link("a"), link("b"), '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+               '<limit lower="0" upper="1" effort="1" velocity="-2"/></joint>'), URDFError, "velocity and effort limits must be ≥ 0"),
         (robot("x", '<link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" '
                'iyz="0" izz="-1"/></inertial></link>'), URDFError, "not positive definite"),
-        (robot("x", '<link name="a"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" '
-               'iyz="0" izz="1"/></inertial></link>'), URDFError, "triangle inequality"),
         (robot("x", link("a"), link("b"), joint("j", "a", "zz")), URDFError, "'zz' is not a <link>"),
         (robot("x", link("a"), link("b"), '<joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint>'),
          URDFError, "unknown type 'hinge'"),
@@ -124,6 +124,27 @@ def test_non_bipeds_say_what_was_looked_for(tmp_path: Path) -> None:
                   joint(f"{name}_j3", f"{name}_thigh", f"{name}_foot", xyz=(0, 0, -0.1))]
     with pytest.raises(NotAHumanoid, match="found 4 foot-like"):
         load_robot(write(tmp_path, robot("dog", *parts), "dog.urdf"))
+
+
+def test_real_world_inertials_are_accepted_or_warned(tmp_path: Path) -> None:
+    """What real URDFs write: massless frames, point masses, CAD inertias that break the
+    triangle inequality (a warning), a zero velocity limit on a passive joint (a warning)."""
+    text = robot(
+        "x", link("a"),
+        '<link name="frame"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>'
+        "</inertial></link>", joint("j1", "a", "frame", "fixed"),
+        '<link name="point"><inertial><mass value="0.01"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" '
+        'izz="0"/></inertial></link>', joint("j2", "a", "point", "fixed"),
+        '<link name="cad"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" '
+        'izz="1"/></inertial></link>',
+        '<joint name="j3" type="revolute"><parent link="a"/><child link="cad"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="0" velocity="0"/></joint>',
+    )
+    r = load_robot(write(tmp_path, text), humanoid=False)
+    warnings = " | ".join(r.description.warnings)
+    assert "triangle inequality" in warnings and "'cad'" in warnings
+    assert "velocity limit 0" in warnings
+    assert r.velocity_limit.tolist() == [0.0]
 
 
 def test_inertial_is_optional(tmp_path: Path) -> None:

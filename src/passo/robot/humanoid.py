@@ -138,8 +138,17 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
     tol = max(0.003, 0.03 * (zmax - zmin))
     low = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
     low = [lk for lk in low if len(tree.joints_between(tree.root, lk)) >= 3]
-    # keep the topmost link of each chain (a toe below a foot belongs to that foot)
-    feet = [lk for lk in low if not any(o != lk and o in tree.ancestors(lk) for o in low)]
+    # one foot per chain: the lowest candidate, or, within 2 mm of it, the one nearest the
+    # root (a toe below a foot belongs to that foot; a shin above an ankle does not)
+    bottom = {lk: float(link_points[lk][:, 2].min()) for lk in low}
+    feet = []
+    for lk in low:
+        chain = [o for o in low if o == lk or o in tree.ancestors(lk) or lk in tree.ancestors(o)]
+        z_low = min(bottom[o] for o in chain)
+        near = [o for o in chain if bottom[o] <= z_low + 0.002]
+        best = min(near, key=lambda o: len(tree.ancestors(o)))
+        if best not in feet:
+            feet.append(best)
     if len(feet) != 2:
         found = ", ".join(sorted(feet)) or "none"
         raise NotAHumanoid(f"found {len(feet)} foot-like chain end(s) ({found}) instead of 2; "

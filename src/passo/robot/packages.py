@@ -53,7 +53,7 @@ def resolve_uri(uri: str, urdf_dir: Path, roots: Sequence[Path], *, what: str = 
     """
     uri = uri.strip()
     if uri.startswith("package://"):
-        rest = uri[len("package://"):]
+        rest = uri[len("package://"):].lstrip("/")  # some files write package:///NAME/...
         name, _, sub = rest.partition("/")
         if not name or not sub:
             raise URDFError(f"malformed package URI {uri!r}; expected package://NAME/path/to/file")

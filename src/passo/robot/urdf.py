@@ -71,6 +71,7 @@ class URDFDescription:
     root: str
     package_roots: list[Path]
     meshes: list[Path] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def children(self) -> dict[str, list[URDFJoint]]:
@@ -150,35 +151,43 @@ def _expanded_file(source: Path, text: str) -> Path:
     return out
 
 
-def _check_inertial(link: str, el: ET.Element) -> float:
+def _check_inertial(link: str, el: ET.Element, warnings: list[str]) -> float:
+    """The link's mass [kg], after checking it and its inertia.
+
+    Errors: a negative mass; a zero mass with a non-zero inertia; an inertia with a negative
+    principal moment. Accepted as real URDFs write them: a massless frame (mass and inertia
+    all zero) and a point mass (positive mass, zero inertia). A breach of the triangle
+    inequality (``I₁ + I₂ ≥ I₃``, which every rigid body meets) is common in CAD exports, so
+    it is kept as a warning in ``URDFDescription.warnings`` rather than refused.
+    """
     where = f"link {link!r} <inertial>"
     mass_el = el.find("mass")
     if mass_el is None:
         raise URDFError(f"{where}: missing <mass>; give the link a positive mass")
     mass = _attr_float(mass_el, "value", None, where + " <mass>")
-    if mass <= 0.0:
-        raise URDFError(f"{where}: mass {mass} kg is not positive; give every link with an "
-                        "<inertial> a positive mass (or drop the <inertial>)")
     inn = el.find("inertia")
     if inn is None:
         raise URDFError(f"{where}: missing <inertia>")
     keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
     ixx, ixy, ixz, iyy, iyz, izz = (_attr_float(inn, k, 0.0, where + " <inertia>") for k in keys)
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    zero_inertia = float(np.abs(inertia).max()) < 1e-15  # below any real body's moments
+    if mass < 0.0 or (mass == 0.0 and not zero_inertia):
+        raise URDFError(f"{where}: mass {mass} kg is not positive; give every link with an "
+                        "<inertial> a positive mass (or drop the <inertial>)")
     eig = np.linalg.eigvalsh(inertia)
-    if eig[0] <= 0.0:
+    scale = float(np.abs(eig).max())
+    if eig[0] < -max(1e-9 * scale, 1e-15):
         raise URDFError(f"{where}: inertia is not positive definite (principal moments "
                         f"{', '.join(f'{e:.3g}' for e in eig)}); every principal moment must be > 0")
     a, b, c = eig
-    tol = 1e-9 * max(c, 1e-30)
-    if a + b < c - tol:
-        raise URDFError(f"{where}: principal moments {a:.3g}, {b:.3g}, {c:.3g} break the triangle "
-                        "inequality (the two smaller must sum to at least the largest); no rigid "
-                        "body has such an inertia")
+    if not zero_inertia and a + b < c - max(1e-6 * scale, 1e-15):
+        warnings.append(f"{where}: principal moments {a:.3g}, {b:.3g}, {c:.3g} break the triangle "
+                        "inequality (no rigid body has such an inertia)")
     return mass
 
 
-def _parse_joint(el: ET.Element, links: Mapping[str, ET.Element]) -> URDFJoint:
+def _parse_joint(el: ET.Element, links: Mapping[str, ET.Element], warnings: list[str]) -> URDFJoint:
     name = el.get("name")
     if not name:
         raise URDFError("a <joint> has no name")
@@ -216,9 +225,11 @@ def _parse_joint(el: ET.Element, links: Mapping[str, ET.Element]) -> URDFJoint:
             if lower > upper:
                 raise URDFError(f"{where}: lower limit {lower} is above the upper limit {upper}; "
                                 "swap them")
-        if vel <= 0 or eff < 0:
-            raise URDFError(f"{where}: velocity limit must be > 0 and effort limit ≥ 0 "
+        if vel < 0 or eff < 0:
+            raise URDFError(f"{where}: velocity and effort limits must be ≥ 0 "
                             f"(got velocity={vel}, effort={eff})")
+        if vel == 0 and jtype != "fixed":
+            warnings.append(f"{where}: velocity limit 0 (the joint cannot move in a timed trajectory)")
     return URDFJoint(name, jtype, ends[0], ends[1], xyz, rpy, axis, lower, upper, vel, eff)  # type: ignore[arg-type]
 
 
@@ -302,8 +313,9 @@ def read_urdf(
     if not link_els:
         raise URDFError(f"{src}: the robot has no <link>")
     joints: dict[str, URDFJoint] = {}
+    warnings: list[str] = []
     for el in root_el.findall("joint"):
-        j = _parse_joint(el, link_els)
+        j = _parse_joint(el, link_els, warnings)
         if j.name in joints:
             raise URDFError(f"{src}: two joints are named {j.name!r}")
         joints[j.name] = j
@@ -322,7 +334,7 @@ def read_urdf(
         mass = 0.0
         inertial = el.find("inertial")
         if inertial is not None:
-            mass = _check_inertial(lname, inertial)
+            mass = _check_inertial(lname, inertial, warnings)
         for kind in ("visual", "collision"):
             for g in el.findall(f"{kind}/geometry/mesh"):
                 uri = g.get("filename")
@@ -336,4 +348,4 @@ def read_urdf(
                 meshes.append(p)
         links[lname] = URDFLink(lname, len(el.findall("collision")), len(el.findall("visual")), mass)
     xml = ET.tostring(root_el, encoding="unicode")
-    return URDFDescription(name, path, src, xml, links, joints, root, roots, meshes)
+    return URDFDescription(name, path, src, xml, links, joints, root, roots, meshes, warnings)
