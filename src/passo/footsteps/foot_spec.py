@@ -128,7 +128,7 @@ class FootSpec:
     # --- construction ----------------------------------------------------------------------
 
     @classmethod
-    def from_humanoid(cls, spec: Any) -> FootSpec:
+    def from_humanoid(cls, spec: Any, *, name: str | None = None) -> FootSpec:
         """Build from a :class:`~passo.robot.HumanoidSpec` (legs, soles, step limits)."""
         try:
             left, right = spec.legs["left"], spec.legs["right"]
@@ -147,7 +147,7 @@ class FootSpec:
             max_step_down=float(getattr(lim, "max_step_down", 0.0)),
             has_yaw=has_yaw,
             frames={"left": str(left.foot_frame), "right": str(right.foot_frame)},
-            name=str(getattr(spec, "name", "robot")),
+            name=name or str(getattr(spec, "name", "robot")),
         )
 
     @classmethod

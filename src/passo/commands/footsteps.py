@@ -1,0 +1,96 @@
+"""``passo footsteps``: a footstep plan between two robot poses on a world.
+
+Writes ``footsteps.json`` (DESIGN.md contract) and a PNG of the plan on the floor map (beside
+it, same name with ``.png``, unless ``--png`` names another file or ``--no-png``). Exit status 0
+with a plan, 1 when the search ended without one (``infeasible`` / ``timeout``; the file still
+says so), 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
+from passo.errors import InvalidArgument, OutputError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "footsteps",
+        help="footstep plan between two robot poses (ARA* on a footstep lattice)",
+        description="Plan alternating footsteps from the start pose to the goal pose with anytime "
+        "ARA* (Hornung et al.'s footstep planner), and write footsteps.json and a PNG. Exit 0 "
+        "with a plan, 1 without one (infeasible or timeout), 2 on bad input.",
+    )
+    add_world(p)
+    add_robot(p)
+    p.add_argument("--start", required=True, metavar="x,y,yaw", help="start robot pose [m, m, rad]")
+    p.add_argument("--goal", required=True, metavar="x,y,yaw", help="goal robot pose [m, m, rad]")
+    p.add_argument("-o", "--output", required=True, metavar="PLAN.json", help="footsteps.json to write")
+    p.add_argument("--resolution", type=float, default=0.02, metavar="M",
+                   help="floor map cell size [m] when W is a mesh (default 0.02)")
+    p.add_argument("--time-limit", type=float, default=7.0, metavar="S",
+                   help="search budget [s] (default 7, the anchor's)")
+    p.add_argument("--initial-epsilon", type=float, default=8.0, metavar="E",
+                   help="ARA* initial inflation ε (default 8; 1 = optimal A*)")
+    p.add_argument("--first-solution", action="store_true",
+                   help="stop at the first solution (weighted A* with ε = --initial-epsilon)")
+    p.add_argument("--forward", action="store_true", help="search from the start (default: backward)")
+    p.add_argument("--heuristic", default="path_cost",
+                   choices=("euclidean", "euclidean_step", "path_cost"), help="default path_cost")
+    p.add_argument("--collision-check", default="recursive",
+                   choices=("recursive", "circumcircle", "incircle"), help="default recursive")
+    p.add_argument("--cell-size", type=float, default=0.01, metavar="M", help="lattice cell [m] (0.01)")
+    p.add_argument("--angle-bins", type=int, default=64, metavar="N", help="heading bins (64)")
+    p.add_argument("--footstep-set", metavar="FILE", help="footstep set (.json/.yaml, anchor layout)")
+    p.add_argument("--3d", dest="three_d", action="store_true",
+                   help="plan on the height map: flat soles, step up/down within the robot's limits")
+    p.add_argument("--png", metavar="OUT.png", help="where to draw the plan (default: beside -o)")
+    p.add_argument("--no-png", action="store_true", help="do not draw the plan")
+    add_package_path(p)
+    add_seed(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from passo.footsteps import FootSpec, FootstepPlanner, FootstepPlannerParams, load_footstep_set
+    from passo.robot import load_robot
+    from passo.world import load_world
+
+    start = parse_pose2d(args.start, "--start")
+    goal = parse_pose2d(args.goal, "--goal")
+    out = Path(args.output)
+    png = None if args.no_png else Path(args.png) if args.png else out.with_suffix(".png")
+    if png is not None and png.suffix.lower() != ".png":
+        raise InvalidArgument(f"--png must name a .png file, got {str(png)!r}")
+    for path in (out, png):
+        if path is not None and not (path.parent if str(path.parent) else Path(".")).is_dir():
+            raise OutputError(f"output directory does not exist: {path.parent}; create it first")
+    params = FootstepPlannerParams(
+        cell_size=args.cell_size, num_angle_bins=args.angle_bins, collision_check=args.collision_check,
+        heuristic=args.heuristic, initial_epsilon=args.initial_epsilon, time_limit=args.time_limit,
+        until_first_solution=args.first_solution, forward_search=args.forward, three_d=args.three_d,
+    )
+    if not (args.resolution > 0):
+        raise InvalidArgument(f"--resolution must be a positive cell size in metres, got {args.resolution}")
+    robot = load_robot(args.robot, package_paths=args.package_path)
+    spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
+    fset = load_footstep_set(args.footstep_set, spec) if args.footstep_set else None
+    is_bt = str(args.world).lower().endswith(".bt")
+    world = load_world(args.world) if is_bt else load_world(args.world, resolution=args.resolution)
+    floor_map = world.floor_map(resolution=max(args.resolution, float(world.resolution)))
+    planner = FootstepPlanner(floor_map, spec, params, footstep_set=fset)
+    plan = planner.plan(start, goal)
+    if png is not None:
+        from passo.footsteps.plot import plot_footstep_plan
+
+        plot_footstep_plan(plan, floor_map, png, start=start, goal=goal,
+                           title=f"{robot.name} on {world.name}")
+    plan.to_json(out)
+    if plan.found:
+        print(f"{plan.status}: {plan.steps} steps, cost {plan.cost:.3f}, ε {plan.epsilon:g}, "
+              f"{plan.expansions} expansions in {plan.planning_time_s:.2f} s → {out}")
+        return 0
+    print(f"{plan.status}: {plan.message} → {out}")
+    return 1
