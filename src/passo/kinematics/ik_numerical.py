@@ -177,6 +177,9 @@ def _limits(model: pin.Model, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray,
 def _error_and_jacobian(
     model: pin.Model, d: pin.Data, q: np.ndarray, targets: Sequence[Any], fids: list[int]
 ) -> tuple[np.ndarray, np.ndarray]:
+    if len(targets) == 1 and fids[0] >= 0:  # one frame: FK and Jacobian of its chain only
+        J = pin.computeFrameJacobian(model, d, q, fids[0], WORLD_ALIGNED)
+        return _frame_rows(targets[0], d.oMf[fids[0]], J)
     pin.computeJointJacobians(model, d, q)
     errs, jacs = [], []
     for t, fid in zip(targets, fids):
@@ -187,16 +190,40 @@ def _error_and_jacobian(
             jacs.append(t.weight * J[ax])
             continue
         oMf = pin.updateFramePlacement(model, d, fid)
-        J = pin.getFrameJacobian(model, d, fid, WORLD_ALIGNED)
-        if t.position_only:
-            errs.append(t.weight * (t.pose - oMf.translation))
-            jacs.append(t.weight * J[:3])
-        else:
-            R = oMf.rotation
-            e_rot = R @ pin.log3(R.T @ t.pose.rotation)
-            errs.append(t.weight * np.concatenate([t.pose.translation - oMf.translation, e_rot]))
-            jacs.append(t.weight * J)
+        e, J = _frame_rows(t, oMf, pin.getFrameJacobian(model, d, fid, WORLD_ALIGNED))
+        errs.append(e)
+        jacs.append(J)
     return np.concatenate(errs), np.vstack(jacs)
+
+
+def _frame_rows(t: FrameTarget, oMf: pin.SE3, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Kajita's error ``[p_ref − p; R log(Rᵀ R_ref)]`` and Jacobian rows of one frame target."""
+    if t.position_only:
+        return t.weight * (t.pose - oMf.translation), t.weight * J[:3]
+    R = oMf.rotation
+    e = np.empty(6)
+    e[:3] = t.pose.translation - oMf.translation
+    e[3:] = R @ pin.log3(R.T @ t.pose.rotation)
+    if t.weight != 1.0:
+        return t.weight * e, t.weight * J
+    return e, J
+
+
+_PREPARED: dict[tuple, tuple] = {}
+
+
+def _prepare(model: pin.Model, joints: Sequence[str] | None, free_base: bool) -> tuple:
+    """Columns and joint limits of a (model, joints, free_base) problem, cached."""
+    key = (id(model), None if joints is None else tuple(joints), free_base)
+    hit = _PREPARED.get(key)
+    if hit is not None and hit[0] is model:
+        return hit[1:]
+    cols = _columns(model, joints, free_base)
+    lim = _limits(model, cols)
+    if len(_PREPARED) > 256:
+        _PREPARED.clear()
+    _PREPARED[key] = (model, cols, *lim)
+    return (cols, *lim)
 
 
 def solve_ik(
@@ -238,17 +265,16 @@ def solve_ik(
                 f"IK targets must be FrameTarget or ComTarget, got {type(t).__name__}"
             )
     fids = [-1 if isinstance(t, ComTarget) else frame_id(model, t.frame) for t in tlist]
-    cols = _columns(model, joints, free_base)
-    lim_q, lim_lo, lim_hi = _limits(model, cols)
-    if opts.respect_limits and lim_q.size:
-        q[lim_q] = np.clip(q[lim_q], lim_lo, lim_hi)
+    cols, lim_q, lim_lo, lim_hi = _prepare(model, joints, free_base)
+    clamp = opts.respect_limits and lim_q.size > 0
+    if clamp:
+        q[lim_q] = np.minimum(np.maximum(q[lim_q], lim_lo), lim_hi)
     dv = np.zeros(model.nv)
-    eye = np.eye(cols.size)
     best_q, best_err = q.copy(), np.inf
     stall = 0
     for it in range(opts.max_iterations + 1):
         e, J = _error_and_jacobian(model, d, q, tlist, fids)
-        err = float(np.linalg.norm(e))
+        err = float(np.sqrt(e @ e))
         stall = 0 if err < 0.999 * best_err else stall + 1
         if err < best_err:
             best_q, best_err = q.copy(), err
@@ -264,18 +290,18 @@ def solve_ik(
                     step = np.linalg.solve(Jc, e)
                 else:
                     step = np.linalg.lstsq(Jc, e, rcond=1e-10)[0]
-                if not np.all(np.isfinite(step)) or np.linalg.norm(step) > 1e3:
+                if not step @ step < 1e6:  # also catches NaN: (near) singular J
                     step = None
             except np.linalg.LinAlgError:
                 step = None
         if step is None:
             mu = opts.damping + err * err
-            step = np.linalg.solve(Jc.T @ Jc + mu * eye, Jc.T @ e)
+            step = np.linalg.solve(Jc.T @ Jc + mu * np.eye(cols.size), Jc.T @ e)
         dv[:] = 0.0
         dv[cols] = opts.step * step
         q = pin.integrate(model, q, dv)
-        if opts.respect_limits and lim_q.size:
-            q[lim_q] = np.clip(q[lim_q], lim_lo, lim_hi)
+        if clamp:
+            q[lim_q] = np.minimum(np.maximum(q[lim_q], lim_lo), lim_hi)
     at_limit = ""
     if opts.respect_limits and lim_q.size:
         near = np.isclose(best_q[lim_q], lim_lo) | np.isclose(best_q[lim_q], lim_hi)
