@@ -1,0 +1,50 @@
+"""Swing feet: lift, clear what the floor map says is under the path, land flat and still."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from passo.walking.swing import apex_height, smoothstep, swing_profile, swing_trajectory
+from passo.world import FloorMap
+
+SOLE = np.array([[0.05, 0.03], [-0.05, 0.03], [-0.05, -0.03], [0.05, -0.03]])
+
+
+def test_profile_starts_and_ends_still() -> None:
+    tau = np.linspace(0.0, 1.0, 2001)
+    h, lift = swing_profile(tau)
+    d = 1.0 / 2000
+    for f in (h, lift):
+        assert f[0] == 0.0
+        v = np.gradient(f, d)
+        assert abs(v[0]) < 1e-3 and abs(v[-1]) < 1e-3
+    assert h[-1] == 1.0 and lift[-1] == 0.0 and lift.max() == pytest.approx(1.0)
+    assert np.all(np.diff(h) >= -1e-15)
+    assert smoothstep(np.array([0.5]))[0] == pytest.approx(0.5)
+
+
+def test_swing_lands_flat_on_target() -> None:
+    a = np.array([0.0, 0.1, 0.0, 0.0])
+    b = np.array([0.12, 0.1, 0.02, 0.3])
+    traj = swing_trajectory(a, b, np.linspace(0.0, 1.0, 101), apex=0.03)
+    assert traj[0] == pytest.approx(a) and traj[-1] == pytest.approx(b)
+    assert traj[:, 2].max() > 0.03
+
+
+def test_apex_clears_an_obstacle_from_the_height_map() -> None:
+    res = 0.01
+    occ = np.zeros((40, 60), dtype=bool)
+    height = np.zeros((40, 60))
+    height[:, 28:32] = 0.05  # a 5 cm bar across the path at x ∈ [0.28, 0.32)
+    fm = FloorMap.from_occupancy(occ, res, origin=(0.0, 0.0), height=height)
+    a = np.array([0.18, 0.2, 0.0, 0.0])
+    b = np.array([0.42, 0.2, 0.0, 0.0])
+    apex = apex_height(a, b, 0.02, floor_map=fm, sole=SOLE, clearance=0.01)
+    assert apex > 0.05
+    tau = np.linspace(0.0, 1.0, 400)
+    traj = swing_trajectory(a, b, tau, apex)
+    # the sole (its x extent ±0.05 around the centre) is above the bar wherever it overlaps it
+    over = (traj[:, 0] + 0.05 > 0.28) & (traj[:, 0] - 0.05 < 0.32)
+    assert traj[over, 2].min() >= 0.05 + 0.01 - 1e-3
+    assert apex_height(a, b, 0.02) == 0.02  # no map: the step height

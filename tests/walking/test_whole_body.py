@@ -1,0 +1,71 @@
+"""Whole-body walks on both built-in robots with both generators: balance, feet, continuity."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from passo.errors import WalkingError
+from passo.walking import WalkingParams, WholeBodyIK, check_limits, check_zmp, generate
+
+from .conftest import walk_footsteps
+
+CASES = [(r, g) for r in ("robovie-x", "passo-mini") for g in ("lipm", "preview")]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{r}-{g}" for r, g in CASES])
+def test_multibody_zmp_inside_support_polygon_with_5mm_at_every_tick(walks, case) -> None:
+    robot, plan, res = walks[case]
+    zc = check_zmp(robot, plan, res.q, required=0.005)
+    assert zc.fraction_outside == 0.0
+    assert zc.min_margin >= 0.005, f"min margin {zc.min_margin * 1000:.1f} mm"
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{r}-{g}" for r, g in CASES])
+def test_feet_reach_their_planned_poses_within_1mm(walks, case) -> None:
+    robot, plan, res = walks[case]
+    model, data = robot.model, robot.model.createData()
+    for i in range(0, len(plan), 7):
+        pin.framesForwardKinematics(model, data, res.q[i])
+        for side, leg in robot.humanoid.legs.items():
+            T = data.oMf[model.getFrameId(leg.foot_frame)] * leg.T_foot_sole
+            x, y, z, yaw = plan.feet[side][i]
+            assert np.linalg.norm(T.translation - [x, y, z]) < 1e-3
+            assert T.rotation[:, 2] @ [0.0, 0.0, 1.0] > np.cos(1e-3)  # sole flat
+            assert abs(np.arctan2(T.rotation[1, 0], T.rotation[0, 0]) - np.arctan2(np.sin(yaw), np.cos(yaw))) < 1e-3
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{r}-{g}" for r, g in CASES])
+def test_full_model_com_follows_the_plan(walks, case) -> None:
+    robot, plan, res = walks[case]
+    data = robot.model.createData()
+    for i in range(0, len(plan), 11):
+        c = pin.centerOfMass(robot.model, data, res.q[i])
+        assert np.linalg.norm(c - plan.com[i]) < 1e-4
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{r}-{g}" for r, g in CASES])
+def test_joints_continuous_and_within_limits(walks, case) -> None:
+    robot, plan, res = walks[case]
+    traj = res.trajectory
+    lc = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
+    assert lc.position_ok
+    assert lc.velocity_ratio <= 1.0, f"{lc.worst_joint} at {lc.velocity_ratio:.2f} × its velocity limit"
+    assert traj.joint_names == list(robot.joint_names)
+    assert np.all(np.diff(traj.time) > 0)
+    # arms and head hold their standing angles
+    held = [j for j in (*sum(robot.humanoid.arms.values(), ()), *robot.humanoid.head)]
+    for j in held:
+        assert np.allclose(traj.column(j), robot.humanoid.standing.get(j, 0.0), atol=1e-12)
+
+
+def test_step_the_leg_cannot_reach_is_named(robots) -> None:
+    robot = robots["passo-mini"]
+    spec = robot.humanoid
+    steps = walk_footsteps(3, 0.8 * spec.step_limits.max_forward, spec.foot_separation)
+    steps[3] = dict(steps[3], x=steps[3]["x"] + 0.3)  # far beyond the leg
+    wb = WholeBodyIK(robot)
+    plan = generate(steps, spec, WalkingParams(), com_height=wb.default_com_height())
+    with pytest.raises(WalkingError, match=r"step 3 \(left foot to x=0\.4"):
+        wb.solve(plan)
