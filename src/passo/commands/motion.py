@@ -1,0 +1,86 @@
+"""``passo motion``: plan a limb motion with the robot standing at a pose; write path.json."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from passo.commands._common import (
+    add_package_path,
+    add_robot,
+    add_seed,
+    add_world,
+    parse_floats,
+    parse_pose2d,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "motion", help="plan a limb motion (arm, leg, head) around obstacles; writes path.json",
+        description="Plan one or more joint groups of a humanoid standing at --pose, the rest of "
+        "the robot fixed, avoiding the world and self-collision (under the self-collision matrix). "
+        "Plans with batched sphere checks, re-checks the final path exactly, writes path.json "
+        "and a PNG beside it. Planners (OMPL names, case-insensitive): PRM, RRT, RRTConnect, "
+        "pRRT, LazyRRT, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL, RRTstar, PRMstar.",
+    )
+    add_world(p)
+    add_robot(p)
+    p.add_argument("--pose", required=True, metavar="x,y,yaw", help="the robot's stance [m, m, rad]")
+    p.add_argument("--group", required=True, help="planning group, e.g. left_arm (several: left_arm+head)")
+    p.add_argument("--start", required=True, metavar="q,…", help="start joint values of the group [rad]")
+    p.add_argument("--goal", required=True, metavar="q,…", help="goal joint values of the group [rad] (write --goal=-1,0,… when it starts with a minus)")
+    p.add_argument("--planner", default="RRTConnect", help="planner (default RRTConnect)")
+    p.add_argument("--time-limit", type=float, default=5.0, metavar="S", help="planning time [s] (default 5)")
+    p.add_argument("--validity", default="spheres", choices=("spheres", "exact"),
+                   help="planning check: batched spheres with exact fallback (default) or exact only")
+    p.add_argument("--resolution", type=float, default=0.02, metavar="M",
+                   help="voxel size of the world when W is a mesh or built-in [m] (default 0.02)")
+    p.add_argument("--trajectory", metavar="CSV", help="also write the timed trajectory.csv")
+    p.add_argument("--no-png", action="store_true", help="do not write the PNG beside path.json")
+    p.add_argument("-o", "--output", required=True, metavar="path.json", help="output file")
+    add_package_path(p)
+    add_seed(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from passo._io import write_json
+    from passo.errors import OutputError
+    from passo.planning.limb import (
+        LimbOptions,
+        LimbSetup,
+        check_group_values,
+        group_joints,
+        group_space,
+        plan_limb_motion,
+    )
+    from passo.planning.limb_plot import plot_limb_plan
+    from passo.planning.limb_world import resolve_world
+    from passo.robot import load_robot
+
+    out = Path(args.output)
+    if not out.parent.exists() and str(out.parent) not in ("", "."):
+        raise OutputError(f"output directory does not exist: {out.parent}; create it first")
+    options = LimbOptions(planner=args.planner, time_limit=args.time_limit, validity=args.validity)
+    pose = parse_pose2d(args.pose, "--pose")
+    start = parse_floats(args.start, None, "--start")
+    goal = parse_floats(args.goal, None, "--goal")
+    robot = load_robot(args.robot, package_paths=args.package_path)
+    space = group_space(robot, group_joints(robot, args.group))
+    check_group_values(space, start, "--start")
+    check_group_values(space, goal, "--goal")
+    world = resolve_world(args.world, resolution=args.resolution)
+    setup = LimbSetup(robot, world, args.group, base_pose=pose)
+    plan = plan_limb_motion(setup, np.array(start), np.array(goal), options, rng=args.seed)
+    png = out.with_suffix(".png")
+    if not args.no_png:
+        plot_limb_plan(plan, png)
+    if args.trajectory and plan.trajectory is not None:
+        plan.trajectory.to_csv(args.trajectory)
+    write_json(out, plan.to_dict())
+    print(f"{plan.status.value}: {len(plan.path) if plan.path is not None else 0} waypoints, "
+          f"length {plan.to_dict()['length']:.3f} rad, {plan.time_s:.2f} s → {out}")
+    return 0 if plan.status.value == "exact" else 1
