@@ -65,6 +65,8 @@ class SimulationParams:
         stabilizer_gain: ZMP feedback gain [rad/(m s)].
         dcm_gain: DCM feedback gain k in ``p = p_ref + (1 + k/omega)(xi - xi_ref)`` [1/s].
         stabilizer_max_rad: bound on the ankle correction [rad].
+        stabilizer_dt: update interval of the stabilizer [s] (its leaky integrator is slow,
+            ~0.5 s, so 100 Hz is plenty and keeps the run well above realtime).
         settle_time: time the first tick is held before the trajectory plays [s].
         hold_time: time the last tick is held after the trajectory ends [s].
         fall_height_fraction: a fall when the base is lower than this fraction of its planned
@@ -90,9 +92,10 @@ class SimulationParams:
     solimp: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
     feedforward: str = "torque"
     stabilizer: str = "off"
-    stabilizer_gain: float = 4.0
-    dcm_gain: float = 2.0
+    stabilizer_gain: float = 2.0
+    dcm_gain: float = 1.0
     stabilizer_max_rad: float = 0.15
+    stabilizer_dt: float = 0.01
     settle_time: float = 0.3
     hold_time: float = 1.0
     fall_height_fraction: float = 0.6
@@ -109,7 +112,7 @@ class SimulationParams:
             if not (isinstance(v, (int, float)) and math.isfinite(v) and (v >= 0 if lo_ok else v > 0)):
                 raise ScenarioError(f"simulation.{name} must be a finite number {'>=' if lo_ok else '>'} 0, got {v!r}")
 
-        for n in ("timestep", "sample_dt", "fall_tilt_rad", "fall_height_fraction"):
+        for n in ("timestep", "sample_dt", "stabilizer_dt", "fall_tilt_rad", "fall_height_fraction"):
             positive(n)
         for n in ("kp", "kd", "armature", "joint_damping", "stabilizer_gain", "dcm_gain",
                   "stabilizer_max_rad", "settle_time", "hold_time"):

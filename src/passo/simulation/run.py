@@ -132,7 +132,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     total = params.settle_time + (t_end - t0) + params.hold_time
     n_steps = int(np.ceil(total / dt))
     sample_every = max(1, round(params.sample_dt / dt))
-    stab_every = max(1, round(0.005 / dt))
+    stab_every = max(1, round(params.stabilizer_dt / dt))
     stab = None if params.stabilizer == "off" else AnkleStabilizer(
         sim, params.stabilizer, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
         max_rad=params.stabilizer_max_rad)
