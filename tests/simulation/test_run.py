@@ -46,13 +46,14 @@ def test_leaning_far_past_the_feet_is_a_fall(builtin_robot) -> None:
 
 
 def test_stabilizer_reduces_tilt_of_a_slightly_wrong_plan(builtin_robot) -> None:
-    traj = leaning(builtin_robot, 0.03, duration=2.0, ramp=0.5)
+    traj = leaning(builtin_robot, 0.05, duration=2.0, ramp=0.5)
     tilt = {}
     for stab in ("off", "zmp", "dcm"):
-        res, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, stabilizer=stab))
+        params = SimulationParams(keyframes=0, stabilizer=stab, stabilizer_gain=8.0, dcm_gain=2.0)
+        res, _ = simulate_trajectory(builtin_robot, traj, params)
         assert not res.fell
         tilt[stab] = res.max_tilt_rad
-    assert tilt["zmp"] < tilt["off"] and tilt["dcm"] < tilt["off"]
+    assert tilt["zmp"] < tilt["off"] and tilt["dcm"] < 0.95 * tilt["off"]
 
 
 def test_vectorized_contact_forces_match_mujoco(builtin_robot) -> None:
