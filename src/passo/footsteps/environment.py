@@ -67,6 +67,7 @@ class FootstepGraph:
         self._x, self._y = cx, cy
         self._mx = np.floor((cx - checker.origin[0]) / res).astype(np.int64)
         self._my = np.floor((cy - checker.origin[1]) / res).astype(np.int64)
+        heuristic.bind(cx, cy)
         self._ox = cx - (checker.origin[0] + (self._mx + 0.5) * res)
         self._oy = cy - (checker.origin[1] + (self._my + 0.5) * res)
         self.start_edges = self._connect(start, first=True)
@@ -177,19 +178,18 @@ class FootstepGraph:
             if und.any():
                 self._resolve(ok, np.flatnonzero(und), cell * (2 * B) + did, nix, niy, nb)
         ids = cell * (2 * B) + did + new_side
-        x, y = self._x[nix], self._y[niy]
         if self.three_d:
-            z, flat = ck.sole_height(x, y, nb * lat.angle_step)
+            z, flat = ck.sole_height(self._x[nix], self._y[niy], nb * lat.angle_step)
             z0 = self.z.get(s, 0.0)
             dz = (z - z0) if self.forward else (z0 - z)
             ok &= flat & (dz <= self.spec.max_step_up + 1e-9) & (dz >= -self.spec.max_step_down - 1e-9)
             for k, zz in zip(ids[ok].tolist(), z[ok].tolist()):
                 self.z[k] = zz
         if not ok.all():
-            ids, cost, x, y = ids[ok], cost[ok], x[ok], y[ok]
+            ids, cost, nix, niy = ids[ok], cost[ok], nix[ok], niy[ok]
         out_ids = ids.tolist()
         out_cost = cost.tolist()
-        out_h = self.heuristic(x, y).tolist()
+        out_h = self.heuristic.at_cells(nix, niy).tolist()
         link = self.goal_edges if self.forward else self.start_edges
         c = link.get(s)
         if c is not None:
@@ -221,7 +221,7 @@ class FootstepGraph:
             return [], [], []
         ids = np.fromiter(edges.keys(), dtype=np.int64, count=len(edges))
         ix, iy, _, _ = self.lattice.decode_array(ids)
-        hs = self.heuristic(self._x[ix], self._y[iy]).tolist() if len(ids) else []
+        hs = self.heuristic.at_cells(ix, iy).tolist() if len(ids) else []
         out_ids, out_cost = ids.tolist(), list(edges.values())
         if self.direct is not None:
             out_ids.append(self.target)

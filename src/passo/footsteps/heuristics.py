@@ -97,6 +97,30 @@ class Heuristic:
             grid[passable] = dist
         self.grid = grid
 
+    def bind(self, x_centres: NDArray[np.float64], y_centres: NDArray[np.float64]) -> None:
+        """Precompute lookups for a lattice whose cell centres are ``x_centres`` × ``y_centres``.
+
+        After this :meth:`at_cells` evaluates ``h`` from lattice indices with a handful of
+        numpy operations: the Euclidean part uses the target centroid ``m`` and radius ``ρ``
+        (``min_k |p - t_k| ≥ |p - m| - ρ``, a slightly weaker but cheaper bound).
+        """
+        self._lx, self._ly = np.asarray(x_centres, float), np.asarray(y_centres, float)
+        self._m = self.targets.mean(axis=0)
+        self._rho = float(np.hypot(*(self.targets - self._m).T).max())
+        if self.grid is not None:
+            H, W = self.grid.shape
+            self._hx = np.clip(np.floor((self._lx - self.origin[0]) / self.cell).astype(np.int64), 0, W - 1)
+            self._hy = np.clip(np.floor((self._ly - self.origin[1]) / self.cell).astype(np.int64), 0, H - 1)
+            g = self.grid - self.cell * math.sqrt(2)
+            self._g = np.where(np.isfinite(g), g, -np.inf)
+
+    def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64]) -> NDArray[np.float64]:
+        """``h`` at lattice cells (after :meth:`bind`)."""
+        e = np.hypot(self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]) - self._rho
+        if self.grid is not None:
+            e = np.maximum(e, self._g[self._hy[iy], self._hx[ix]])
+        return np.maximum(e, 0.0) * self.factor
+
     def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
         """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""
         x = np.asarray(x, dtype=float)
