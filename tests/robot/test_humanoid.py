@@ -101,3 +101,23 @@ def test_one_legged_robot_is_not_a_humanoid(tmp_path: Path) -> None:
     text = text.replace("</robot>", link("tail", (0.01, 0.01, 0.01)) + joint("tail_j", "pelvis", "tail") + "</robot>")
     with pytest.raises(NotAHumanoid, match="instead of 2"):
         load_robot(write(tmp_path, text))
+
+
+def test_a_robot_whose_root_faces_minus_x(tmp_path: Path) -> None:
+    """Some URDFs (iCub) have the root's x pointing backwards: the knee's bend tells."""
+    turned = link("base", None) + joint("base_fixed", "base", "pelvis", "fixed", rpy="0 0 3.141592653589793")
+    r = load_robot(write(tmp_path, biped(extra=turned)))
+    h = r.humanoid
+    assert r.description.root == "base"
+    assert h.legs["left"].foot_frame == "l_foot"  # at the root's -y, the robot's left
+    data = r.new_data()
+    pin.framesForwardKinematics(r.model, data, r.q_standing)
+    soles = {s: data.oMf[r.frame_id(leg.foot_frame)] * leg.T_foot_sole for s, leg in h.legs.items()}
+    assert soles["left"].translation[1] > 0 > soles["right"].translation[1]
+    for T in soles.values():
+        assert T.rotation == pytest.approx(np.eye(3), abs=1e-6)  # sole x = forward = world +x
+        assert abs(T.translation[2]) < 1e-9
+    # the toes (sole centre ahead of the ankle by 0.01 m) point to world +x
+    ankle = data.oMf[r.frame_id("l_foot")].translation
+    assert soles["left"].translation[0] - ankle[0] == pytest.approx(0.01, abs=2e-3)
+    assert h.standing["l_knee"] > 0.2

@@ -24,10 +24,10 @@ def link(name: str, box: tuple[float, float, float] | None = (0.1, 0.1, 0.1),
 
 
 def joint(name: str, parent: str, child: str, kind: str = "revolute", xyz: tuple[float, float, float] = (0, 0, 0),
-          axis: str = "0 1 0", lower: float = -1.0, upper: float = 1.0) -> str:
+          axis: str = "0 1 0", lower: float = -1.0, upper: float = 1.0, rpy: str = "0 0 0") -> str:
     lim = f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/>' if kind in ("revolute", "prismatic") else ""
     ax = f'<axis xyz="{axis}"/>' if kind != "fixed" else ""
-    return (f'<joint name="{name}" type="{kind}"><origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/>'
+    return (f'<joint name="{name}" type="{kind}"><origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{rpy}"/>'
             f'<parent link="{parent}"/><child link="{child}"/>{ax}{lim}</joint>')
 
 

@@ -22,6 +22,7 @@ from passo.robot.humanoid import (
     sole_from_points,
     step_limits_for,
 )
+from passo.robot.leg_analysis import find_knee, forward_sign, joint_axis_world, knee_bend
 from passo.robot.standing import LegChain, solve_standing
 
 if TYPE_CHECKING:
@@ -40,37 +41,39 @@ def link_tree(robot: Robot) -> Tree:
     return Tree(desc.root, parent, pj, children, actuated)
 
 
-def _joint_axis_world(robot: Robot, data: pin.Data, joint: str) -> np.ndarray:
-    j = robot.description.joints[joint]
-    axis = np.asarray(j.axis, float)
-    axis = axis / np.linalg.norm(axis)
-    return data.oMi[robot.model.getJointId(joint)].rotation @ axis
-
-
-def _knee(robot: Robot, data: pin.Data, joints: list[str], foot_frame: int) -> str | None:
-    """The pitch joint (axis along y) farthest from both the hip and the foot."""
-    hip = data.oMi[robot.model.getJointId(joints[0])].translation
-    foot = data.oMf[foot_frame].translation
-    best, best_d = None, 0.2 * float(np.linalg.norm(hip - foot))
-    for j in joints:
-        if robot.description.joints[j].type not in ("revolute", "continuous"):
-            continue
-        if abs(_joint_axis_world(robot, data, j)[1]) < 0.9:
-            continue
-        p = data.oMi[robot.model.getJointId(j)].translation
-        d = min(float(np.linalg.norm(p - hip)), float(np.linalg.norm(p - foot)))
-        if d > best_d:
-            best, best_d = j, d
-    return best
-
-
 def _check_frame(robot: Robot, name: str) -> None:
     if not robot.model.existFrame(name):
         raise FrameNotFound(name, [f.name for f in robot.model.frames])
 
 
+def _sole(robot: Robot, side: str, foot: str, pts: dict[str, np.ndarray], T_world_foot: pin.SE3,
+          R_world_sole: np.ndarray, over: dict[str, Any]) -> tuple[pin.SE3, tuple[float, float]]:
+    """``T_foot_sole`` and sole size of one foot, from its geometry and the overrides."""
+    if foot in pts:
+        try:
+            T_foot_sole, size = sole_from_points(pts[foot], T_world_foot, R_world_sole, link=foot)
+        except NotAHumanoid:
+            if "sole" not in over:
+                raise
+            T_foot_sole, size = lowest_point_sole(pts[foot], T_world_foot, R_world_sole), (0.0, 0.0)
+    elif "sole" in over:
+        T_foot_sole, size = T_world_foot.actInv(pin.SE3(R_world_sole, T_world_foot.translation)), (0.0, 0.0)
+    else:
+        raise NotAHumanoid(f"foot {foot!r} has no collision geometry to find the sole from; "
+                           f"give [legs.{side}] sole = [length, width] in an override file")
+    if "sole" in over:
+        size = (float(over["sole"][0]), float(over["sole"][1]))
+    if "sole_center" in over:
+        T_foot_sole = pin.SE3(T_foot_sole.rotation, np.asarray(over["sole_center"], float))
+    return T_foot_sole, size
+
+
 def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[HumanoidSpec, np.ndarray]:
     """The humanoid description and standing configuration of ``robot``.
+
+    The robot's heading (the root's +x or −x, :func:`passo.robot.leg_analysis.forward_sign`)
+    decides which leg is left (+y of the heading) and the soles' x axes; ``q_standing`` turns
+    the root so that the robot faces the world's +x.
 
     Raises:
         NotAHumanoid: no two legs with feet (the message says what was looked for).
@@ -83,7 +86,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
     pin.framesForwardKinematics(model, data, q0)
     pts = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     leg_over = dict(overrides.get("legs", {}))
-    feet = {s: leg_over.get(s, {}).get("foot_frame") for s in SIDES}
+    given = {s: leg_over.get(s, {}).get("foot_frame") for s in SIDES}
+    feet = dict(given)
     if not all(feet.values()):
         found = find_feet(tree, pts)
         feet = {s: feet[s] or found[s] for s in SIDES}
@@ -96,47 +100,54 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
         pelvis = common_ancestor(tree, feet["left"], feet["right"])
     _check_frame(robot, pelvis)
 
-    legs: dict[str, LegSpec] = {}
-    chains: list[LegChain] = []
-    leg_joints: dict[str, list[str]] = {}
-    for side in SIDES:
-        over = leg_over.get(side, {})
-        foot = feet[side]
-        joints = list(over.get("joints") or tree.joints_between(pelvis, foot))
+    def leg_joints_of(side: str, foot: str) -> list[str]:
+        joints = list(leg_over.get(side, {}).get("joints") or tree.joints_between(pelvis, foot))
         for j in joints:
             if j not in robot.joint_names:
                 raise FrameNotFound(j, robot.joint_names, kind="leg joint")
         if len(joints) < 3:
             raise NotAHumanoid(f"the {side} leg ({pelvis} → {foot}) has {len(joints)} actuated "
                                "joints; a leg needs at least 3")
+        return joints
+
+    # which way the robot faces: from the knees (and the soles' offsets), see leg_analysis
+    knees: dict[str, str | None] = {}
+    offsets = []
+    for side in SIDES:
+        joints = leg_joints_of(side, feet[side])
+        fid = robot.frame_id(feet[side])
+        knees[side] = find_knee(robot, data, joints, fid)
+        if feet[side] in pts:
+            p = pts[feet[side]]
+            sole_x = 0.5 * (p[:, 0].min() + p[:, 0].max())
+            offsets.append(float(sole_x - data.oMi[model.getJointId(joints[-1])].translation[0]))
+    knee_list = [(robot.joint_q_index(k), robot.frame_id(feet[s])) for s, k in knees.items() if k]
+    forward = forward_sign(model, q0, knee_list, offsets)
+    if forward < 0 and not any(given.values()):
+        feet = {"left": feet["right"], "right": feet["left"]}
+        knees = {"left": knees["right"], "right": knees["left"]}
+    R_heading = pin.utils.rpyToMatrix(0.0, 0.0, 0.0 if forward > 0 else np.pi)  # root → heading
+
+    legs: dict[str, LegSpec] = {}
+    chains: list[LegChain] = []
+    leg_joints: dict[str, list[str]] = {}
+    for side in SIDES:
+        over = leg_over.get(side, {})
+        foot = feet[side]
+        joints = leg_joints_of(side, foot)
         fid = robot.frame_id(foot)
-        T_world_foot = data.oMf[fid]
-        if foot in pts:
-            try:
-                T_foot_sole, size = sole_from_points(pts[foot], T_world_foot, link=foot)
-            except NotAHumanoid:
-                if "sole" not in over:
-                    raise
-                T_foot_sole, size = lowest_point_sole(pts[foot], T_world_foot), (0.0, 0.0)
-        elif "sole" in over:
-            T_foot_sole, size = pin.SE3.Identity(), (0.0, 0.0)
-        else:
-            raise NotAHumanoid(f"foot {foot!r} has no collision geometry to find the sole from; "
-                               f"give [legs.{side}] sole = [length, width] in an override file")
-        if "sole" in over:
-            size = (float(over["sole"][0]), float(over["sole"][1]))
-        if "sole_center" in over:
-            T_foot_sole = pin.SE3(T_foot_sole.rotation, np.asarray(over["sole_center"], float))
+        T_foot_sole, size = _sole(robot, side, foot, pts, data.oMf[fid], R_heading, over)
         hip = over.get("hip_frame", joints[0])
         _check_frame(robot, hip)
         legs[side] = LegSpec(side, tuple(joints), hip, foot, T_foot_sole, size)
         leg_joints[side] = joints
-        knee = _knee(robot, data, joints, fid)
+        knee = knees[side]
+        kiq = robot.joint_q_index(knee) if knee else None
         chains.append(LegChain(
             iq=np.array([robot.joint_q_index(j) for j in joints]),
             iv=np.array([robot.joint_v_index(j) for j in joints]),
-            foot_frame=fid, T_foot_sole=T_foot_sole,
-            knee_iq=robot.joint_q_index(knee) if knee else None,
+            foot_frame=fid, T_foot_sole=T_foot_sole, knee_iq=kiq,
+            knee_start=knee_bend(model, q0, kiq, fid, forward) if kiq is not None else 0.0,
         ))
 
     T_sole0 = {s: data.oMf[robot.frame_id(legs[s].foot_frame)] * legs[s].T_foot_sole for s in SIDES}
@@ -156,28 +167,29 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
                 "give the leg joints' standing values in an override file (standing = {joint = value})")
     for j, v in standing_over.items():
         q[robot.joint_q_index(j)] = float(v)
+    # place the root: soles' midpoint at the origin on z = 0, the robot facing +x
     pin.framesForwardKinematics(model, data, q)
     soles = {s: data.oMf[robot.frame_id(legs[s].foot_frame)] * legs[s].T_foot_sole for s in SIDES}
     mid = (soles["left"].translation + soles["right"].translation) / 2
-    z_sole = min(soles[s].translation[2] for s in SIDES)
-    q[0:3] = q[0:3] - np.array([mid[0], mid[1], z_sole])
-    q[3:7] = [0.0, 0.0, 0.0, 1.0]
+    mid[2] = min(soles[s].translation[2] for s in SIDES)
+    T_world_root = pin.SE3(R_heading.T, -R_heading.T @ mid)
+    q[:7] = pin.SE3ToXYZQUAT(T_world_root)
     pin.framesForwardKinematics(model, data, q)
     pts_std = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     vis_std = link_points_world(model, data, robot.visual_model, robot.geometry_link(robot.visual_model))
     height = max(float(p[:, 2].max()) for p in [*pts_std.values(), *vis_std.values()])
+    soles = {s: data.oMf[robot.frame_id(legs[s].foot_frame)] * legs[s].T_foot_sole for s in SIDES}
     foot_sep = float(np.linalg.norm((soles["left"].translation - soles["right"].translation)[:2]))
 
-    # arms and head
+    # arms and head, sides seen in the heading frame
     pin.framesForwardKinematics(model, data, q0)
-    link_y = {}
+    link_y, link_z = {}, {}
     for lk in tree.children:
-        if lk in pts:
-            link_y[lk] = float(pts[lk][:, 1].mean())
-        elif model.existFrame(lk):
-            link_y[lk] = float(data.oMf[model.getFrameId(lk)].translation[1])
-    half = 0.25 * abs(T_sole0["left"].translation[1] - T_sole0["right"].translation[1])
-    arms, head, limb_chains = find_limbs(tree, leg_joints, pelvis, link_y, half)
+        if model.existFrame(lk):
+            p = data.oMf[model.getFrameId(lk)].translation
+            link_y[lk], link_z[lk] = float((R_heading @ p)[1]), float(p[2])
+    half = 0.25 * abs((R_heading @ (T_sole0["left"].translation - T_sole0["right"].translation))[1])
+    arms, head, limb_chains = find_limbs(tree, leg_joints, pelvis, link_y, half, link_z)
     arm_over = dict(overrides.get("arms", {}))
     arms = {s: tuple(arm_over.get(s, arms[s])) for s in SIDES}
     head = tuple(overrides.get("head", head))
@@ -187,14 +199,14 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
 
     yaw_range = None
     for side in SIDES:
-        yaw_j = [j for j in legs[side].joints if abs(_joint_axis_world(robot, data, j)[2]) > 0.9
+        yaw_j = [j for j in legs[side].joints if abs(joint_axis_world(robot, data, j)[2]) > 0.9
                  and robot.description.joints[j].type in ("revolute", "continuous")]
         if not yaw_j:
             yaw_range = None
             break
         if side == "left":
             i = robot.joint_names.index(yaw_j[0])
-            sign = np.sign(_joint_axis_world(robot, data, yaw_j[0])[2])
+            sign = np.sign(joint_axis_world(robot, data, yaw_j[0])[2])
             lo, hi = robot.lower[i] * sign, robot.upper[i] * sign
             yaw_range = (float(min(lo, hi)), float(max(lo, hi)))
     limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range)

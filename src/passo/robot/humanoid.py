@@ -10,7 +10,7 @@ geometry: the points within 1 mm of its lowest point give the rectangle (length 
 width along y of the world at the neutral configuration) and its centre the sole frame
 ``T_foot_sole``; that face must span at least half the foot's footprint each way (a sphere
 or a rounded foot has no sole: give it in the override file). The **arms** and **head** are the actuated joints that drive only the rigid
-end links of one side (left, right, or the middle, for the head).
+end links of one side (left, right, or the middle, for the head) — see :func:`find_limbs`.
 
 Step limits are scaled from the leg length after the footstep planner for the Nao (Garimort
 & Hornung 2011: forward 0.08 m, backward 0.04 m for a leg of about 0.22 m), and turning is
@@ -167,28 +167,34 @@ def common_ancestor(tree: Tree, a: str, b: str) -> str:
     return next(lk for lk in tree.ancestors(a) if lk in above_b)
 
 
-def sole_from_points(points_world: np.ndarray, T_world_foot: pin.SE3, *, link: str) -> tuple[pin.SE3, tuple[float, float]]:
-    """The sole frame ``T_foot_sole`` and size (length, width) from the foot's world points."""
+def sole_from_points(points_world: np.ndarray, T_world_foot: pin.SE3, R_world_sole: np.ndarray, *,
+                     link: str) -> tuple[pin.SE3, tuple[float, float]]:
+    """The sole frame ``T_foot_sole`` and size (length, width) from the foot's world points.
+
+    ``R_world_sole`` is the sole frame's orientation at the neutral configuration: z up, x the
+    robot's forward direction; the rectangle is taken along its axes.
+    """
     z0 = float(points_world[:, 2].min())
-    bottom = points_world[points_world[:, 2] <= z0 + 1e-3]
+    local = points_world @ R_world_sole  # coordinates along the sole's axes
+    bottom = local[points_world[:, 2] <= z0 + 1e-3]
     lo, hi = bottom[:, :2].min(axis=0), bottom[:, :2].max(axis=0)
     size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
-    extent = points_world[:, :2].max(axis=0) - points_world[:, :2].min(axis=0)
+    extent = local[:, :2].max(axis=0) - local[:, :2].min(axis=0)
     if min(size) < 0.005 or size[0] < 0.5 * extent[0] or size[1] < 0.5 * extent[1]:
         raise NotAHumanoid(f"foot link {link!r} has no flat bottom face (its lowest face is "
                            f"{size[0]:.3f} x {size[1]:.3f} m); give the sole size in an override "
                            "file ([legs.left] sole = [length, width])")
-    centre = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, z0])
-    T_world_sole = pin.SE3(np.eye(3), centre)
-    return T_world_foot.actInv(T_world_sole), size
+    centre = R_world_sole @ np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0.0])
+    centre[2] = z0
+    return T_world_foot.actInv(pin.SE3(R_world_sole, centre)), size
 
 
-def lowest_point_sole(points_world: np.ndarray, T_world_foot: pin.SE3) -> pin.SE3:
+def lowest_point_sole(points_world: np.ndarray, T_world_foot: pin.SE3, R_world_sole: np.ndarray) -> pin.SE3:
     """``T_foot_sole`` at the middle of the foot's lowest points (for a sole size given by hand)."""
     z0 = float(points_world[:, 2].min())
     bottom = points_world[points_world[:, 2] <= z0 + 1e-3]
     centre = np.array([*bottom[:, :2].mean(axis=0), z0])
-    return T_world_foot.actInv(pin.SE3(np.eye(3), centre))
+    return T_world_foot.actInv(pin.SE3(R_world_sole, centre))
 
 
 def side_of(y: float, half_width: float) -> str:
@@ -201,50 +207,68 @@ def side_of(y: float, half_width: float) -> str:
 
 
 def find_limbs(
-    tree: Tree, legs: dict[str, list[str]], pelvis: str, link_y: dict[str, float], half_width: float
+    tree: Tree, legs: dict[str, list[str]], pelvis: str, link_y: dict[str, float], half_width: float,
+    link_z: dict[str, float] | None = None,
 ) -> tuple[dict[str, tuple[str, ...]], tuple[str, ...], dict[str, tuple[str, str]]]:
-    """Arms (left, right) and head joints, and the (base, tip) link of each limb chain."""
+    """Arms (left, right) and head joints, and the (base, tip) link of each limb chain.
+
+    The upper body's branch link ``B`` is the deepest link above every non-leg end link (a
+    link moved by an actuated joint with nothing actuated below it), moved up while it has a
+    single limb. Each child subtree of ``B`` that holds actuated joints is a limb; its side
+    is that of the mean lateral position of its links; its chain goes from ``B`` to the
+    deepest link above all its end links (the hand above the fingers, the head above the
+    eyes). The left and right limbs with most joints are the arms, the highest middle limb
+    is the head.
+    """
+    link_z = link_z or {}
     leg_joints = {j for js in legs.values() for j in js}
     leg_links: set[str] = set()
     for lk, j in tree.parent_joint.items():
         if j in leg_joints:
             leg_links.update(tree.subtree(lk))
-    # end links: moved by an actuated joint, with nothing actuated below them
-    ends = []
-    for lk in tree.parent_joint:
-        if lk in leg_links or tree.parent_joint[lk] not in tree.actuated:
-            continue
-        below = [c for c in tree.subtree(lk) if c != lk]
-        if not any(tree.parent_joint[c] in tree.actuated for c in below):
-            ends.append(lk)
-    end_side = {lk: side_of(link_y.get(lk, 0.0), half_width) for lk in ends}
-    groups: dict[str, list[str]] = {"left": [], "right": [], "middle": []}
-    chains: dict[str, tuple[str, str]] = {}
-    for side in groups:
-        tips = [lk for lk in ends if end_side[lk] == side]
-        if not tips:
-            continue
-        exclusive: list[str] = []
-        for lk, j in tree.parent_joint.items():
-            if j not in tree.actuated or j in leg_joints:
-                continue
-            sub_ends = [e for e in tree.subtree(lk) if e in end_side]
-            if sub_ends and all(end_side[e] == side for e in sub_ends):
-                exclusive.append(lk)
-        if not exclusive:
-            continue
-        depth = {lk: len(tree.ancestors(lk)) for lk in exclusive}
-        exclusive.sort(key=lambda lk: depth[lk])
-        top = exclusive[0]
+
+    def actuated_below(lk: str) -> bool:
+        return any(tree.parent_joint.get(c) in tree.actuated for c in tree.subtree(lk) if c != lk)
+
+    ends = [lk for lk, j in tree.parent_joint.items()
+            if lk not in leg_links and j in tree.actuated and not actuated_below(lk)]
+    arms: dict[str, tuple[str, ...]] = {"left": (), "right": ()}
+    if not ends:
+        return arms, (), {}
+    branch = ends[0]
+    for e in ends[1:]:
+        branch = common_ancestor(tree, branch, e)
+
+    def limbs_of(b: str) -> list[str]:
+        return [c for c in tree.children.get(b, []) if c not in leg_links
+                and (tree.parent_joint[c] in tree.actuated or actuated_below(c))]
+
+    while len(limbs_of(branch)) < 2 and branch != pelvis and branch in tree.parent:
+        branch = tree.parent[branch]
+    found: dict[str, list[tuple[int, float, tuple[str, ...], str]]] = {"left": [], "right": [], "middle": []}
+    for child in limbs_of(branch):
+        sub = tree.subtree(child)
+        tips = [e for e in ends if e in sub] or [child]
         tip = tips[0]
         for t in tips[1:]:
             tip = common_ancestor(tree, tip, t)
-        base = tree.parent[top]
-        groups[side] = [tree.parent_joint[lk] for lk in exclusive]
-        chains[side] = (base, tip)
-    arms = {"left": tuple(groups["left"]), "right": tuple(groups["right"])}
-    chain_names = {"left": "left_arm", "right": "right_arm", "middle": "head"}
-    return arms, tuple(groups["middle"]), {chain_names[k]: v for k, v in chains.items()}
+        joints = tuple(tree.joints_between(branch, tip))
+        if not joints:
+            continue
+        ys = [link_y[lk] for lk in sub if lk in link_y]
+        side = side_of(float(np.mean(ys)) if ys else 0.0, half_width)
+        found[side].append((len(joints), link_z.get(tip, 0.0), joints, tip))
+    chains: dict[str, tuple[str, str]] = {}
+    for side in ("left", "right"):
+        if found[side]:
+            _, _, joints, tip = max(found[side], key=lambda f: f[0])
+            arms[side] = joints
+            chains[f"{side}_arm"] = (branch, tip)
+    head: tuple[str, ...] = ()
+    if found["middle"]:
+        _, _, head, tip = max(found["middle"], key=lambda f: f[1])
+        chains["head"] = (branch, tip)
+    return arms, head, chains
 
 
 def step_limits_for(leg_length: float, foot_separation: float, sole_width: float,

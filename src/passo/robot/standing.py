@@ -5,8 +5,8 @@ A small damped least-squares solve (Levenberg–Marquardt on the 6-D pose error 
 over the leg joints only, with the root fixed. The targets are the soles' poses at the
 neutral (straight-leg) configuration, raised by ``bend`` × leg length towards the hips and
 shifted along x so that the centre of mass lies above the midpoint of the two sole centres.
-The straight leg is singular for a vertical move, so the solve starts from a bent knee: the
-pitch joint between hip and ankle, turned the way that moves the ankle backwards.
+The straight leg is singular for a vertical move, so the solve starts from a bent knee
+(:func:`passo.robot.leg_analysis.knee_bend`).
 The general inverse kinematics lives in :mod:`passo.kinematics`; this one only has to find a
 pose once when a robot is loaded.
 """
@@ -28,23 +28,7 @@ class LegChain:
     foot_frame: int
     T_foot_sole: pin.SE3
     knee_iq: int | None  # q index of the knee, None when the leg has no pitch joint in between
-
-
-def knee_seed(model: pin.Model, data: pin.Data, q0: np.ndarray, leg: LegChain, angle: float = 0.5) -> float:
-    """A knee angle [rad] of magnitude ≤ ``angle`` that moves the ankle backwards (−x), within limits."""
-    if leg.knee_iq is None:
-        return 0.0
-    lo, hi = model.lowerPositionLimit[leg.knee_iq], model.upperPositionLimit[leg.knee_iq]
-    pin.framesForwardKinematics(model, data, q0)
-    x0 = data.oMf[leg.foot_frame].translation[0]
-    q = q0.copy()
-    q[leg.knee_iq] = q0[leg.knee_iq] + 0.1
-    pin.framesForwardKinematics(model, data, q)
-    sign = 1.0 if data.oMf[leg.foot_frame].translation[0] < x0 else -1.0
-    room = hi - q0[leg.knee_iq] if sign > 0 else q0[leg.knee_iq] - lo
-    if room < 0.05:  # that way is blocked by the limit: bend the other way
-        sign, room = -sign, (q0[leg.knee_iq] - lo if sign > 0 else hi - q0[leg.knee_iq])
-    return float(q0[leg.knee_iq] + sign * min(angle, 0.8 * room))
+    knee_start: float = 0.0  # the knee's value to start from (bent, see passo.robot.leg_analysis)
 
 
 def solve_standing(
@@ -73,7 +57,7 @@ def solve_standing(
     q = q0.copy()
     for lg in legs:
         if lg.knee_iq is not None:
-            q[lg.knee_iq] = knee_seed(model, data, q0, lg)
+            q[lg.knee_iq] = lg.knee_start
     lo, hi = model.lowerPositionLimit, model.upperPositionLimit
     residual = np.inf
     for _ in range(4):  # move the feet under the CoM, then solve again
