@@ -103,9 +103,10 @@ class FloorMap:
         # Distance from each cell centre to the nearest blocked cell centre [m] (Maurer EDT).
         blocked = self.blocked
         if blocked.any():
-            self.distance: NDArray[np.float64] = ndimage.distance_transform_edt(
-                ~blocked, sampling=self.resolution
-            ).astype(float)
+            # In cells, then scaled: the grid is isotropic, and scipy is faster without sampling.
+            d = ndimage.distance_transform_edt(~blocked)
+            d *= self.resolution
+            self.distance: NDArray[np.float64] = d
         else:
             self.distance = np.full(occ.shape, np.inf)
         for a in (self.occupancy, self.height, self.distance, self.origin):

@@ -1,0 +1,218 @@
+"""The world: where it came from, its octree, its floor, and the views other stages need.
+
+``load_world`` turns a mesh file, an OctoMap ``.bt`` or a built-in world name into a
+:class:`World` (binvox → binvox2bt → octomap_server of the thesis, ch. 4, in one call).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from passo.errors import FileMissing, InvalidArgument, UnknownName, UnsupportedFormat
+from passo.progress import stage
+from passo.world.boxes import cubes_to_boxes
+from passo.world.builtin import BUILTIN_WORLDS, builtin_world_mesh
+from passo.world.floor_map import FloorMap
+from passo.world.floor_projection import project_floor
+from passo.world.mesh_io import MESH_FORMATS, check_bbox, crop_mesh, load_mesh
+from passo.world.octree import OccupancyOctree
+from passo.world.voxelize import check_memory, check_resolution, voxelize_surface
+
+DEFAULT_BAND_HEIGHT = 0.4  # [m] the built-in robot's height (0.35 m) and a margin
+_FLOOR_AREA_SHARE = 0.25  # a horizontal layer covering this share of the xy bounds is a floor
+_FLOOR_SLAB = 0.15  # [m] layers this close above the lowest floor layer belong to the same slab
+
+
+@dataclass
+class World:
+    """A world model.
+
+    Attributes:
+        name: Built-in name or file name.
+        octree: The occupancy octree (``.octree.tree`` is the ``octomap.OcTree``).
+        mesh: The mesh it was voxelized from (``None`` for a ``.bt``).
+        bounds: ``(2, 3)`` min/max corner [m] (the mesh's, else the octree's known leaves').
+        floor_z: Height of the floor [m]: the top of the floor's voxels, or the lowest point.
+        has_floor: Whether the floor is in the model (else a ground plane at ``floor_z`` is
+            assumed under every floor map cell, as Gazebo's ground plane under Willow Garage).
+    """
+
+    name: str
+    octree: OccupancyOctree
+    mesh: trimesh.Trimesh | None
+    bounds: NDArray[np.float64]
+    floor_z: float = 0.0
+    has_floor: bool = False
+    source: str = ""
+    _boxes: NDArray[np.float64] | None = field(default=None, repr=False)
+
+    @property
+    def resolution(self) -> float:
+        """Voxel size of the octree [m]."""
+        return self.octree.resolution
+
+    @property
+    def tree(self) -> Any:
+        """The raw ``octomap.OcTree``."""
+        return self.octree.tree
+
+    def default_z_band(self) -> tuple[float, float]:
+        """``(floor_z, floor_z + 0.4)``: the band a ~0.35 m robot's body occupies [m]."""
+        return (self.floor_z, self.floor_z + DEFAULT_BAND_HEIGHT)
+
+    def floor_map(self, resolution: float = 0.02, z_band: tuple[float, float] | None = None,
+                  unknown: str = "occupied") -> FloorMap:
+        """The 2-D floor map for the heights ``z_band`` (default :meth:`default_z_band`).
+
+        See :mod:`passo.world.floor_projection` for what each cell means.
+        """
+        r = check_resolution(resolution)
+        band = self.default_z_band() if z_band is None else (float(z_band[0]), float(z_band[1]))
+        if not band[0] < band[1]:
+            raise InvalidArgument(f"z band must have z_min < z_max, got {band}")
+        c, s, o = self.octree.leaves()
+        return project_floor(c, s, o, resolution=r, xy_bounds=self.bounds[:, :2], z_band=band,
+                             ground_z=None if self.has_floor else self.floor_z, unknown=unknown)
+
+    def occupied_boxes(self) -> NDArray[np.float64]:
+        """Occupied space as merged axis-aligned boxes ``(N, 6)``: ``cx, cy, cz, sx, sy, sz`` [m]."""
+        if self._boxes is None:
+            c, s = self.octree.occupied_leaves()
+            self._boxes = cubes_to_boxes(c, s, self.resolution)
+        return self._boxes
+
+    def occupied_centers(self, depth: int | None = None) -> tuple[NDArray[np.float64], float]:
+        """Centres ``(N, 3)`` [m] of occupied cells at ``depth`` (default: voxels), cell size [m]."""
+        return self.octree.occupied_centers(depth=depth)
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the octree as an OctoMap ``.bt`` file."""
+        self.octree.write(path)
+
+    def invalidate(self) -> None:
+        """Forget cached views after editing ``octree`` (point clouds, boxes)."""
+        self._boxes = None
+
+
+def fill_interiors(keys: NDArray[np.int64], *, max_bytes: int | None = None,
+                   resolution: float = 1.0) -> NDArray[np.int64]:
+    """Voxels ``keys`` plus every voxel enclosed by them (not reachable from outside).
+
+    Free space is labelled in 6-connected components (``scipy.ndimage.label``) on a dense grid
+    one voxel larger than the voxels' bounds; components not touching its border are interiors.
+    """
+    if len(keys) == 0:
+        return keys
+    lo = keys.min(axis=0) - 1
+    shape = keys.max(axis=0) - lo + 2
+    check_memory(int(np.prod(shape)) // 12, resolution, "filling interiors (a dense grid)", max_bytes)
+    solid = np.zeros(tuple(int(x) for x in shape), dtype=bool)
+    k = keys - lo
+    solid[k[:, 0], k[:, 1], k[:, 2]] = True
+    labels, n = ndimage.label(~solid)
+    if n <= 1:
+        return keys
+    border = np.unique(np.concatenate([
+        labels[0].ravel(), labels[-1].ravel(), labels[:, 0].ravel(), labels[:, -1].ravel(),
+        labels[:, :, 0].ravel(), labels[:, :, -1].ravel()]))
+    inside = ~np.isin(labels, border) & (labels > 0)
+    extra = np.argwhere(inside)
+    return np.concatenate([keys, extra + lo])
+
+
+def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple[float, bool]:
+    """``(floor_z, has_floor)``: the top of the floor slab if a horizontal layer covers at least a
+    quarter of the xy bounds, else the lowest point and no floor."""
+    c, s = octree.occupied_leaves()
+    if len(c) == 0:
+        return float(bounds[0, 2]), False
+    r = octree.resolution
+    area_xy = float(np.prod(np.maximum(bounds[1, :2] - bounds[0, :2], r)))
+    # Area of occupied leaves per voxel layer (a leaf of size s spans s/r layers).
+    k_lo = np.round((c[:, 2] - s / 2) / r).astype(np.int64)
+    n = np.round(s / r).astype(np.int64)
+    layers = np.repeat(k_lo, n) + (np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n))
+    area = np.repeat(s**2, n)
+    z_idx, inv = np.unique(layers, return_inverse=True)
+    per_layer = np.bincount(inv, weights=area)
+    big = z_idx[per_layer >= _FLOOR_AREA_SHARE * area_xy]
+    if big.size == 0:
+        return float(bounds[0, 2]), False
+    slab = big[big <= big[0] + int(np.ceil(_FLOOR_SLAB / r))]
+    return float((slab.max() + 1) * r), True
+
+
+def _world_from_mesh(name: str, mesh: trimesh.Trimesh, resolution: float, *, fill: bool,
+                     mark_free: bool, box: NDArray[np.float64] | None, max_bytes: int | None,
+                     source: str) -> World:
+    r = check_resolution(resolution)
+    with stage(f"voxelizing {name} at {r:g} m ({len(mesh.faces)} triangles)"):
+        keys = voxelize_surface(mesh.triangles, r, max_bytes=max_bytes, unique=fill)
+        if fill:
+            keys = fill_interiors(keys, max_bytes=max_bytes, resolution=r)
+    bounds = np.array(mesh.bounds, dtype=float)
+    free_box = None
+    if mark_free:
+        b = bounds if box is None else box
+        lo = np.floor(b[0] / r).astype(np.int64)
+        hi = np.maximum(np.ceil(b[1] / r).astype(np.int64) - 1, lo)
+        free_box = (lo, hi)
+    with stage("building the octree"):
+        octree = OccupancyOctree.from_voxels(keys, r, free_box=free_box)
+    floor_z, has_floor = _detect_floor(octree, bounds)
+    return World(name, octree, mesh, bounds, floor_z, has_floor, source)
+
+
+def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scale: float | None = None,
+               up: str = "z", bbox: Any = None, fill: bool | None = None, mark_free: bool = False,
+               max_bytes: int | None = None) -> World:
+    """A world from a mesh file, an OctoMap ``.bt`` file or a built-in world name.
+
+    Args:
+        source: Path (``.obj .stl .ply .off .dae .bt``) or a name in ``BUILTIN_WORLDS``.
+        resolution: Voxel size [m] for meshes (a ``.bt`` keeps its own).
+        scale: Metres per mesh unit (default: 1, or the COLLADA ``<unit meter>``).
+        up: ``"z"`` or ``"y"``: the mesh's up axis.
+        bbox: Crop ``(xmin, ymin, zmin, xmax, ymax, zmax)`` [m].
+        fill: Fill closed interiors (default: yes for built-in worlds, whose boxes are solid).
+        mark_free: Mark the unknown space inside the bounds free.
+        max_bytes: Memory budget for voxelization (default: the memory available).
+
+    Raises:
+        PassoError: Missing file, unknown name or format, bad mesh, bad arguments, too fine a
+            resolution (:class:`~passo.errors.ResourceLimit`), corrupt ``.bt``.
+    """
+    text = os.fspath(source)
+    box = check_bbox(bbox)
+    check_resolution(resolution)
+    if text in BUILTIN_WORLDS and not Path(text).exists():
+        mesh = builtin_world_mesh(text)
+        if box is not None:
+            mesh = crop_mesh(mesh, box)
+        return _world_from_mesh(text, mesh, resolution, fill=True if fill is None else fill,
+                                mark_free=mark_free, box=box, max_bytes=max_bytes, source=text)
+    p = Path(text)
+    ext = p.suffix.lower()
+    if not p.exists():
+        if ext in (*MESH_FORMATS, ".bt") or os.sep in text:
+            raise FileMissing(p, "world file")
+        raise UnknownName("world (not a file, not a built-in world)", text, BUILTIN_WORLDS)
+    if ext == ".bt":
+        with stage(f"reading {p.name}"):
+            octree = OccupancyOctree.read(p)
+        bounds = octree.bounds()
+        floor_z, has_floor = _detect_floor(octree, bounds)
+        return World(p.name, octree, None, bounds, floor_z, has_floor, str(p.resolve()))
+    if ext not in MESH_FORMATS:
+        raise UnsupportedFormat(p, (*MESH_FORMATS, ".bt"), "world")
+    mesh = load_mesh(p, scale=scale, up=up, bbox=box)
+    return _world_from_mesh(p.name, mesh, resolution, fill=bool(fill), mark_free=mark_free,
+                            box=box, max_bytes=max_bytes, source=str(p.resolve()))
