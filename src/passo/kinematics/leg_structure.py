@@ -141,8 +141,26 @@ def leg_geometry(
             f"leg joints {list(joints)} are not a chain from hip to the foot frame {foot_frame!r}; "
             "list them hip to ankle"
         )
-    if jids[0] in model.supports[model.frames[fr].parentJoint]:
+    root_joint = model.frames[fr].parentJoint
+    if jids[0] in model.supports[root_joint]:
         raise InvalidArgument(f"root frame {root_frame!r} must be above the leg's first joint")
+    between = [
+        j for j in model.supports[model.parents[jids[0]]] if j not in model.supports[root_joint]
+    ]
+    if between:
+        raise InvalidArgument(
+            f"joints {[model.names[j] for j in between]} lie between the root frame "
+            f"{root_frame!r} and the leg; give the frame of the link the leg hangs from"
+        )
+    gaps = [
+        model.names[j]
+        for j in support[support.index(jids[0]) : support.index(jids[-1]) + 1]
+        if j not in jids and model.joints[j].nv > 0
+    ]
+    if gaps:
+        raise InvalidArgument(
+            f"the leg chain also moves through joints {gaps}; list every leg joint"
+        )
     pin.computeJointJacobians(model, data, q_ref)
     n = len(jids)
     omega, point = np.zeros((n, 3)), np.zeros((n, 3))
