@@ -1,59 +1,12 @@
-"""Fixtures of the collision tests: a small biped URDF and a stand-in world of boxes.
-
-The robot is loaded with pinocchio directly (the fields the collision package reads from a
-``passo.robot.Robot``); the world is an object with ``occupied_boxes()`` and ``resolution``,
-the two things the collision package reads from a ``passo.world.World``.
-"""
+"""Fixtures of the collision tests: the toy biped, the built-in robots, worlds of boxes."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
-import pinocchio as pin
 import pytest
-
-DATA = Path(__file__).parent / "data"
-TOY_URDF = DATA / "toy_biped.urdf"
-
-
-def load_toy_robot() -> SimpleNamespace:
-    model = pin.buildModelFromUrdf(str(TOY_URDF), pin.JointModelFreeFlyer())
-    geom = pin.buildGeomFromUrdf(model, str(TOY_URDF), pin.COLLISION, package_dirs=[str(DATA)])
-    q = pin.neutral(model)
-    q[2] = 0.43  # soles at z = 0 with straight legs
-    names = [model.names[i] for i in range(2, model.njoints)]
-    lower = model.lowerPositionLimit[7:].copy()
-    upper = model.upperPositionLimit[7:].copy()
-    return SimpleNamespace(
-        name="toy_biped", urdf_path=TOY_URDF, model=model, collision_model=geom,
-        q_standing=q, joint_names=names, lower=lower, upper=upper,
-        new_data=model.createData,
-    )
-
-
-@dataclass
-class BoxWorld:
-    """Stand-in for passo.world.World: merged occupied boxes on a voxel grid."""
-
-    boxes: np.ndarray
-    resolution: float = 0.02
-    name: str = "boxes"
-
-    def occupied_boxes(self) -> np.ndarray:
-        return np.asarray(self.boxes, dtype=float)
-
-    @property
-    def bounds(self) -> np.ndarray:
-        b = self.occupied_boxes()
-        return np.stack([(b[:, :3] - b[:, 3:] / 2).min(0), (b[:, :3] + b[:, 3:] / 2).max(0)])
-
-
-def box(lo, hi) -> list[float]:
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    return [*((lo + hi) / 2), *(hi - lo)]
+from tests.collision.worlds import BoxWorld, box, builtin_box_world, load_toy_robot
 
 
 @pytest.fixture(scope="session")
@@ -69,3 +22,22 @@ def box_world() -> BoxWorld:
         box([0.30, -0.60, 0.0], [0.40, 0.60, 0.80]),
         box([-0.10, 0.20, 0.30], [0.10, 0.40, 0.40]),
     ]))
+
+
+@pytest.fixture(scope="session")
+def room_world() -> BoxWorld:
+    return builtin_box_world("room")
+
+
+@pytest.fixture(scope="session")
+def robovie():
+    from passo.robot import load_robot
+
+    return load_robot("robovie-x")
+
+
+@pytest.fixture(scope="session")
+def mini():
+    from passo.robot import load_robot
+
+    return load_robot("passo-mini")

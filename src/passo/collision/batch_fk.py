@@ -52,12 +52,12 @@ def _mul_soa(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return C
 
 
-def _mul_const(A: np.ndarray, M: np.ndarray) -> np.ndarray:
+def mul_const(A: np.ndarray, M: np.ndarray) -> np.ndarray:
     """``A @ M`` for a ``(3, 3, N)`` stack ``A`` and a constant ``(3, 3)`` matrix ``M`` (BLAS)."""
     return np.matmul(M.T[None].astype(A.dtype), A)
 
 
-def _apply(A: np.ndarray, v: np.ndarray) -> np.ndarray:
+def apply_const(A: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``A @ v`` for a ``(3, 3, N)`` stack and a constant ``(3,)`` vector → ``(3, N)``."""
     return np.einsum("ikn,k->in", A, v.astype(A.dtype))
 
@@ -146,7 +146,7 @@ class BatchKinematics:
         Qt = np.ascontiguousarray(Q.T, dtype=dt)  # (nq, N)
         for i, parent, kind, axis, iq, Rj, pj in self._plan:
             Rp, pp = R[parent], p[parent]
-            p0 = pp + _apply(Rp, pj)
+            p0 = pp + apply_const(Rp, pj)
             if kind in ("revolute", "continuous"):
                 if kind == "revolute":
                     c, s = np.cos(Qt[iq]), np.sin(Qt[iq])
@@ -154,15 +154,15 @@ class BatchKinematics:
                     n = np.sqrt(Qt[iq] ** 2 + Qt[iq + 1] ** 2)
                     c, s = Qt[iq] / n, Qt[iq + 1] / n
                 A, B, K = (Rj.astype(float) @ t for t in _rodrigues_terms(axis))
-                R[i] = _mul_const(Rp, A)
-                R[i] += _mul_const(Rp, B) * c
-                R[i] += _mul_const(Rp, K) * s
+                R[i] = mul_const(Rp, A)
+                R[i] += mul_const(Rp, B) * c
+                R[i] += mul_const(Rp, K) * s
                 p[i] = p0
                 continue
-            R0 = _mul_const(Rp, Rj)
+            R0 = mul_const(Rp, Rj)
             if kind == "prismatic":
                 R[i] = R0
-                p[i] = p0 + _apply(R0, axis) * Qt[iq]
+                p[i] = p0 + apply_const(R0, axis) * Qt[iq]
             elif kind in ("free", "translation"):
                 R[i] = _mul_soa(R0, _quat_to_R(*Qt[iq + 3:iq + 7])) if kind == "free" else R0
                 p[i] = p0 + _apply_soa(R0, Qt[iq:iq + 3])
@@ -173,7 +173,7 @@ class BatchKinematics:
                 n = np.sqrt(Qt[iq + 2] ** 2 + Qt[iq + 3] ** 2)
                 c, s = Qt[iq + 2] / n, Qt[iq + 3] / n
                 A, B, K = _rodrigues_terms(np.array([0.0, 0.0, 1.0]))
-                R[i] = _mul_const(R0, A) + _mul_const(R0, B) * c + _mul_const(R0, K) * s
+                R[i] = mul_const(R0, A) + mul_const(R0, B) * c + mul_const(R0, K) * s
                 p[i] = p0 + R0[:, 0] * Qt[iq] + R0[:, 1] * Qt[iq + 1]
         return R, p
 

@@ -67,6 +67,7 @@ class RobotCollisionChecker:
         self.disabled = disabled_link_pairs(acm, self.model, self.geom_model)
 
         self.world: WorldGeometry | None = None
+        self._voxel_tree: Any = None
         if world is not None:
             wg = WorldGeometry.from_world(world)
             if floor_z is not None:
@@ -118,6 +119,15 @@ class RobotCollisionChecker:
                 hits.append(self._pair_links[k])
         return hits
 
+    def _on_world(self, p: np.ndarray) -> float:
+        """Distance [m] from ``p`` to the nearest occupied voxel's centre."""
+        if self._voxel_tree is None:
+            from scipy.spatial import cKDTree
+
+            assert self.world is not None
+            self._voxel_tree = cKDTree(self.world.centers)
+        return float(self._voxel_tree.query(p)[0])
+
     # --- the checks ------------------------------------------------------------------------
 
     def check(self, q: Any) -> CollisionReport:
@@ -157,12 +167,10 @@ class RobotCollisionChecker:
         out = []
         for k, res in enumerate(self.geom_data.distanceResults):
             a, b = self._pair_links[k]
-            out.append(
-                PairDistance(
-                    a, b, float(res.min_distance),
-                    np.array(res.getNearestPoint1(), dtype=float),
-                    np.array(res.getNearestPoint2(), dtype=float),
-                )
-            )
+            pa = np.array(res.getNearestPoint1(), dtype=float)
+            pb = np.array(res.getNearestPoint2(), dtype=float)
+            if k >= self._n_self and self._on_world(pa) < self._on_world(pb):
+                pa, pb = pb, pa  # coal 3 gives shape–octree points in octree–shape order
+            out.append(PairDistance(a, b, float(res.min_distance), pa, pb))
         out.sort(key=lambda p: p.distance)
         return DistanceReport(tuple(out))

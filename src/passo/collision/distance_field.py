@@ -3,15 +3,16 @@
 The occupied leaf voxels (edge ``r``) are rasterized on a finer grid of edge ``h = r / m``
 aligned with OctoMap's grid, so the occupied fine cells are exactly the occupied space ``O``.
 ``scipy.ndimage.distance_transform_edt`` gives, for each fine cell centre ``q``, the distance
-``D(q)`` to the nearest occupied cell centre (Maurer et al. 2003). Because every occupied cell
-lies within ``(√3/2)h`` of its centre and any point ``x`` of a cell is within ``(√3/2)h`` of that
-cell's centre ``q``,
+``D(q)`` to the nearest occupied cell centre (Maurer et al. 2003). Every point of an occupied
+cell lies within ``(√3/2)h`` of its centre, and distance is 1-Lipschitz, so for a point ``x`` in
+the cell of centre ``q``
 
-    dist(x, O) ≥ D(q) − √3·h,
+    dist(x, O) ≥ D(q) − (√3/2)·h − |x − q|,
 
-which is what :meth:`VoxelDistanceField.lower_bound` returns: a sphere of radius ``ρ`` centred
-at ``x`` is free when ``lower_bound(x) > ρ``. Occupied voxels farther than ``pad`` outside the
-region are left out, so the bound is clipped at ``pad − √3·h`` (still a lower bound).
+which is what :meth:`VoxelDistanceField.lower_bound` returns (at most ``√3·h`` below the truth):
+a sphere of radius ``ρ`` centred at ``x`` is free when ``lower_bound(x) > ρ``. Occupied voxels
+farther than ``pad`` outside the region are left out, so ``D`` is clipped at ``pad`` (still a
+lower bound).
 """
 
 from __future__ import annotations
@@ -39,7 +40,8 @@ class VoxelDistanceField:
     Attributes:
         origin: world position of grid cell ``[0, 0, 0]``'s corner [m].
         cell: grid edge ``h`` [m].
-        bound: ``(nx, ny, nz)`` float32 lower bounds ``D − √3h`` [m], clipped at ``pad − √3h``.
+        bound: ``(nx, ny, nz)`` float32 ``min(D, pad) − (√3/2)h`` [m]: lower bounds at the cell
+            centres.
         outside: the bound returned outside the grid (``-inf`` when the region crops the
             world: unknown there, so colliding).
     """
@@ -60,7 +62,7 @@ class VoxelDistanceField:
         m = max(1, int(np.ceil(r / max_cell - 1e-9)))
         h = r / m
         self.cell = h
-        self.slack = float(np.sqrt(3.0) * h)
+        self.slack = float(0.5 * np.sqrt(3.0) * h)
         cropped = region is not None
         if region is None:
             lo, hi = world.bounds if len(world) else (np.zeros(3), np.zeros(3))
@@ -100,10 +102,15 @@ class VoxelDistanceField:
     def lower_bound(self, points: np.ndarray) -> np.ndarray:
         """Lower bounds on ``dist(x, O)`` [m] for points ``(3, …)`` (coordinates first)."""
         x = np.asarray(points)
-        idx = np.floor((x - self.origin.reshape(3, *([1] * (x.ndim - 1))).astype(x.dtype)) / x.dtype.type(self.cell))
+        dt = x.dtype.type if x.dtype.kind == "f" else np.float64
+        shape_b = (3, *([1] * (x.ndim - 1)))
+        u = (x - self.origin.reshape(shape_b).astype(dt)) / dt(self.cell)
+        idx = np.floor(u)
+        off = (u - idx - dt(0.5)) * dt(self.cell)  # x − q
+        away = np.sqrt((off * off).sum(axis=0))
         idx = idx.astype(np.int64)
-        shape = np.asarray(self.shape).reshape(3, *([1] * (x.ndim - 1)))
+        shape = np.asarray(self.shape).reshape(shape_b)
         inside = np.all((idx >= 0) & (idx < shape), axis=0)
         flat = np.tensordot(self._strides, np.where(inside, idx, 0), axes=1)
-        out = self._flat[flat]
+        out = self._flat[flat] - away
         return np.where(inside, out, np.float32(self.outside))

@@ -12,8 +12,11 @@ Per batch, all in numpy with the batch as the last axis:
    sphere clears the distance field is free, otherwise its own spheres are looked up — only
    for the configurations that need it;
 3. self-collision for the link pairs the allowed-collision matrix keeps: bounding spheres
-   first, then sphere against sphere, ``|c_a − c_b| < r_a + r_b``, for the configurations whose
-   bounding spheres overlap.
+   first, then, for the configurations whose bounding spheres overlap, geometry against
+   geometry — sphere against sphere (``|c_a − c_b| < r_a + r_b``), and where a geometry is a
+   box the box itself (exact box–box separating axes, box–sphere closest point:
+   :mod:`passo.collision.batch_primitives`), because spheres covering two boxes a few
+   millimetres apart always overlap (``refine_boxes=False`` keeps spheres only).
 
 This two-level culling is the sphere-tree idea of Quinlan (1994) and Hubbard (1996) kept to two
 levels, which is what makes a vectorized check cheap.
@@ -23,10 +26,12 @@ from __future__ import annotations
 
 from typing import Any
 
+import coal
 import numpy as np
 
 from passo.collision.acm import disabled_link_pairs, robot_acm
-from passo.collision.batch_fk import BatchKinematics
+from passo.collision.batch_fk import BatchKinematics, apply_const, mul_const
+from passo.collision.batch_primitives import box_spheres_overlap, obb_overlap
 from passo.collision.distance_field import VoxelDistanceField
 from passo.collision.sphere_model import SphereModel, SphereModelOptions
 from passo.collision.world_geometry import WorldGeometry
@@ -53,6 +58,8 @@ class SphereCollisionChecker:
             counts as colliding. ``None`` = the whole world.
         max_cell: finest distance-field cell [m].
         options: :class:`SphereModelOptions` for building the sphere model.
+        refine_boxes: test box geometries of self pairs as boxes (exact) instead of by their
+            covering spheres.
 
     Attributes:
         spheres: the sphere model; ``field``: the distance field (``None`` without a world);
@@ -70,6 +77,7 @@ class SphereCollisionChecker:
         region: tuple[Any, Any] | None = None,
         max_cell: float = 0.01,
         options: SphereModelOptions | None = None,
+        refine_boxes: bool = True,
     ) -> None:
         self.model = robot.model
         self.spheres = spheres if spheres is not None else SphereModel.from_robot(robot, options)
@@ -89,6 +97,8 @@ class SphereCollisionChecker:
         self._link_spheres = [np.flatnonzero(sm.link == li) for li in range(len(names))]
         self._lc = [sm.center_joint[s].astype(np.float32) for s in self._link_spheres]
         self._lr = [(sm.radius[s] + EPS).astype(np.float32) for s in self._link_spheres]
+        self._geoms = [self._link_geometries(robot.collision_model, li, refine_boxes)
+                       for li in range(len(names))]
         self.field: VoxelDistanceField | None = None
         if world is not None:
             wg = WorldGeometry.from_world(world)
@@ -96,6 +106,24 @@ class SphereCollisionChecker:
                 wg = wg.above(floor_z)
             pad = float(sm.radius.max()) + 4 * max_cell + 0.02
             self.field = VoxelDistanceField(wg, region, pad=pad, max_cell=max_cell)
+
+    def _link_geometries(self, geom_model: Any, li: int, refine_boxes: bool) -> list[tuple[Any, ...]]:
+        """Per geometry of link ``li``: ``("box", R_jg, p_jg, half)`` or ``("spheres", idx)``.
+
+        ``idx`` indexes the link's own sphere arrays.
+        """
+        sm = self.spheres
+        mine = self._link_spheres[li]
+        out: list[tuple[Any, ...]] = []
+        for gi in np.unique(sm.geometry[mine]):
+            g = geom_model.geometryObjects[int(gi)]
+            if refine_boxes and isinstance(g.geometry, coal.Box):
+                half = np.asarray(g.geometry.halfSide, dtype=float) + EPS
+                out.append(("box", g.placement.rotation.astype(np.float32),
+                            g.placement.translation.astype(np.float32), half.astype(np.float32)))
+            else:
+                out.append(("spheres", np.flatnonzero(sm.geometry[mine] == gi)))
+        return out
 
     # ------------------------------------------------------------------------------------
 
@@ -122,6 +150,26 @@ class SphereCollisionChecker:
     def free_batch(self, Q: Any) -> np.ndarray:
         """``(N,)`` bool: True where the configuration is surely free (``~check_batch``)."""
         return ~self.check_batch(Q)
+
+    @staticmethod
+    def _geometry_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[np.ndarray, ...],
+                       B: tuple[np.ndarray, ...]) -> np.ndarray:
+        """``(n,)`` overlap of one geometry of link a with one of link b (see module doc)."""
+        if ga[0] == "box" and gb[0] == "box":
+            Rwa, cwa = mul_const(A[0], ga[1]), A[1] + apply_const(A[0], ga[2])
+            Rwb, cwb = mul_const(B[0], gb[1]), B[1] + apply_const(B[0], gb[2])
+            return obb_overlap(Rwa, cwa, ga[3], Rwb, cwb, gb[3])
+        if gb[0] == "box":
+            ga, gb, A, B = gb, ga, B, A
+        if ga[0] == "box":
+            Rw, cw = mul_const(A[0], ga[1]), A[1] + apply_const(A[0], ga[2])
+            idx = gb[1]
+            return box_spheres_overlap(Rw, cw, ga[3], B[2][:, idx], B[3][idx])
+        ia, ib = ga[1], gb[1]
+        Xa, Xb = A[2][:, ia], B[2][:, ib]
+        d2 = ((Xa[:, :, None, :] - Xb[:, None, :, :]) ** 2).sum(axis=0)  # (Sa, Sb, n)
+        lim = (A[3][ia][:, None] + B[3][ib][None, :]) ** 2
+        return np.any(d2 < lim[:, :, None], axis=(0, 1))
 
     def _chunk(self, Q: np.ndarray) -> np.ndarray:
         R, p = self.fk.joint_placements(Q)
@@ -153,8 +201,14 @@ class SphereCollisionChecker:
             rows = np.flatnonzero((gap < self._br[a] + self._br[b]) & ~hit)
             if len(rows) == 0:
                 continue
-            Xa, Xb = link_centres(a, rows), link_centres(b, rows)  # (3, Sa, n), (3, Sb, n)
-            d2 = ((Xa[:, :, None, :] - Xb[:, None, :, :]) ** 2).sum(axis=0)  # (Sa, Sb, n)
-            lim = (self._lr[a][:, None] + self._lr[b][None, :]) ** 2
-            hit[rows[np.any(d2 < lim[:, :, None], axis=(0, 1))]] = True
+            Ra, pa = R[self._bj[a]][:, :, rows], p[self._bj[a]][:, rows]
+            Rb, pb = R[self._bj[b]][:, :, rows], p[self._bj[b]][:, rows]
+            Xa = BatchKinematics.transform(Ra, pa, self._lc[a])  # (3, Sa, n)
+            Xb = BatchKinematics.transform(Rb, pb, self._lc[b])
+            pair_hit = np.zeros(len(rows), dtype=bool)
+            for ga in self._geoms[a]:
+                for gb in self._geoms[b]:
+                    pair_hit |= self._geometry_pair(ga, gb, (Ra, pa, Xa, self._lr[a]),
+                                                    (Rb, pb, Xb, self._lr[b]))
+            hit[rows[pair_hit]] = True
         return hit

@@ -1,0 +1,63 @@
+"""Vectorized forward kinematics equals pinocchio's, joint by joint."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from passo.collision.batch_fk import BatchKinematics
+
+
+def _random_q(model, n, rng):
+    lo = np.where(np.isfinite(model.lowerPositionLimit), model.lowerPositionLimit, -1.0)
+    hi = np.where(np.isfinite(model.upperPositionLimit), model.upperPositionLimit, 1.0)
+    lo, hi = np.maximum(lo, -3.0), np.minimum(hi, 3.0)
+    return np.array([pin.randomConfiguration(model, lo, hi) for _ in range(n)])
+
+
+@pytest.mark.parametrize("name", ["toy_robot", "robovie", "mini"])
+@pytest.mark.parametrize("dtype,tol", [(np.float64, 1e-12), (np.float32, 2e-6)])
+def test_matches_pinocchio(name, dtype, tol, request):
+    robot = request.getfixturevalue(name)
+    model = robot.model
+    Q = _random_q(model, 40, np.random.default_rng(3))
+    fk = BatchKinematics(model, dtype)
+    assert fk.vectorized
+    R, p = fk.joint_placements(Q)
+    data = model.createData()
+    for n, q in enumerate(Q):
+        pin.forwardKinematics(model, data, q)
+        for i in range(1, model.njoints):
+            assert np.abs(R[i, :, :, n] - data.oMi[i].rotation).max() < tol * 10
+            assert np.abs(p[i, :, n] - data.oMi[i].translation).max() < tol * 10
+
+
+def test_points_follow_their_joints(toy_robot):
+    model = toy_robot.model
+    Q = _random_q(model, 5, np.random.default_rng(0))
+    fk = BatchKinematics(model)
+    joints = np.array([1, 5, 13])
+    pts = np.array([[0.1, 0, 0], [0, 0.2, 0], [0.01, 0.02, 0.03]])
+    X = fk.points(Q, joints, pts)
+    data = model.createData()
+    for n, q in enumerate(Q):
+        pin.forwardKinematics(model, data, q)
+        for s, j in enumerate(joints):
+            assert np.allclose(X[n, s], data.oMi[int(j)].act(pts[s]))
+
+
+def test_unsupported_joints_fall_back_to_pinocchio():
+    model = pin.Model()
+    jm = pin.JointModelComposite(pin.JointModelRX())
+    jm.addJoint(pin.JointModelRY())
+    j = model.addJoint(0, jm, pin.SE3.Identity(), "composite")
+    model.addJoint(j, pin.JointModelRZ(), pin.SE3(np.eye(3), np.array([0.1, 0, 0])), "rz")
+    fk = BatchKinematics(model)
+    assert not fk.vectorized
+    Q = np.random.default_rng(0).uniform(-1, 1, (4, model.nq))
+    R, p = fk.joint_placements(Q)
+    data = model.createData()
+    pin.forwardKinematics(model, data, Q[2])
+    assert np.allclose(R[2, :, :, 2], data.oMi[2].rotation)
+    assert np.allclose(p[2, :, 2], data.oMi[2].translation)

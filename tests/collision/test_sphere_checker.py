@@ -1,0 +1,95 @@
+"""The batched sphere check never calls a colliding configuration free (exact check as judge)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from tests.collision.worlds import BoxWorld, box, random_joint_configs
+
+from passo.collision import RobotCollisionChecker, SphereCollisionChecker
+from passo.errors import InvalidArgument
+
+
+def clutter(robot) -> BoxWorld:
+    """A floor and blocks placed where the robot's limbs reach (sized by its height)."""
+    h = robot.humanoid.height if getattr(robot, "humanoid", None) else 0.5
+    return BoxWorld(np.array([
+        box([-1, -1, -0.04], [1, 1, 0]),
+        box([0.22 * h, -1, 0], [0.5 * h, 1, 0.35 * h]),  # knee-high block in front
+        box([-0.3 * h, 0.36 * h, 0.45 * h], [0.2 * h, 0.6 * h, 0.65 * h]),  # shelf at the left arm
+        box([-0.5 * h, -1, 0.0], [-0.3 * h, 1, 1.2 * h]),  # wall behind
+    ]), resolution=0.01 if h < 0.6 else 0.02)
+
+
+def _no_misses(robot, joints, n, seed, refine_boxes=True, spread=None):
+    world = clutter(robot)
+    exact = RobotCollisionChecker(robot, world, floor_z=0.0)
+    assert exact.is_free(robot.q_standing), exact.check(robot.q_standing)
+    fast = SphereCollisionChecker(robot, world, floor_z=0.0, refine_boxes=refine_boxes)
+    rng = np.random.default_rng(seed)
+    Q = random_joint_configs(robot, n, rng, joints, spread)
+    Q[:, 0] += rng.uniform(-0.05, 0.05, n)
+    Q[:, 2] += rng.uniform(-0.01, 0.03, n)
+    maybe = fast.check_batch(Q)
+    truth = np.array([not exact.is_free(q) for q in Q])
+    misses = np.flatnonzero(truth & ~maybe)
+    assert len(misses) == 0, f"sphere check called {len(misses)} colliding configurations free"
+    return maybe, truth
+
+
+@pytest.mark.parametrize("name", ["robovie", "mini"])
+def test_no_misses_whole_body(name, request):
+    robot = request.getfixturevalue(name)
+    _no_misses(robot, None, 1500, 3)  # uniform in the limits: nearly all collide
+    maybe, truth = _no_misses(robot, None, 2500, 7, spread=0.5)
+    assert 0.05 < (~truth).mean()  # some configurations are free: the test sees both kinds
+    assert (~maybe).sum() > 0.25 * (~truth).sum()  # and the spheres find a fair part of them
+
+
+@pytest.mark.parametrize("name", ["robovie", "mini"])
+def test_no_misses_arms(name, request):
+    robot = request.getfixturevalue(name)
+    arms = [j for side in robot.humanoid.arms.values() for j in side]
+    _no_misses(robot, arms, 2000, 11)
+
+
+def test_no_misses_spheres_only_and_mesh_robot(toy_robot, robovie):
+    _no_misses(robovie, None, 1000, 5, refine_boxes=False)
+    world = BoxWorld(np.array([box([-1, -1, -0.04], [1, 1, 0]), box([0.1, -1, 0], [0.3, 1, 0.3]),
+                               box([-0.2, 0.15, 0.3], [0.2, 0.4, 0.5])]), resolution=0.02)
+    exact = RobotCollisionChecker(toy_robot, world, floor_z=0.0)
+    fast = SphereCollisionChecker(toy_robot, world, floor_z=0.0)
+    rng = np.random.default_rng(2)
+    model = toy_robot.model
+    Q = np.tile(toy_robot.q_standing, (1500, 1))
+    lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    fin = np.isfinite(lo) & np.isfinite(hi)
+    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (1500, fin.sum()))
+    neck = model.joints[model.getJointId("neck")].idx_q
+    a = rng.uniform(-np.pi, np.pi, 1500)
+    Q[:, neck], Q[:, neck + 1] = np.cos(a), np.sin(a)
+    maybe = fast.check_batch(Q)
+    truth = np.array([not exact.is_free(q) for q in Q])
+    assert not np.any(truth & ~maybe)
+
+
+def test_standing_is_free_and_batch_shapes(robovie, mini, room_world):
+    for robot in (robovie, mini):
+        q = robot.q_from((0.6, 0.7, 0.0))
+        fast = SphereCollisionChecker(robot, room_world, floor_z=0.0,
+                                      region=(np.array([0.2, 0.3, -0.1]), np.array([1.0, 1.1, 0.6])))
+        out = fast.check_batch(np.stack([q, q]))
+        assert out.shape == (2,) and not out.any()
+        assert fast.free_batch(q).tolist() == [True]
+        far = robot.q_from((3.0, 0.7, 0.0))  # outside the cropped region: unknown, so colliding
+        assert fast.check_batch(far).tolist() == [True]
+
+
+def test_bad_inputs(robovie):
+    fast = SphereCollisionChecker(robovie)
+    with pytest.raises(InvalidArgument, match="nq"):
+        fast.check_batch(np.zeros((3, 5)))
+    Q = np.tile(robovie.q_standing, (2, 1))
+    Q[1, 9] = np.inf
+    with pytest.raises(InvalidArgument, match="NaN or infinite"):
+        fast.check_batch(Q)
