@@ -8,7 +8,15 @@ import pytest
 from tests.kinematics.bipeds import random_q
 
 from passo.errors import FrameNotFound, InvalidArgument
-from passo.kinematics import ComTarget, FrameTarget, IKOptions, com, frame_pose, solve_ik
+from passo.kinematics import (
+    ComTarget,
+    FrameTarget,
+    IKOptions,
+    com,
+    frame_jacobian,
+    frame_pose,
+    solve_ik,
+)
 
 
 def _perturbed_leg(robot, side, rng, scale=0.3):
@@ -146,3 +154,21 @@ def test_bad_inputs(mini):
         FrameTarget("l_foot", np.zeros(2))
     with pytest.raises(InvalidArgument, match="axes"):
         ComTarget(np.zeros(3), axes=(3,))
+
+
+@pytest.mark.parametrize("method", ["newton", "dls"])
+def test_singular_start_and_singular_target(mini, method):
+    """From the stretched leg (a singular Jacobian) to a bent pose, and back to the stretch."""
+    model = mini.model
+    leg = mini.humanoid.legs["left"]
+    straight = pin.neutral(model)
+    idx = [model.joints[model.getJointId(j)].idx_v for j in leg.joints]
+    assert np.linalg.svd(frame_jacobian(mini, straight, leg.foot_frame)[:, idx])[1][-1] < 1e-12
+    bent = straight.copy()
+    for j, v in zip(leg.joints, [0.1, 0.05, -0.3, 0.6, -0.3, -0.05]):
+        bent[model.joints[model.getJointId(j)].idx_q] = v
+    opts = IKOptions(method=method)
+    for start, goal in ((straight, bent), (bent, straight)):
+        target = FrameTarget(leg.foot_frame, frame_pose(mini, goal, leg.foot_frame))
+        res = solve_ik(mini, start, target, joints=leg.joints, options=opts)
+        assert res.success, res.message
