@@ -86,3 +86,32 @@ def test_foot_slip_is_drift_while_loaded() -> None:
     loaded = np.array([[1, 1], [1, 1], [1, 1], [0, 1], [1, 1], [1, 1]], dtype=bool)
     slip = foot_slip(xy, loaded)
     assert slip[0] == pytest.approx(0.003) and slip[1] == 0.0
+
+
+def test_obstacle_boxes_carry_the_robot(builtin_robot) -> None:
+    """Standing on a 6 cm box: the soles stay on its top, so obstacles really collide."""
+    from types import SimpleNamespace
+
+    box = np.array([[0.0, 0.0, 0.03, 0.4, 0.4, 0.06]])
+    world = SimpleNamespace(resolution=0.02, mesh=None, occupied_boxes=lambda: box)
+    traj = standing(builtin_robot, 1.0)
+    traj.base[:, 2] += 0.06
+    res, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0), world=world)
+    assert not res.fell
+    assert np.allclose(res.samples["sole"][-1, :, 2], 0.06, atol=2e-3)
+    on_floor, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, obstacles="none"), world=world)
+    assert on_floor.samples["sole"][-1, :, 2].max() < 0.01  # without the box it drops to the floor
+
+
+def test_builtin_world_obstacles_near_the_route(builtin_robot) -> None:
+    from passo.world import builtin_world_route, load_world
+
+    world = load_world("room")
+    start, _ = builtin_world_route("room")
+    q = builtin_robot.q_from(start, {})
+    traj = standing(builtin_robot, 0.5)
+    traj.base[:] = q[:7]
+    for mode in ("boxes", "mesh"):
+        res, sim = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, obstacles=mode), world=world)
+        assert sim.world_info["obstacles"] == mode and sim.world_info["count"] > 0
+        assert not res.fell and res.goal_error_m < 0.005
