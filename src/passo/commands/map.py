@@ -1,0 +1,108 @@
+"""``passo map MESH -o OUT.bt`` (mesh → OctoMap) and ``passo map-info MAP`` (what a map holds)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from passo.errors import InvalidArgument
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "map", help="mesh (or built-in world) → OctoMap .bt (exact voxelization)",
+        description="Voxelize a mesh (.obj .stl .ply .off .dae, or a built-in world name) by exact "
+        "triangle–box overlap and write an OctoMap binary octree (.bt) that octovis and "
+        "octomap_server read. COLLADA units are applied automatically.",
+    )
+    p.add_argument("mesh", metavar="MESH", help="mesh file or built-in world name")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.bt", help="OctoMap file to write")
+    _add_mesh_options(p)
+    p.add_argument("--png", metavar="DIR", help="also write floor_map.png and octree_slices.png into DIR")
+    p.add_argument("--floor-resolution", type=float, default=0.02, metavar="M",
+                   help="floor map cell size for --png [m] (default 0.02)")
+    p.set_defaults(func=run_map)
+
+    q = sub.add_parser(
+        "map-info", help="what a map holds: bounds, resolution, counts, occupied volume",
+        description="Load a map (.bt, mesh or built-in world name) and print its bounds, "
+        "resolution, node and leaf counts, occupied and free volume, and the floor height.",
+    )
+    q.add_argument("map", metavar="MAP", help=".bt file, mesh file or built-in world name")
+    q.add_argument("--resolution", type=float, default=0.05, metavar="M",
+                   help="voxel size when MAP is a mesh [m] (default 0.05)")
+    q.add_argument("--json", action="store_true", help="print the summary as JSON")
+    q.set_defaults(func=run_info)
+
+
+def _add_mesh_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--resolution", type=float, default=0.05, metavar="M", help="voxel size [m] (default 0.05)")
+    p.add_argument("--scale", type=float, metavar="S",
+                   help="metres per mesh unit (default: 1, or the COLLADA <unit meter>)")
+    p.add_argument("--up", choices=("z", "y"), default="z", help="the mesh's up axis (default z)")
+    p.add_argument("--bbox", type=float, nargs=6, metavar=("XMIN", "YMIN", "ZMIN", "XMAX", "YMAX", "ZMAX"),
+                   help="crop the mesh to this box [m]")
+    p.add_argument("--fill", action="store_true", help="fill the interiors of closed objects")
+    p.add_argument("--mark-free", action="store_true",
+                   help="mark the space inside the bounds free (default: unknown)")
+
+
+def world_summary(world: Any) -> dict[str, Any]:
+    """Bounds, resolution, counts and volumes of a world (``map-info --json``)."""
+    st = world.octree.stats()
+    return {
+        "name": world.name,
+        "source": world.source,
+        "bounds_m": [[float(v) for v in row] for row in world.bounds],
+        "floor_z_m": world.floor_z,
+        "floor_in_model": world.has_floor,
+        **st,
+    }
+
+
+def run_map(args: argparse.Namespace) -> int:
+    from passo._io import atomic_dir
+    from passo.world import load_world
+    from passo.world.report import write_world_pictures
+
+    out = Path(args.output)
+    if out.suffix.lower() != ".bt":
+        raise InvalidArgument(f"-o must name an OctoMap file ending in .bt, got {out.name}")
+    world = load_world(args.mesh, resolution=args.resolution, scale=args.scale, up=args.up,
+                       bbox=args.bbox, fill=args.fill or None, mark_free=args.mark_free)
+    if args.png:
+        fm = world.floor_map(args.floor_resolution)
+        with atomic_dir(args.png) as tmp:
+            write_world_pictures(world, fm, tmp)
+    world.save(out)
+    st = world.octree.stats()
+    print(f"wrote {out}: {st['occupied_leaves']} occupied and {st['free_leaves']} free leaves at "
+          f"{world.resolution:g} m, occupied volume {st['occupied_volume_m3']:.3f} m³")
+    return 0
+
+
+def run_info(args: argparse.Namespace) -> int:
+    from passo.world import load_world
+
+    world = load_world(args.map, resolution=args.resolution)
+    s = world_summary(world)
+    if args.json:
+        json.dump(s, sys.stdout, indent=2)
+        print()
+        return 0
+    b = s["bounds_m"]
+    print(f"{s['name']}  ({s['source']})")
+    print(f"  resolution      {s['resolution_m']:g} m")
+    print(f"  bounds          x {b[0][0]:.3f} … {b[1][0]:.3f}   y {b[0][1]:.3f} … {b[1][1]:.3f}   "
+          f"z {b[0][2]:.3f} … {b[1][2]:.3f} m")
+    print(f"  size            {b[1][0] - b[0][0]:.3f} × {b[1][1] - b[0][1]:.3f} × {b[1][2] - b[0][2]:.3f} m")
+    print(f"  nodes           {s['nodes']}  (leaves {s['leaves']}: {s['occupied_leaves']} occupied, "
+          f"{s['free_leaves']} free)")
+    print(f"  occupied volume {s['occupied_volume_m3']:.3f} m³   free volume {s['free_volume_m3']:.3f} m³")
+    print(f"  floor           z = {s['floor_z_m']:.3f} m "
+          + ("(in the model)" if s["floor_in_model"] else "(ground plane assumed)"))
+    print(f"  memory          {s['memory_bytes'] / 2**20:.1f} MiB")
+    return 0
