@@ -69,7 +69,7 @@ def final_stance_of(footsteps: Mapping[str, Any]) -> np.ndarray | None:
 def simulate_trajectory(robot: Any, traj: JointTrajectory, params: SimulationParams | None = None, *,
                         world: Any = None, com_zmp: Mapping[str, np.ndarray] | None = None,
                         phases: list[dict] | None = None,
-                        planned_final_stance: Sequence[float] | None = None,
+                        planned_final_stance: Sequence[float] | np.ndarray | None = None,
                         package_paths: Sequence[str] = ()) -> tuple[SimResult, Any]:
     """Build the model, the set-points and run them; returns the result and the model.
 
@@ -98,7 +98,8 @@ def simulate_trajectory(robot: Any, traj: JointTrajectory, params: SimulationPar
 def _load_robot_from(summary: Mapping[str, Any], walk_dir: Path, package_paths: Sequence[str]) -> Any:
     from passo.robot import load_robot
 
-    info = summary.get("robot") if isinstance(summary.get("robot"), Mapping) else {}
+    raw = summary.get("robot")
+    info: Mapping[str, Any] = raw if isinstance(raw, Mapping) else {}
     source = summary.get("robot_urdf") or info.get("source")
     if not source:
         raise InputError(f"{walk_dir / 'summary.json'} names no robot (robot_urdf); regenerate the walk directory")

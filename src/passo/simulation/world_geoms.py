@@ -95,8 +95,13 @@ def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: Simulati
         hi = np.r_[region[1], np.inf]
         centers = mesh.triangles_center
         inside = np.all((centers >= lo) & (centers <= hi), axis=1)
-        mesh = mesh.submesh([np.flatnonzero(inside)], append=True) if inside.any() else None
-    if mesh is None or len(mesh.faces) == 0:
+        if not inside.any():
+            return 0
+        cut = mesh.submesh([np.flatnonzero(inside)], append=True)
+        if not isinstance(cut, trimesh.Trimesh):
+            return 0
+        mesh = cut
+    if len(mesh.faces) == 0:
         return 0
     n = 0
     for pts in convex_pieces(mesh):
