@@ -232,7 +232,8 @@ class LimbSetup:
                 "to an obstacle or another link"
             )
         return MotionProblem(self.space, self.validity(mode), s, g, cost_threshold=np.inf,
-                             name=f"{self.robot.name}:{self.group}")
+                             name=f"{self.robot.name}:{self.group}",
+                             first_chunk=None if mode == "spheres" else 4)
 
 
 @dataclass

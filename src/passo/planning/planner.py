@@ -204,7 +204,8 @@ class Planner(abc.ABC):
         """Plan; never raises for a problem without solution (the status says it)."""
         term = termination if isinstance(termination, Termination) else Termination(float(termination))
         term.start()
-        validator = MotionValidator(problem.space, problem.is_valid, resolution=problem.resolution)
+        validator = MotionValidator(problem.space, problem.is_valid, resolution=problem.resolution,
+                                    first_chunk=problem.first_chunk)
         rng_ = self.options.range or RANGE_AS_EXTENT_FRACTION * problem.space.max_extent
         ctx = SolveContext(problem, validator, term, self.rng, rng_)
         status: PlannerStatus

@@ -37,6 +37,9 @@ class MotionProblem:
             this long; ``inf`` stops at the first solution, ``0`` (OMPL's default) runs until
             the termination condition.
         name: for logs and benchmarks.
+        first_chunk: states per motion in the first validity call (later chunks grow ×4);
+            ``None`` checks every state of a motion in one call (for checks whose cost is
+            mostly per call, like the sphere check).
     """
 
     space: StateSpace
@@ -48,6 +51,7 @@ class MotionProblem:
     allow_approximate: bool = False
     cost_threshold: float = 0.0
     name: str = "problem"
+    first_chunk: int | None = 4
     meta: dict[str, object] = field(default_factory=dict)
 
     def __post_init__(self) -> None:

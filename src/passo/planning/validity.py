@@ -12,6 +12,7 @@ costs only a handful of calls.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -34,8 +35,19 @@ def vectorize_validity(is_valid_one: Callable[[np.ndarray], bool]) -> ValidityFn
     return batch
 
 
+@functools.lru_cache(maxsize=4096)
+def _bisection_order(n: int) -> np.ndarray:
+    o = _bisection_order_uncached(n)
+    o.setflags(write=False)
+    return o
+
+
 def bisection_order(n: int) -> np.ndarray:
     """Indices ``1..n``: the end first, then midpoints breadth-first (bisection order)."""
+    return _bisection_order(int(n))
+
+
+def _bisection_order_uncached(n: int) -> np.ndarray:
     if n <= 0:
         return np.zeros(0, dtype=int)
     # the end state first, then breadth-first midpoints of [1, n]
@@ -116,6 +128,8 @@ class MotionValidator:
         if m == 0:
             return np.zeros(0, bool)
         counts = self.segment_count(a, b)
+        if m == 1:
+            return np.array([self._one_motion(a[0], b[0], int(counts[0]))])
         orders = [bisection_order(int(c)) for c in counts]
         alive = np.ones(m, bool)
         pos = np.zeros(m, int)
@@ -136,6 +150,18 @@ class MotionValidator:
             alive[bad] = False
             chunk *= 4
         return alive
+
+    def _one_motion(self, a: np.ndarray, b: np.ndarray, n: int) -> bool:
+        order = bisection_order(n)
+        pos = 0
+        chunk = self.first_chunk or n
+        while pos < n:
+            sel = order[pos : pos + chunk]
+            pos += len(sel)
+            if not np.all(self.states_valid(self.space.interpolate(a, b, sel / n))):
+                return False
+            chunk *= 4
+        return True
 
     def motion_valid(self, a: np.ndarray, b: np.ndarray) -> bool:
         """One motion ``a → b`` is valid."""

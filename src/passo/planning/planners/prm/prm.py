@@ -2,7 +2,7 @@
 (Karaman & Frazzoli, IJRR 2011).
 
 Each round samples a batch of states (hundreds per validity call once the roadmap has grown:
-the batch doubles from 32 up to ``max_batch``); a third of a batch is drawn near milestones of
+the batch doubles from 8 up to ``max_batch``); a third of a batch is drawn near milestones of
 low degree (OMPL's roadmap expansion step, which favours poorly connected milestones). New
 milestones connect to their ``max_nearest_neighbors`` (OMPL: 10) nearest; PRM skips
 candidates already in the same component (each round checks, for every new milestone, its next
@@ -94,7 +94,7 @@ class _RoadmapPlanner(Planner):
         s, g = (int(i) for i in rm.add(np.stack([ctx.start, ctx.goal])))
         if ctx.validator.motion_valid(ctx.start, ctx.goal):
             rm.connect(s, g)
-        batch = 32
+        batch = 8
         best: np.ndarray | None = None
         best_len = np.inf
         if rm.same_component(s, g):

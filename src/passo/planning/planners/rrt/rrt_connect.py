@@ -1,9 +1,9 @@
 """RRTConnect (Kuffner & LaValle, ICRA 2000): two trees, extend one, connect the other.
 
 The connect step — repeated extensions of the other tree by ``range`` towards the new state
-until it is reached or an obstacle stops it — is checked in one batched call over the whole
-straight line (OMPL checks it extension by extension); the tree gets one node per ``range``
-step up to the last valid state, as OMPL's would.
+until it is reached or an obstacle stops it — checks its steps in rounds of 1, 2, 4, … steps
+per batched call (OMPL checks them one extension at a time); the tree gets one node per valid
+``range`` step, as OMPL's would.
 """
 
 from __future__ import annotations
@@ -17,24 +17,29 @@ from passo.planning.tree import Tree, join_paths
 def connect(ctx: SolveContext, tree: Tree, target: np.ndarray) -> tuple[bool, int]:
     """Grow ``tree`` from its nearest node towards ``target`` by ``range`` steps.
 
-    Returns ``(reached, id of the last node added or the nearest)``.
+    The steps are checked as motions in rounds of 1, 2, 4, … steps per batched call (each in
+    bisection order, so a blocked step is found early); nodes are added up to the first
+    invalid step. Returns ``(reached, id of the last node added or the nearest)``.
     """
     near = int(tree.nearest(target[None])[0])
     a = tree.x[near].copy()
     d = float(ctx.space.distance(a, target))
     if d <= 0:
         return True, near
-    valid, _, frac = ctx.validator.last_valid(a, target)
-    steps = int(np.floor(frac * d / ctx.range + 1e-12))
-    t = np.arange(1, steps + 1) * ctx.range / d
-    t = t[t < 1.0]
-    pts = ctx.space.interpolate(a, target, t) if len(t) else np.zeros((0, ctx.space.dim))
-    if valid:
-        pts = np.concatenate([pts, target[None]])
-    last = near
-    for p in pts:
-        last = int(tree.add(p[None], np.array([last]))[0])
-    return valid, last
+    n = int(np.ceil(d / ctx.range - 1e-12))
+    t = np.minimum(np.arange(n + 1) * ctx.range / d, 1.0)
+    pts = ctx.space.interpolate(a, target, t)
+    last, k, width = near, 0, 1
+    while k < n:
+        hi = min(n, k + width)
+        ok = ctx.validator.motions_valid(pts[k:hi], pts[k + 1 : hi + 1])
+        good = int(np.argmin(ok)) if not ok.all() else len(ok)
+        for p in pts[k + 1 : k + 1 + good]:
+            last = int(tree.add(p[None], np.array([last]))[0])
+        if good < len(ok):
+            return False, last
+        k, width = hi, width * 2
+    return True, last
 
 
 @register_planner
