@@ -49,8 +49,10 @@ def rotate(w: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.nda
         sg = s if w[k] > 0 else -s
         out = np.empty((3, *np.broadcast_shapes(np.shape(v)[1:], np.shape(c))))
         out[k] = v[k]
-        out[i] = v[i] * c - v[j] * sg
-        out[j] = v[i] * sg + v[j] * c
+        np.multiply(v[i], c, out=out[i])
+        out[i] -= v[j] * sg
+        np.multiply(v[j], c, out=out[j])
+        out[j] += v[i] * sg
         return out
     wv = (w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) * (1.0 - c)
     x = cross_const(w, v)
