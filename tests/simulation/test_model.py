@@ -96,12 +96,12 @@ def test_package_uri_meshes_are_resolved_and_converted(tmp_path: Path) -> None:
     (pkg / "meshes").mkdir(parents=True)
     foot = trimesh.creation.box(extents=[0.09, 0.05, 0.01])
     foot.export(pkg / "meshes" / "foot.stl")
-    foot.export(pkg / "meshes" / "foot.ply")
+    foot.export(pkg / "meshes" / "foot.dae")
     text = make_testbot_urdf()
     text = text.replace('<collision><origin xyz="0 0 -0.02"/><geometry><box size="0.09 0.05 0.01"/></geometry>',
                         '<collision><origin xyz="0 0 -0.02"/><geometry><mesh filename="package://bot_description/meshes/foot.stl"/></geometry>', 1)
     text = text.replace('<visual><origin xyz="0 0 -0.02"/><geometry><box size="0.09 0.05 0.01"/></geometry>',
-                        '<visual><origin xyz="0 0 -0.02"/><geometry><mesh filename="package://bot_description/meshes/foot.ply"/></geometry>', 1)
+                        '<visual><origin xyz="0 0 -0.02"/><geometry><mesh filename="package://bot_description/meshes/foot.dae"/></geometry>', 1)
     assert "package://" in text
     urdf = tmp_path / "elsewhere" / "bot.urdf"
     urdf.parent.mkdir()
@@ -118,3 +118,14 @@ def test_package_uri_meshes_are_resolved_and_converted(tmp_path: Path) -> None:
 
     with pytest.raises(PackageNotFound):
         build_sim_model(robot, None, SimulationParams())
+
+
+def test_joints_without_urdf_effort_get_the_strongest_servo(tmp_path: Path) -> None:
+    text = make_testbot_urdf().replace('effort="1.5"', 'effort="2.5"', 1).replace('effort="1.5"', 'effort="0"', 1)
+    path = tmp_path / "bot.urdf"
+    path.write_text(text)
+    robot = standin_robot(path)
+    sim = build_sim_model(robot, None, SimulationParams())
+    assert len(sim.effort_fallback) == 1
+    k = robot.joint_names.index(sim.effort_fallback[0])
+    assert sim.effort[k] == 2.5

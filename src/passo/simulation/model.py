@@ -46,6 +46,7 @@ class SimModel:
         robot_bodies: ``(nbody,) bool``, which bodies belong to the robot.
         mass: total robot mass [kg].
         world_info: what obstacles were added.
+        effort_fallback: joints whose URDF gave no torque limit (they got the robot's largest).
     """
 
     model: mujoco.MjModel
@@ -62,6 +63,7 @@ class SimModel:
     mass: float
     leg_dofs: dict[str, np.ndarray] = field(default_factory=dict)
     world_info: dict[str, Any] = field(default_factory=dict)
+    effort_fallback: list[str] = field(default_factory=list)
 
     def qpos_from(self, base_xyzquat: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """MuJoCo ``qpos`` from a base pose ``x, y, z, qx, qy, qz, qw`` and joint positions."""
@@ -143,6 +145,13 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
             "check that the URDF and the robot description match"
         )
     effort = np.asarray(robot.effort_limit, dtype=float)
+    usable = np.isfinite(effort) & (effort > 0)
+    fallback: list[str] = []
+    if usable.any() and not usable.all():
+        # URDFs often leave <limit effort> at 0 on joints nobody loads (head, wrists): give
+        # those the strongest servo the robot has, and say so in the result.
+        fallback = [j for j, ok in zip(robot.joint_names, usable, strict=True) if not ok]
+        effort = np.where(usable, effort, effort[usable].max())
     actuators = []
     for name, urdf_effort in zip(robot.joint_names, effort, strict=True):
         kp, kd, lim = params.gains_for(name, float(urdf_effort))
@@ -176,7 +185,7 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
         sole_sites[side] = site.name
     world_info = add_world(spec, world, params, region)
     return spec, {"free_joint": "passo_root", "actuators": actuators, "sole_sites": sole_sites,
-                  "root": root.name, "world": world_info}
+                  "root": root.name, "world": world_info, "effort_fallback": fallback}
 
 
 def compile_spec(spec: mujoco.MjSpec, what: str) -> mujoco.MjModel:
@@ -222,4 +231,5 @@ def build_sim_model(robot: Any, world: Any = None, params: SimulationParams | No
         foot_bodies={s: int(model.site_bodyid[i]) for s, i in sole_sites.items()},
         sole_sites=sole_sites, robot_bodies=robot_bodies,
         mass=float(model.body_subtreemass[root_body]), leg_dofs=leg_dofs, world_info=names["world"],
+        effort_fallback=names["effort_fallback"],
     )

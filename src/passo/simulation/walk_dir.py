@@ -91,6 +91,8 @@ def simulate_trajectory(robot: Any, traj: JointTrajectory, params: SimulationPar
     result = simulate(sim, ref, params, zmp_ref=zmp, com_ref=com,
                       planned_final_stance=None if planned_final_stance is None else np.asarray(planned_final_stance))
     result.extra["world_obstacles"] = sim.world_info
+    if sim.effort_fallback:
+        result.extra["effort_fallback_joints"] = sim.effort_fallback
     result.extra["params"] = params.to_dict()
     return result, sim
 
