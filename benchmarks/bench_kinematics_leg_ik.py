@@ -3,7 +3,8 @@
 Random reachable foot poses (FK of random joint angles inside the limits) for one leg of each
 built-in robot — ``passo-mini`` (6-DoF, ``analytic6``) and ``robovie-x`` (5-DoF,
 ``analytic5``) — solved in one batched call; every answer is checked by forward kinematics
-inside the solver. Anchor: placo's ``KinematicsSolver`` on the first targets of passo-mini,
+inside the solver. Wall-clock throughput is the figure; the CPU-time rate is printed too,
+because the machine may be shared (other processes stretch wall time). Anchor: placo's ``KinematicsSolver`` on the first targets of passo-mini,
 iterated to err < 1e-6, measured in the same run (see ``bench_kinematics_placo.py``).
 
 Run: ``.venv/bin/python benchmarks/bench_kinematics_leg_ik.py``
@@ -33,17 +34,19 @@ def main() -> None:
         g = ik.geometry
         T = ik.fk(rng.uniform(g.lower, g.upper, size=(N, len(g.joints))))
         ik.solve(T[:1000])  # warm up
-        best = np.inf
-        for _ in range(3):
-            t0 = time.perf_counter()
+        best, best_cpu = np.inf, np.inf
+        for _ in range(5):
+            t0, c0 = time.perf_counter(), time.process_time()
             q, ok = ik.solve(T)
             best = min(best, time.perf_counter() - t0)
+            best_cpu = min(best_cpu, time.process_time() - c0)
         T2 = ik.fk(q)
         err = np.linalg.norm(T2[:, :3, 3] - T[:, :3, 3], axis=1)
         rates[name] = N / best
         print(
-            f"{name:11s} {ik.kind}: {N / best:12,.0f} solves/s (best of 3, N = {N:,})  "
-            f"ok {ok.mean():.4f}  position error < 1e-9 m: {(err < 1e-9).mean():.4f}"
+            f"{name:11s} {ik.kind}: {N / best:12,.0f} solves/s wall, {N / best_cpu:12,.0f} per "
+            f"CPU-second (best of 5, N = {N:,})  ok {ok.mean():.4f}  "
+            f"position error < 1e-9 m: {(err < 1e-9).mean():.4f}"
         )
         if name == "passo-mini":
             placo_targets, placo_robot, placo_ik = T[:200], robot, ik
