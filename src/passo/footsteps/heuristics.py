@@ -48,11 +48,15 @@ class Heuristic:
         floor_map: Needed by ``"path_cost"``.
         inradius: Sole inscribed radius [m] (``"path_cost"``).
         cell: Grid cell of the 2D Dijkstra [m] (``"path_cost"``); rounded to a multiple of the
-            map resolution.
+            map resolution. ``None``: the finest multiple ≥ 0.05 m with at most 250 000 cells.
+        root: Where the search starts (``"path_cost"``): the Dijkstra stops at a cost bound
+            that covers it with a margin (``limit`` of scipy's Dijkstra, doubled until the
+            root is reached), so distant parts of a large map cost nothing.
     """
 
     def __init__(self, kind: str, targets: Any, *, step_cost: float, max_step: float,
-                 floor_map: Any = None, inradius: float = 0.0, cell: float = 0.05) -> None:
+                 floor_map: Any = None, inradius: float = 0.0, cell: float | None = None,
+                 root: Any = None) -> None:
         if kind not in HEURISTICS:
             raise UnknownName("heuristic", kind, HEURISTICS)
         self.kind = kind
@@ -60,12 +64,25 @@ class Heuristic:
         self.factor = 1.0 if kind == "euclidean" else 1.0 + step_cost / max(max_step, 1e-9)
         self.grid: NDArray[np.float64] | None = None
         if kind == "path_cost":
-            self._dijkstra(floor_map, inradius, cell)
+            self._dijkstra(floor_map, inradius, cell, root)
 
-    def _dijkstra(self, fm: Any, inradius: float, cell: float) -> None:
+    def covers(self, xy: Any) -> bool:
+        """Whether the 2D path cost is known at ``xy`` (always true without a grid)."""
+        if self.grid is None:
+            return True
+        H, W = self.grid.shape
+        ix, iy = np.floor((np.asarray(xy, float) - self.origin) / self.cell).astype(np.int64)
+        return bool(0 <= ix < W and 0 <= iy < H and np.isfinite(self.grid[iy, ix]))
+
+    def _dijkstra(self, fm: Any, inradius: float, cell: float | None, root: Any) -> None:
         res = float(fm.resolution)
-        k = max(1, round(cell / res))
         h, w = fm.shape
+        if cell is None:
+            k = max(1, math.ceil(0.05 / res - 1e-9))
+            while (h / k) * (w / k) > 250_000:
+                k += 1
+        else:
+            k = max(1, round(cell / res))
         H, W = -(-h // k), -(-w // k)
         d = np.zeros((H * k, W * k))
         d[:h, :w] = np.where(np.isfinite(fm.distance), fm.distance, 1e9)
@@ -93,7 +110,21 @@ class Heuristic:
         if sources and n:
             g = coo_matrix((np.concatenate(wts), (np.concatenate(rows), np.concatenate(cols))),
                            shape=(n, n)).tocsr()
-            dist = dijkstra(g, directed=False, indices=sources, min_only=True)
+            limit = np.inf
+            root_id = -1
+            if root is not None:
+                rx, ry = np.floor((np.asarray(root, float) - self.origin) / self.cell).astype(np.int64)
+                if 0 <= ry < H and 0 <= rx < W and idx[ry, rx] >= 0:
+                    root_id = int(idx[ry, rx])
+                    limit = 1.5 * float(np.hypot(*(self.targets - root).T).min()) + 2.0
+            while True:
+                dist = dijkstra(g, directed=False, indices=sources, min_only=True, limit=limit)
+                if root_id < 0 or np.isfinite(dist[root_id]) or not np.isfinite(dist).sum() < n:
+                    break
+                reached = np.isfinite(dist)
+                if limit >= 4 * float(dist[reached].max(initial=0.0)) + 4 * self.cell * (H + W):
+                    break  # the root lies in another connected component
+                limit *= 2.0
             grid[passable] = dist
         self.grid = grid
 

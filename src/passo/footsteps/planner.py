@@ -16,7 +16,8 @@ distances and the heuristic, so the new plan avoids what appeared.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -47,7 +48,8 @@ class FootstepPlannerParams:
         num_angle_bins: Heading bins.
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
         heuristic: ``"euclidean"``, ``"euclidean_step"`` or ``"path_cost"``.
-        heuristic_cell: Grid cell of the path-cost Dijkstra [m].
+        heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
+            of the map resolution ≥ 0.05 m with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
         turn_cost: Cost per radian of swing-foot turn.
         initial_epsilon, epsilon_decrease, final_epsilon: ARA* inflation schedule.
@@ -62,7 +64,7 @@ class FootstepPlannerParams:
     num_angle_bins: int = 64
     collision_check: str = "recursive"
     heuristic: str = "path_cost"
-    heuristic_cell: float = 0.05
+    heuristic_cell: float | None = None
     step_cost: float = 0.05
     turn_cost: float = 0.0
     initial_epsilon: float = 8.0
@@ -82,6 +84,8 @@ class FootstepPlannerParams:
             raise InvalidArgument(f"heuristic must be one of {', '.join(HEURISTICS)}, got {self.heuristic!r}")
         for name in ("cell_size", "heuristic_cell", "flat_tolerance"):
             v = getattr(self, name)
+            if name == "heuristic_cell" and v is None:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InvalidArgument(f"{name} must be a positive number, got {v!r}")
         for name in ("step_cost", "turn_cost"):
@@ -138,6 +142,7 @@ class FootstepPlanner:
         self.last_graph: FootstepGraph | None = None
         self.last_result: SearchResult | None = None
         self._last_poses: tuple[Any, Any] | None = None
+        self.last_build_time_s = 0.0
 
     # --- inputs ------------------------------------------------------------------------------
 
@@ -174,14 +179,16 @@ class FootstepPlanner:
         zz = np.where(np.isfinite(z), z, 0.0)
         return [(float(xs[k]), float(ys[k]), float(yaws[k]), float(zz[k])) for k in range(2)]
 
-    def _heuristic(self, targets: list[Pose]) -> Heuristic:
+    def _heuristic(self, targets: list[Pose], root: list[Pose]) -> Heuristic:
         p = self.params
         key = (p.heuristic, *[round(v, 6) for t in targets for v in t[:2]])
         h = self._heuristic_cache.get(key)
-        if h is None:
+        root_xy = np.mean([r[:2] for r in root], axis=0)
+        if h is None or not h.covers(root_xy):
             h = Heuristic(p.heuristic, [t[:2] for t in targets], step_cost=p.step_cost,
                           max_step=max(self.table.max_step, self.spec.max_step_length),
-                          floor_map=self.floor_map, inradius=self.spec.inradius, cell=p.heuristic_cell)
+                          floor_map=self.floor_map, inradius=self.spec.inradius, cell=p.heuristic_cell,
+                          root=root_xy)
             self._heuristic_cache = {key: h}
         return h
 
@@ -199,7 +206,8 @@ class FootstepPlanner:
                     f"the start heading by {turn:.3f} rad; give the goal the start's yaw ({s3[2]:.3f})")
         start = self.feet_of(s3, "start")
         goal = self.feet_of(g3, "goal")
-        h = self._heuristic(goal if self.params.forward_search else start)
+        fwd = self.params.forward_search
+        h = self._heuristic(goal if fwd else start, start if fwd else goal)
         p = self.params
         return FootstepGraph(self.lattice, self.table, self.checker, self.spec, self.footstep_set,
                              start, goal, h, forward=p.forward_search, step_cost_m=p.step_cost,
@@ -211,18 +219,29 @@ class FootstepPlanner:
 
         Args:
             start_pose, goal_pose: Robot poses; the feet stand ``± separation / 2`` beside them.
-            on_solution: Called with each improved :class:`~passo.footsteps.ara_star.Solution`.
+            on_solution: Called with each improved :class:`~passo.footsteps.ara_star.Solution`
+                (its ``time_s`` counts from the start of the search proper).
 
         Returns:
             A :class:`FootstepPlan`; its status is ``"exact"``, ``"timeout"`` or ``"infeasible"``.
+            Its times (``planning_time_s``, each solution's ``time_s``) count from this call,
+            heuristic set-up included; the whole call keeps within ``time_limit``.
 
         Raises:
             InvalidArgument, OutOfBounds, StartInCollision, GoalInCollision, Unreachable.
         """
+        t0 = time.perf_counter()
         graph = self.build(start_pose, goal_pose)
         self._last_poses = (start_pose, goal_pose)
-        result = ara_star(graph, self.params.search_options(), on_solution)
+        t_build = time.perf_counter() - t0
+        opts = self.params.search_options()
+        opts = replace(opts, time_limit=max(1e-3, opts.time_limit - t_build))
+        result = ara_star(graph, opts, on_solution)
+        # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.
+        result.time_s += t_build
+        result.solutions = [replace(s, time_s=s.time_s + t_build) for s in result.solutions]
         self.last_graph, self.last_result = graph, result
+        self.last_build_time_s = t_build
         return self._to_plan(graph, result)
 
     def replan(self, *, start_pose: Any = None, goal_pose: Any = None, floor_map: Any = None,
