@@ -32,8 +32,20 @@ def _rpy(rng: np.random.Generator, tilt: float) -> str:
     return f"{r[0]} {r[1]} {r[2]}"
 
 
-def biped_urdf(seed: int, *, dof: int = 6, hip_offset: float = 0.0, tilt: float = 0.3) -> str:
-    """URDF text of a biped with random geometry (see module docstring)."""
+def biped_urdf(
+    seed: int,
+    *,
+    dof: int = 6,
+    hip_offset: float = 0.0,
+    tilt: float = 0.3,
+    hip_order: tuple[int, ...] = (0, 1, 2),
+    ankle_order: tuple[int, int] = (0, 1),
+) -> str:
+    """URDF text of a biped with random geometry (see module docstring).
+
+    ``hip_order`` permutes the hip's yaw/roll/pitch axes (6-DoF), ``ankle_order`` the ankle's
+    pitch/roll axes: any order still has intersecting hip and ankle axes.
+    """
     rng = np.random.default_rng(seed)
     links = [
         f'<link name="basin">{_inertial(rng)}</link>',
@@ -66,6 +78,13 @@ def biped_urdf(seed: int, *, dof: int = 6, hip_offset: float = 0.0, tilt: float 
             ("ap", (rng.uniform(-0.03, 0.03), sy * rng.uniform(0, 0.02), -B), (0, 1, 0), -1.2, 1.2),
             ("ar", (0, 0, 0), (1, 0, 0), -0.6, 0.6),
         ]
+        hip = [(spec[k][0], *spec[k][2:]) for k in hip_order]  # (name, axis, lower, upper)
+        spec[0:3] = [(h[0], spec[i][1], h[1], h[2], h[3]) for i, h in enumerate(hip)]
+        ank = [spec[4 + k] for k in ankle_order]
+        spec[4:6] = [
+            (ank[0][0], spec[4][1], ank[0][2], ank[0][3], ank[0][4]),
+            (ank[1][0], spec[5][1], ank[1][2], ank[1][3], ank[1][4]),
+        ]
         if dof == 5:
             spec = spec[1:]
             spec[0] = (
@@ -97,7 +116,8 @@ def biped_urdf(seed: int, *, dof: int = 6, hip_offset: float = 0.0, tilt: float 
 
 def biped(tmp_dir: Path, seed: int, **kw: object) -> SimpleNamespace:
     """A stand-in for ``passo.robot.Robot`` built from :func:`biped_urdf`."""
-    path = tmp_dir / f"biped_{seed}_{kw.get('dof', 6)}_{kw.get('hip_offset', 0.0)}.urdf"
+    tag = "_".join(f"{k}{v}" for k, v in sorted(kw.items())).replace(" ", "")
+    path = tmp_dir / f"biped_{seed}_{tag}.urdf"
     path.write_text(biped_urdf(seed, **kw))  # type: ignore[arg-type]
     model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
     legs = {}

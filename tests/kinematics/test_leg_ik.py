@@ -87,6 +87,24 @@ def test_round_trip_on_random_geometries(biped_dir, seed, dof):
     assert (ok & (ep < 1e-9)).mean() >= 0.999
 
 
+@settings(max_examples=6, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    hip=st.permutations([0, 1, 2]),
+    ankle=st.permutations([0, 1]),
+)
+def test_any_order_of_hip_and_ankle_axes(biped_dir, seed, hip, ankle):
+    """Pitch–roll–yaw hips, roll–pitch ankles…: still Kajita's structure, still closed form."""
+    robot = biped(biped_dir, seed, hip_order=tuple(hip), ankle_order=tuple(ankle))
+    ik = LegIK.for_leg(robot, "right")
+    assert ik.kind == "analytic6", ik.reason
+    rng = np.random.default_rng(seed)
+    T = ik.fk(_random_leg_q(ik, rng, 2000))
+    q, ok = ik.solve(T)
+    ep, er = _pose_errors(ik, q, T)
+    assert (ok & (ep < 1e-9) & (er < 1e-8)).mean() >= 0.999
+
+
 def test_analytic_and_numerical_agree(any_robot):
     """Near the reference posture both solvers find the same joint angles."""
     model = any_robot.model
