@@ -45,6 +45,8 @@ class WalkingParams:
         preview_qe: weight of the ZMP tracking error (Kajita 2003).
         preview_r: weight of the CoM jerk (Kajita 2003).
         com_iterations: fixed-point iterations that make the full model's CoM follow the plan.
+        check_margin: margin the multibody ZMP must keep inside the support polygon [m].
+        collision_stride: check collisions at every n-th tick (1: every tick).
     """
 
     generator: str = "lipm"
@@ -64,6 +66,8 @@ class WalkingParams:
     preview_qe: float = 1.0
     preview_r: float = 1e-6
     com_iterations: int = 4
+    check_margin: float = 0.005
+    collision_stride: int = 1
 
     def __post_init__(self) -> None:
         if self.generator not in GENERATOR_NAMES:
@@ -95,6 +99,10 @@ class WalkingParams:
         a, b = self.placement_weights
         if not (a >= 0 and b >= 0 and a + b > 0):
             raise InvalidArgument(f"walking.placement_weights must be two numbers ≥ 0, not both 0; got {self.placement_weights!r}")
+        if not (isinstance(self.check_margin, (int, float)) and math.isfinite(self.check_margin)):
+            raise InvalidArgument(f"walking.check_margin must be a number [m], got {self.check_margin!r}")
+        if not isinstance(self.collision_stride, int) or self.collision_stride < 1:
+            raise InvalidArgument(f"walking.collision_stride must be an integer ≥ 1, got {self.collision_stride!r}")
         if int(self.com_iterations) < 1:
             raise InvalidArgument(f"walking.com_iterations must be ≥ 1, got {self.com_iterations!r}")
 

@@ -71,7 +71,9 @@ def apex_height(p_from: np.ndarray, p_to: np.ndarray, step_height: float, *, flo
     obs_tau = np.interp(u_of_tau, np.linspace(0.0, 1.0, samples), np.where(np.isfinite(obstacle), obstacle, -1e9))
     base = p_from[2] + sig * (p_to[2] - p_from[2])
     need = obs_tau + clearance - base
-    ok = lift > 0.2  # near lift-off/touch-down the sole is above its own step
+    # Only what rises above the sole's straight path is an obstacle (not the floor it leaves or
+    # lands on); near lift-off and touch-down the sole is above its own step anyway.
+    ok = (lift > 0.2) & (obs_tau > base + 1e-3)
     if np.any(ok):
         h = max(h, float(np.max(need[ok] / lift[ok])))
     return h

@@ -1,0 +1,86 @@
+"""``passo walk``: the whole pipeline on a scenario file, or on a world, a robot and two poses.
+
+``passo walk SCENARIO.toml [-o DIR]`` or ``passo walk --world W --robot R --start x,y,yaw
+--goal x,y,yaw [-o DIR] [--simulate]`` writes the walk directory (DESIGN.md): footsteps.json,
+trajectory.csv, com_zmp.csv, summary.json, report.html and the PNGs (and sim.json when
+simulated). Exit status 0 when every check passes, 1 when the walk was written but a check
+failed (ZMP margin, collision, joint limits, or a fall in the simulation), 2 on bad input
+(nothing is written then).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from passo.commands._common import add_package_path, add_seed, parse_pose2d
+from passo.errors import InvalidArgument
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "walk",
+        help="the whole pipeline: footsteps, LIPM walk, whole-body trajectory, checks, report",
+        description="Plan footsteps from start to goal, generate a balanced walk (LIPM primitives "
+        "or ZMP preview control), turn it into a whole-body joint trajectory at the control "
+        "rate, check it (multibody ZMP in the support polygon, collisions, joint limits) and "
+        "write the walk directory with report.html. Give a SCENARIO.toml, or --world, "
+        "--robot, --start and --goal. Exit 0 when every check passes, 1 when one fails (the "
+        "directory is still written), 2 on bad input.",
+    )
+    p.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario file (TOML)")
+    p.add_argument("--world", metavar="W", help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, or built-in world")
+    p.add_argument("--robot", metavar="R", help="URDF or xacro file, or built-in robot name")
+    p.add_argument("--start", metavar="x,y,yaw", help="start stance [m, m, rad]")
+    p.add_argument("--goal", metavar="x,y,yaw", help="goal stance [m, m, rad]")
+    p.add_argument("-o", "--output", metavar="DIR", help="walk directory (default: the scenario's "
+                   "[output] dir, or passo-walk/)")
+    p.add_argument("--generator", choices=("lipm", "preview"), help="walking pattern generator "
+                   "(default: the scenario's, else lipm)")
+    p.add_argument("--simulate", action="store_true", help="also run the MuJoCo simulation (sim.json)")
+    add_package_path(p)
+    add_seed(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from passo.pipeline import run_scenario
+    from passo.scenario import load_scenario, scenario_from_options
+    from passo.walking import WalkingParams
+
+    if args.scenario:
+        given = [f"--{k}" for k in ("world", "robot", "start", "goal") if getattr(args, k)]
+        if given:
+            raise InvalidArgument(f"give either SCENARIO.toml or {', '.join(given)}, not both")
+        scenario = load_scenario(args.scenario)
+        if args.generator:
+            from dataclasses import replace
+
+            scenario = replace(scenario, walking=scenario.walking.with_(generator=args.generator))
+    else:
+        missing = [f"--{k}" for k in ("world", "robot", "start", "goal") if not getattr(args, k)]
+        if missing:
+            raise InvalidArgument("passo walk needs a SCENARIO.toml or --world W --robot R --start x,y,yaw "
+                                  f"--goal x,y,yaw; missing {', '.join(missing)}")
+        scenario = scenario_from_options(
+            args.world, args.robot, parse_pose2d(args.start, "--start"), parse_pose2d(args.goal, "--goal"),
+            package_paths=args.package_path, simulate=args.simulate, seed=args.seed,
+            out_dir=args.output or "passo-walk", walking=WalkingParams(generator=args.generator or "lipm"))
+    outcome = run_scenario(scenario, args.output, simulate=True if args.simulate else None)
+    return report_outcome(outcome)
+
+
+def report_outcome(outcome: object) -> int:
+    """Print where the walk went and how its checks came out; the exit status."""
+    s = outcome.summary  # type: ignore[attr-defined]
+    sim = s.get("simulation")
+    fell = isinstance(sim, dict) and bool(sim.get("fell"))
+    print(f"walk: {s['steps']} steps, {s['duration_s']:.2f} s ({s['generator']}); ZMP margin "
+          f"{1000 * s['zmp_margin_min_m']:.1f} mm; collision-free: {s['collision_free']}; "
+          f"joint limits: {s['checks']['joint_limits_ok']}"
+          + (f"; simulation: {'fell' if fell else 'stayed up'}" if isinstance(sim, dict) else ""))
+    print(f"wrote {outcome.out_dir}/ (open report.html)")  # type: ignore[attr-defined]
+    ok = s["status"] == "ok" and not fell
+    if not ok:
+        print("passo walk: a check failed; see summary.json and report.html", file=sys.stderr)
+    return 0 if ok else 1

@@ -1,0 +1,284 @@
+"""Run a scenario end to end: world → robot → footsteps → walk → checks → files (→ physics).
+
+This is the thesis' launch file (§5.10, §10.3) as one function: :func:`run_scenario` loads the
+world and the robot, checks that start and goal are free, plans the footsteps (ARA*), turns
+them into a centroidal plan (``"lipm"`` or ``"preview"``) and a whole-body joint trajectory at
+the control rate, checks the result (multibody ZMP in the support polygon at every tick,
+collision-free against the world and itself, joint limits) and writes the walk directory
+exactly as DESIGN.md lists it — atomically, so a failed run leaves nothing behind. The time
+spent in each stage is measured and reported.
+
+When the joint velocities of the swing would exceed the robot's limits, the step timing is
+stretched (by the overshoot ratio, at most twice) and the walk regenerated: a slower walk the
+robot can do beats a fast one it cannot.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from passo._io import atomic_dir, write_json
+from passo.errors import GoalInCollision, StartInCollision, Unreachable
+from passo.progress import stage
+from passo.scenario import Scenario
+from passo.walking import (
+    CentroidalPlan,
+    WalkingParams,
+    WholeBodyIK,
+    WholeBodyResult,
+    check_collisions,
+    check_limits,
+    check_zmp,
+    generate,
+)
+
+
+@dataclass
+class WalkOutcome:
+    """Everything a walk produced, in memory (what the files are written from).
+
+    Attributes:
+        footsteps: the :class:`~passo.footsteps.FootstepPlan`. plan: the
+        :class:`~passo.walking.CentroidalPlan`. body: the :class:`~passo.walking.WholeBodyResult`.
+        zmp, collisions, limits: the checks. params: the walking parameters finally used.
+        timings: seconds per stage. summary: the ``summary.json`` record.
+    """
+
+    footsteps: Any
+    plan: CentroidalPlan
+    body: WholeBodyResult
+    zmp: Any
+    collisions: Any
+    limits: Any
+    params: WalkingParams
+    timings: dict[str, float] = field(default_factory=dict)
+    summary: dict[str, Any] = field(default_factory=dict)
+    floor_map: Any = None
+    world: Any = None
+    robot: Any = None
+    out_dir: Path | None = None
+
+
+class _Timer:
+    def __init__(self) -> None:
+        self.timings: dict[str, float] = {}
+
+    @contextmanager
+    def __call__(self, name: str) -> Iterator[None]:
+        t0 = time.perf_counter()
+        with stage(name):
+            yield
+        self.timings[name] = self.timings.get(name, 0.0) + time.perf_counter() - t0
+
+
+def load_scenario_world(scenario: Scenario) -> Any:
+    """The :class:`passo.world.World` of a scenario's ``[world]`` table."""
+    from passo.world import load_world
+
+    opts = {k: v for k, v in scenario.world.items() if k not in ("source", "floor_resolution", "package_path")}
+    if "bbox" in opts and opts["bbox"] is not None:
+        opts["bbox"] = tuple(float(v) for v in opts["bbox"])
+    return load_world(scenario.world["source"], **opts)
+
+
+def load_scenario_robot(scenario: Scenario) -> Any:
+    """The :class:`passo.robot.Robot` of a scenario's ``[robot]`` table."""
+    from passo.robot import load_robot
+
+    return load_robot(scenario.robot["source"], package_paths=scenario.robot.get("package_path", ()),
+                      overrides=scenario.robot.get("overrides"))
+
+
+def check_stances(robot: Any, world: Any, start: tuple[float, float, float], goal: tuple[float, float, float]) -> None:
+    """Raise :class:`StartInCollision` / :class:`GoalInCollision` naming the links that collide."""
+    from passo.collision.pose import check_pose
+
+    for pose, err in ((start, StartInCollision), (goal, GoalInCollision)):
+        res = check_pose(robot, world, pose)
+        if not res.free:
+            what = f"the robot standing at x={pose[0]:.3f}, y={pose[1]:.3f}, yaw={pose[2]:.3f}"
+            raise err(what, list(res.links))
+
+
+def plan_footsteps(floor_map: Any, robot: Any, start: tuple[float, float, float], goal: tuple[float, float, float],
+                   table: dict[str, Any], *, allow_approximate: bool = True) -> Any:
+    """Footsteps from start to goal; raises when the goal cannot be reached."""
+    from passo.footsteps import FootstepPlanner, FootstepPlannerParams
+
+    params = FootstepPlannerParams(**table)
+    plan = FootstepPlanner(floor_map, robot.humanoid, params).plan(start, goal)
+    if plan.status == "invalid_start":
+        raise StartInCollision(f"no foothold for the start stance x={start[0]:.3f}, y={start[1]:.3f} "
+                               f"(the soles touch an obstacle or leave the map)")
+    if plan.status == "invalid_goal":
+        raise GoalInCollision(f"no foothold for the goal stance x={goal[0]:.3f}, y={goal[1]:.3f} "
+                              f"(the soles touch an obstacle or leave the map)")
+    if plan.status in ("infeasible", "timeout") or (plan.status == "approximate" and not allow_approximate):
+        raise Unreachable(
+            f"goal x={goal[0]:.3f}, y={goal[1]:.3f}, yaw={goal[2]:.3f} is unreachable from the start: "
+            f"the footstep planner found no path ({plan.status} after {plan.planning_time_s:.1f} s, "
+            f"{plan.expansions} expansions); move the goal, raise [footsteps] time_limit, or check the "
+            f"map for a gap narrower than the robot's stance")
+    return plan
+
+
+def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_map: Any = None,
+                   world: Any = None, timer: Callable[[str], Any] | None = None) -> WalkOutcome:
+    """Generator + whole body + checks on a footstep plan (no files)."""
+    tm = timer or _Timer()
+    spec = robot.humanoid
+    for attempt in range(3):
+        with tm("walking pattern"):
+            wb = WholeBodyIK(robot, params)
+            z_c = params.com_height or wb.default_com_height()
+            plan = generate(footsteps, spec, params, floor_map=floor_map, com_height=z_c)
+        with tm("whole-body IK"):
+            body = wb.solve(plan)
+        limits = check_limits(robot, body.trajectory.positions, body.trajectory.joint_names, plan.dt)
+        if limits.velocity_ratio <= 1.0 or attempt == 2:
+            break
+        k = 1.05 * limits.velocity_ratio
+        params = params.with_(single_support=params.single_support * k, double_support=params.double_support * k)
+    with tm("check: multibody ZMP"):
+        zmp = check_zmp(robot, plan, body.q, required=params.check_margin)
+    with tm("check: collisions"):
+        from passo.collision import RobotCollisionChecker
+
+        z0 = float(np.min(plan.footsteps[:, 2]))
+        wg = None
+        if world is not None:
+            from passo.collision import WorldGeometry
+
+            reach = float(spec.height)
+            lo = np.r_[np.min(plan.footsteps[:, :2], axis=0) - reach, -np.inf]
+            hi = np.r_[np.max(plan.footsteps[:, :2], axis=0) + reach, np.inf]
+            wg = WorldGeometry.from_world(world).within(lo, hi)
+        checker = RobotCollisionChecker(robot, wg, floor_z=z0 + 1e-6 if wg is not None else None)
+        collisions = check_collisions(checker, body.q, plan.time, stride=params.collision_stride,
+                                      world=wg is not None)
+    timings = dict(getattr(tm, "timings", {}))
+    return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
+
+
+def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, Any]:
+    """The ``summary.json`` record (DESIGN.md keys first)."""
+    robot, plan, body = outcome.robot, outcome.plan, outcome.body
+    feet = {s: {"frame": leg.foot_frame, "sole": np.asarray(leg.sole).round(6).tolist()}
+            for s, leg in robot.humanoid.legs.items()}
+    fp = outcome.footsteps
+    foot_err = max(float(np.max(e)) for e in body.foot_error.values())
+    summary: dict[str, Any] = {
+        "robot_urdf": str(Path(robot.urdf_path).resolve()),
+        "feet": feet,
+        "phases": plan.phases,
+        "zmp_margin_min_m": round(outcome.zmp.min_margin, 6),
+        "collision_free": outcome.collisions.free,
+        "status": "ok" if (outcome.zmp.ok and outcome.collisions.free and outcome.limits.ok) else "checks_failed",
+        "robot_name": robot.name,
+        "generator": plan.generator,
+        "footstep_status": getattr(fp, "status", None),
+        "steps": max(0, len(plan.sides) - 2),
+        "duration_s": round(float(plan.time[-1]), 6),
+        "ticks": len(plan),
+        "control_rate_hz": outcome.params.control_rate,
+        "com_height_m": round(plan.com_height, 6),
+        "com_error_max_m": float(np.max(body.com_error)),
+        "foot_error_max_m": foot_err,
+        "plan_zmp_margin_min_m": round(float(plan.zmp_margins().min()), 6),
+        "checks": {**outcome.zmp.to_json(), **outcome.collisions.to_json(), **outcome.limits.to_json()},
+        "walking": outcome.params.to_dict(),
+        "timings_s": {k: round(v, 4) for k, v in outcome.timings.items()},
+    }
+    if scenario is not None:
+        summary["scenario"] = scenario.to_dict()
+        summary["start"], summary["goal"] = list(scenario.start), list(scenario.goal)
+        summary["robot"] = {"source": scenario.robot["source"],
+                            "package_paths": scenario.robot.get("package_path", []),
+                            "overrides": scenario.robot.get("overrides")}
+        summary["world"] = {k: v for k, v in scenario.world.items() if k not in ("floor_resolution", "package_path")}
+    return summary
+
+
+def write_walk_dir(outcome: WalkOutcome, directory: Path, *, plots: bool = True, report: bool = True) -> None:
+    """Write the walk directory's files into ``directory`` (which exists)."""
+    outcome.footsteps.to_json(directory / "footsteps.json")
+    outcome.body.trajectory.to_csv(directory / "trajectory.csv")
+    outcome.plan.to_csv(directory / "com_zmp.csv")
+    write_json(directory / "summary.json", outcome.summary)
+    if plots or report:
+        from passo.report import write_pictures, write_report
+
+        t0 = time.perf_counter()
+        pictures = write_pictures(outcome, directory) if plots else {}
+        outcome.timings["pictures"] = time.perf_counter() - t0
+        if report:
+            write_report(outcome, directory, pictures)
+
+
+def run_scenario(scenario: Scenario, out_dir: str | Path | None = None, *, simulate: bool | None = None,
+                 extra: Callable[[WalkOutcome, Path], None] | None = None) -> WalkOutcome:
+    """The whole pipeline on a scenario; writes the walk directory ``out_dir``.
+
+    Args:
+        scenario: the :class:`~passo.scenario.Scenario`.
+        out_dir: the walk directory (default: the scenario's ``[output] dir``).
+        simulate: run the physics simulation (default: when the scenario has ``[simulation]``).
+        extra: called with the outcome and the (temporary) directory before it is renamed into
+            place, to add files (``passo demo`` adds the world pictures).
+
+    Raises:
+        StartInCollision, GoalInCollision, Unreachable, WalkingError, and the loaders' errors.
+    """
+    tm = _Timer()
+    out = Path(out_dir) if out_dir is not None else Path(scenario.output.dir)
+    with tm("world"):
+        world = load_scenario_world(scenario)
+        floor_res = float(scenario.world.get("floor_resolution", 0.02))
+        floor_map = world.floor_map(resolution=floor_res)
+    with tm("robot"):
+        robot = load_scenario_robot(scenario)
+    with tm("start/goal check"):
+        check_stances(robot, world, scenario.start, scenario.goal)
+    with tm("footsteps"):
+        footsteps = plan_footsteps(floor_map, robot, scenario.start, scenario.goal, scenario.footsteps)
+    outcome = walk_footsteps(robot, footsteps, scenario.walking, floor_map=floor_map, world=world, timer=tm)
+    outcome.robot, outcome.world, outcome.floor_map = robot, world, floor_map
+    outcome.timings = tm.timings
+    do_sim = (scenario.simulation is not None) if simulate is None else simulate
+    with atomic_dir(out) as tmp:
+        outcome.summary = build_summary(outcome, scenario)
+        write_walk_dir(outcome, tmp, plots=scenario.output.plots, report=False)
+        if do_sim:
+            with tm("simulation"):
+                _simulate(tmp, robot, world, scenario)
+            outcome.summary = json.loads((tmp / "summary.json").read_text())
+        if extra is not None:
+            extra(outcome, tmp)
+        outcome.summary["timings_s"] = {k: round(v, 4) for k, v in tm.timings.items()}
+        write_json(tmp / "summary.json", outcome.summary)
+        if scenario.output.plots:
+            from passo.report import plot_stages
+
+            plot_stages(tm.timings, tmp / "stages.png")
+        if scenario.output.report:
+            from passo.report import write_report
+
+            write_report(outcome, tmp, None)
+    outcome.out_dir = out.resolve()
+    return outcome
+
+
+def _simulate(directory: Path, robot: Any, world: Any, scenario: Scenario) -> None:
+    from passo.simulation import SimulationParams, simulate_walk_dir
+
+    params = SimulationParams.from_dict(scenario.simulation or {})
+    simulate_walk_dir(directory, params, robot=robot, world=world,
+                      package_paths=scenario.robot.get("package_path", ()))

@@ -1,0 +1,123 @@
+"""``report.html``: one page a person reads — what was asked, what came out, whether it holds.
+
+Plain HTML with the pictures beside it in the walk directory (relative links), the check
+results in a coloured table, the parameters and the time per stage. No JavaScript.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from pathlib import Path
+from typing import Any
+
+from passo._io import write_text
+
+CAPTIONS = {
+    "world_top.png": "The world from above",
+    "world_map.png": "The floor map",
+    "footsteps.png": "Footsteps on the floor map (left blue, right red; start green, goal orange)",
+    "com_zmp_plane.png": "CoM and ZMP in the plane over the soles (double-support polygons shaded)",
+    "com_zmp_time.png": "CoM and ZMP over time, and the ZMP's margin inside the support polygon",
+    "joints.png": "Leg joint angles (the arms and head hold their standing pose)",
+    "stages.png": "Time per stage",
+    "sim_base.png": "Simulation: the base over time",
+    "sim_cop_zmp.png": "Simulation: measured centre of pressure against the planned ZMP",
+    "sim_keyframes.png": "Simulation: keyframes",
+}
+ORDER = list(CAPTIONS)
+
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.15em; margin-top: 1.6em; border-bottom: 1px solid #ddd; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.92em; }
+td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: left; vertical-align: top; }
+.ok { background: #e3f6e3; } .bad { background: #fbe3e3; }
+figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
+figcaption { font-size: 0.9em; color: #555; } code { font-size: 0.9em; }
+"""
+
+
+def _row(k: str, v: Any, cls: str = "") -> str:
+    c = f' class="{cls}"' if cls else ""
+    return f"<tr{c}><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>"
+
+
+def _check_rows(s: dict[str, Any]) -> str:
+    ch = s.get("checks", {})
+    rows = []
+    zmp_ok = bool(ch.get("zmp_ok"))
+    rows.append(_row("multibody ZMP inside the support polygon",
+                     f"min margin {1000 * s.get('zmp_margin_min_m', float('nan')):.1f} mm "
+                     f"(required {1000 * ch.get('zmp_margin_required_m', 0):.1f} mm); "
+                     f"{100 * ch.get('zmp_fraction_outside', 0):.2f} % of ticks outside",
+                     "ok" if zmp_ok else "bad"))
+    free = bool(s.get("collision_free"))
+    what = "world and self" if ch.get("collision_world_checked") else "self (no world)"
+    detail = f"{ch.get('collision_ticks_checked', 0)} ticks checked ({what})"
+    if not free:
+        pairs = ", ".join("–".join(p) for p in ch.get("collision_pairs", []))
+        detail += f"; {ch.get('collision_ticks', 0)} in collision from t = {ch.get('collision_first_time_s')} s: {pairs}"
+    rows.append(_row("collision-free", detail, "ok" if free else "bad"))
+    lim_ok = bool(ch.get("joint_limits_ok"))
+    rows.append(_row("joint limits", f"positions {'inside' if ch.get('joint_position_ok') else 'OUTSIDE'} the limits; "
+                     f"fastest joint {ch.get('joint_velocity_worst')} at {ch.get('joint_velocity_ratio_max')} × "
+                     "its velocity limit", "ok" if lim_ok else "bad"))
+    rows.append(_row("CoM tracking (full model vs plan)", f"max error {1e3 * s.get('com_error_max_m', 0):.4f} mm"))
+    rows.append(_row("feet on their planned poses", f"max error {1e3 * s.get('foot_error_max_m', 0):.4f} mm"))
+    sim = s.get("simulation")
+    if isinstance(sim, dict):
+        fell = bool(sim.get("fell"))
+        rows.append(_row("physics simulation (MuJoCo)",
+                         f"{'FELL' if fell else 'stayed up'}; goal error {sim.get('goal_error_m')} m, "
+                         f"max tilt {sim.get('max_tilt_rad')} rad, realtime ×{sim.get('realtime_factor')}",
+                         "bad" if fell else "ok"))
+    return "".join(rows)
+
+
+def write_report(outcome: Any, directory: str | os.PathLike[str], pictures: dict[str, str] | None = None) -> Path:
+    """Write ``report.html`` in ``directory`` from the outcome's summary and the PNGs there.
+
+    ``pictures`` maps file names to captions; ``None`` takes every PNG in the directory.
+    """
+    d = Path(directory)
+    s = outcome.summary
+    if pictures is None:
+        found = sorted(p.name for p in d.glob("*.png"))
+        found.sort(key=lambda n: ORDER.index(n) if n in ORDER else len(ORDER))
+        pictures = {n: CAPTIONS.get(n, n) for n in found}
+    scen = s.get("scenario") or {}
+    head = [
+        _row("robot", f"{s.get('robot_name')} ({s.get('robot_urdf')})"),
+        _row("world", (s.get("world") or {}).get("source", "—")),
+        _row("start → goal", f"{scen.get('start')} → {scen.get('goal')}"),
+        _row("footsteps", f"{s.get('steps')} steps ({s.get('footstep_status')})"),
+        _row("generator", s.get("generator")),
+        _row("walk", f"{s.get('duration_s')} s, {s.get('ticks')} ticks at {s.get('control_rate_hz')} Hz, "
+                     f"CoM height {s.get('com_height_m')} m"),
+        _row("result", s.get("status"), "ok" if s.get("status") == "ok" else "bad"),
+    ]
+    timings = s.get("timings_s", {})
+    t_rows = "".join(_row(k, f"{v:.3f} s") for k, v in timings.items())
+    t_rows += _row("total", f"{sum(timings.values()):.3f} s")
+    params = "".join(_row(k, v) for k, v in (s.get("walking") or {}).items())
+    figs = "".join(
+        f'<figure><img src="{html.escape(n)}" alt="{html.escape(c)}"><figcaption>{html.escape(c)}</figcaption></figure>'
+        for n, c in pictures.items())
+    files = ", ".join(f'<a href="{n}">{n}</a>' for n in ("footsteps.json", "trajectory.csv", "com_zmp.csv",
+                                                          "summary.json", "sim.json") if (d / n).exists())
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>passo walk — {html.escape(str(scen.get('name') or s.get('robot_name')))}</title>
+<style>{STYLE}</style></head><body>
+<h1>passo walk: {html.escape(str(s.get('robot_name')))} — {html.escape(str((s.get('world') or {}).get('source', '')))}</h1>
+<table>{''.join(head)}</table>
+<h2>Checks</h2><table>{_check_rows(s)}</table>
+<h2>Pictures</h2>{figs}
+<h2>Time per stage</h2><table>{t_rows}</table>
+<h2>Walking parameters</h2><table>{params}</table>
+<h2>Files</h2><p>{files}</p>
+</body></html>
+"""
+    path = d / "report.html"
+    write_text(path, page)
+    return path
