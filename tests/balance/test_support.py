@@ -73,6 +73,25 @@ def test_signed_distance_matches_brute_force(seed):
             assert (d > 0) == ins
 
 
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), n_feet=st.integers(1, 4))
+def test_hull_holds_every_sole_corner(seed, n_feet):
+    rng = np.random.default_rng(seed)
+    feet = [
+        sole_polygon_from_pose(SOLE, (*rng.uniform(-0.3, 0.3, 2), rng.uniform(-np.pi, np.pi)))
+        for _ in range(n_feet)
+    ]
+    hull = support_polygon(feet)
+    assert _area(hull) > 0
+    corners = np.vstack(feet)
+    assert np.all(signed_distance(corners, hull) >= -1e-12)
+    # the same polygon clockwise gives the same distances
+    pts = rng.uniform(-0.5, 0.5, size=(20, 2))
+    np.testing.assert_allclose(
+        signed_distance(pts, hull[::-1]), signed_distance(pts, hull), atol=1e-15
+    )
+
+
 def test_degenerate_polygons():
     seg = support_polygon(np.array([[0.0, 0.0], [1.0, 0.0], [0.5, 0.0]]))
     assert len(seg) == 2

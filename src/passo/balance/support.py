@@ -69,7 +69,7 @@ def signed_distance(points: Any, polygon: Any) -> np.ndarray | float:
 
     Args:
         points: ``(2,)`` or ``(N, 2)``.
-        polygon: ``(M, 2)`` convex polygon, counter-clockwise (as :func:`support_polygon`).
+        polygon: ``(M, 2)`` convex polygon (as :func:`support_polygon`; either orientation).
 
     Returns:
         a float for one point, ``(N,)`` otherwise.
@@ -83,6 +83,8 @@ def signed_distance(points: Any, polygon: Any) -> np.ndarray | float:
     if len(V) == 1:
         out = -np.linalg.norm(P - V[0], axis=1)
         return float(out[0]) if single else out
+    if len(V) >= 3 and float(V[:, 0] @ np.roll(V[:, 1], -1) - V[:, 1] @ np.roll(V[:, 0], -1)) < 0:
+        V = V[::-1]  # clockwise given: the outward normals need counter-clockwise order
     E = np.roll(V, -1, axis=0) - V  # edges v_i → v_{i+1}
     L2 = np.einsum("ij,ij->i", E, E)
     D = P[:, None, :] - V[None, :, :]  # (N, M, 2)
