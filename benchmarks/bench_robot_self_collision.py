@@ -2,9 +2,10 @@
 
 Anchor, measured in the same run: the same MoveIt Setup Assistant steps done the plain way —
 every sample checks every pair still undecided after the Adjacent/Default/Always steps,
-and every pair's result is read (what ``disableNeverInCollision`` does per thread). passo's
-version drops a pair as soon as it is seen in collision and reads per-pair results only in
-samples where something collided. Both must give the same matrix (checked here).
+and every pair's result is read (what ``disableNeverInCollision`` does per thread), with
+pinocchio's plain all-pairs narrow phase. passo's version puts coal's dynamic AABB tree in
+front, switches a pair off as soon as it is seen in collision and reads per-pair results only
+in samples where something collided. Both must give the same matrix (checked here).
 
 Run: ``.venv/bin/python benchmarks/bench_robot_self_collision.py [--samples N]``.
 """
@@ -12,7 +13,9 @@ Run: ``.venv/bin/python benchmarks/bench_robot_self_collision.py [--samples N]``
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -35,9 +38,9 @@ def plain_never(robot, matrix, samples: int, seed: int) -> tuple[set, float]:  #
     # replay the Always rounds' draws so that the Never samples are the very same configurations
     Q_always = random_configurations(robot, 200 * rounds, rng)
     Q = random_configurations(robot, samples, rng)
-    checker = _PairChecker(robot)
     todo = matrix.enabled_pairs() + [p for p, r in matrix.disabled.items() if r == "Never"]
     todo = sorted(set(todo) - decided)
+    checker = _PairChecker(robot, todo)
     checker.set_pairs(todo)
     seen: set = set()
     t0 = time.perf_counter()
@@ -56,8 +59,14 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     print(f"self-collision matrix, {args.samples} samples (machine shared: timings are noisy)")
-    for name in ("robovie-x", "passo-mini"):
-        robot = load_robot(name)
+    robots: list[tuple[str, str | Path, list[Path]]] = [(n, n, []) for n in ("robovie-x", "passo-mini")]
+    for p in map(Path, sys.path):  # a big humanoid with meshes, when example-robot-data is installed
+        erd = p / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if (erd / "talos_data" / "robots" / "talos_reduced.urdf").is_file():
+            robots.append(("talos", erd / "talos_data" / "robots" / "talos_reduced.urdf", [erd]))
+            break
+    for name, source, pkgs in robots:
+        robot = load_robot(source, package_paths=pkgs)
         t0 = time.perf_counter()
         m = compute_self_collision_matrix(robot, samples=args.samples, rng=np.random.default_rng(args.seed))
         t_passo = time.perf_counter() - t0

@@ -13,11 +13,11 @@ Wizard's successor), over the links that have collision geometry:
 4. **Never** — never seen in collision in ``samples`` random configurations (default 10,000),
    counting the configurations of step 3.
 
-Every remaining pair is checked. The narrow phase is coal through pinocchio's
-``computeCollisions`` over a geometry model that holds only the pairs still undecided: a pair
-seen in collision is dropped at once, so most samples cost one C++ call that finds nothing;
-per-pair results are read only for the samples in which something collided. The same
-``rng`` seed gives the same matrix.
+Every remaining pair is checked. Each sample is one C++ call (pinocchio's
+``computeCollisions`` with coal's dynamic AABB tree as broad phase and coal's exact narrow
+phase) over only the pairs still undecided: a pair seen in collision is switched off at once,
+so most samples find nothing, and per-pair results are read only for the samples in which
+something collided. The same ``rng`` seed gives the same matrix.
 """
 
 from __future__ import annotations
@@ -129,9 +129,16 @@ def random_configurations(robot: Robot, n: int, rng: np.random.Generator) -> np.
 
 
 class _PairChecker:
-    """coal checks of a shrinking set of link pairs through one pinocchio geometry model."""
+    """coal checks of a shrinking set of link pairs, behind coal's dynamic AABB tree.
 
-    def __init__(self, robot: Robot) -> None:
+    Every geometry pair of every link pair that may be asked about is a collision pair of one
+    pinocchio geometry model, built once; :meth:`set_pairs` only switches pairs on and off
+    (``GeometryData.setActiveCollisionPairs``). :meth:`colliding` runs forward kinematics,
+    the broad phase and the narrow phase in one C++ call and reads per-pair results only when
+    that call found a collision.
+    """
+
+    def __init__(self, robot: Robot, pairs: Iterable[Pair] | None = None) -> None:
         self.robot = robot
         self.model = robot.model
         self.data = robot.model.createData()
@@ -141,27 +148,46 @@ class _PairChecker:
             self.by_link.setdefault(lk, []).append(k)
         self.gm = pin.GeometryModel()
         for obj in robot.collision_model.geometryObjects:
-            self.gm.addGeometryObject(obj.copy() if hasattr(obj, "copy") else obj)
-        self.set_pairs([])
-
-    def set_pairs(self, pairs: Iterable[Pair]) -> None:
-        self.gm.removeAllCollisionPairs()
+            self.gm.addGeometryObject(obj)
+        links = sorted(self.by_link)
+        universe = list(pairs) if pairs is not None else list(itertools.combinations(links, 2))
+        self.index: dict[Pair, list[int]] = {}
         self.pair_of: list[Pair] = []
-        for a, b in pairs:
+        for a, b in universe:
+            p = pair(a, b)
             for i in self.by_link.get(a, []):
                 for j in self.by_link.get(b, []):
                     self.gm.addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
-                    self.pair_of.append(pair(a, b))
+                    self.index.setdefault(p, []).append(len(self.pair_of))
+                    self.pair_of.append(p)
         self.gd = pin.GeometryData(self.gm)
+        self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(self.model, self.gm, self.gd)
+        self.ends = [(int(cp.first), int(cp.second)) for cp in self.gm.collisionPairs]
+        self.set_pairs([])
+
+    def set_pairs(self, pairs: Iterable[Pair]) -> None:
+        """Check only ``pairs`` (link pairs) from now on."""
+        n = len(self.gm.geometryObjects)
+        active = np.zeros((n, n), dtype=bool)
+        self.active: list[int] = []
+        for p in pairs:
+            for k in self.index.get(pair(*p), []):
+                i, j = self.ends[k]
+                active[i, j] = active[j, i] = True
+                self.active.append(k)
+        self.gd.setActiveCollisionPairs(self.gm, active)
 
     def colliding(self, q: np.ndarray) -> set[Pair]:
         """The link pairs (of the current set) in collision at ``q``."""
-        if not self.pair_of:
+        if not self.active:
             return set()
-        if not pin.computeCollisions(self.model, self.data, self.gm, self.gd, q, False):
+        if not pin.computeCollisions(self.model, self.data, self.manager, q, False):
             return set()
         res = self.gd.collisionResults
-        return {self.pair_of[k] for k in range(len(self.pair_of)) if res[k].isCollision()}
+        hit = [k for k in self.active if res[k].isCollision()]
+        for k in hit:  # the broad phase leaves untested pairs' old results: clear what was read
+            res[k].clear()
+        return {self.pair_of[k] for k in hit}
 
 
 def compute_self_collision_matrix(
@@ -191,7 +217,7 @@ def compute_self_collision_matrix(
     m = SelfCollisionMatrix(links=links, samples=samples if include_never else 0)
     for p in sorted(adjacent_pairs(robot)):
         m.disabled[p] = "Adjacent"
-    checker = _PairChecker(robot)
+    checker = _PairChecker(robot, m.enabled_pairs())
     checker.set_pairs(m.enabled_pairs())
     for p in sorted(checker.colliding(default_configuration(robot))):
         m.disabled[p] = "Default"
