@@ -114,7 +114,8 @@ def _check_keys(table: Mapping[str, Any], allowed: tuple[str, ...] | list[str], 
                 name: str | None) -> None:
     for key in table:
         if key not in allowed:
-            close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+            prefix = [a for a in allowed if key.startswith(a) or a.startswith(key)]
+            close = prefix[:1] or difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
             hint = f"did you mean {close[0]!r}? " if close else ""
             raise ScenarioError(f"{_where(origin, name)} has an unknown key {key!r}; {hint}"
                                 f"the keys it can have: {', '.join(allowed)}")
