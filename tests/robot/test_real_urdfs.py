@@ -53,6 +53,6 @@ def test_real_humanoid(path: str, left_foot: str, n_leg: int, n_arm: int, n_head
 def test_quadruped_and_arm_are_refused() -> None:
     assert ROBOTS is not None
     with pytest.raises(NotAHumanoid, match="found 4 foot-like"):
-        load_robot(ROBOTS / "go1_description/urdf/go1.urdf", package_paths=[ROBOTS])
+        load_robot(ROBOTS / "anymal_c_simple_description/urdf/anymal.urdf", package_paths=[ROBOTS])
     with pytest.raises(NotAHumanoid, match="looks for two legs"):
-        load_robot(ROBOTS / "panda_description/urdf/panda.urdf", package_paths=[ROBOTS])
+        load_robot(ROBOTS / "ur_description/urdf/ur5_robot.urdf", package_paths=[ROBOTS])

@@ -46,6 +46,7 @@ class Robot:
     humanoid: HumanoidSpec | None = None  # set by load_robot (None with humanoid=False)
     q_standing: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _matrices: dict[tuple[int, int], Any] = field(default_factory=dict, repr=False)
+    _index_cache: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     def self_collision_matrix(self, *, samples: int = 10_000, seed: int = 0) -> Any:
         """The self-collision matrix (:class:`passo.robot.srdf.SelfCollisionMatrix`),
@@ -155,7 +156,22 @@ class Robot:
 
     @property
     def _iq(self) -> np.ndarray:
-        return np.array([self.joint_q_index(n) for n in self.joint_names], dtype=int)
+        """The ``q`` indices of :attr:`joint_names` (computed once)."""
+        cached = self._index_cache.get("q")
+        if cached is None or len(cached) != len(self.joint_names):
+            cached = np.array([self.joint_q_index(n) for n in self.joint_names], dtype=int)
+            self._index_cache["q"] = cached
+        return cached
+
+    @property
+    def joint_q_indices(self) -> np.ndarray:
+        """``(n,)`` indices in ``q`` of the actuated joints, in :attr:`joint_names` order."""
+        return self._iq.copy()
+
+    @property
+    def joint_v_indices(self) -> np.ndarray:
+        """``(n,)`` indices in ``v`` of the actuated joints, in :attr:`joint_names` order."""
+        return np.array([self.joint_v_index(n) for n in self.joint_names], dtype=int)
 
 
 def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
