@@ -35,7 +35,10 @@ def test_rotate_and_sp1(seed, kind):
     v = rotate(w, np.cos(th), np.sin(th), u)
     expected = np.stack([_rodrigues(w, t) @ u[:, k] for k, t in enumerate(th)], axis=1)
     np.testing.assert_allclose(v, expected, atol=1e-12)
-    np.testing.assert_allclose(np.angle(np.exp(1j * (sp1(w, u, v) - th))), 0.0, atol=1e-9)
+    ang, c, s = sp1(w, u, v)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (ang - th))), 0.0, atol=1e-9)
+    np.testing.assert_allclose(c, np.cos(ang), atol=1e-12)
+    np.testing.assert_allclose(s, np.sin(ang), atol=1e-12)
 
 
 @settings(max_examples=30, deadline=None)
@@ -48,11 +51,12 @@ def test_sp2_finds_a_pair_that_reproduces_the_vector(seed, ka, kb):
     ta, tb = rng.uniform(-np.pi, np.pi, (2, 64))
     u = rng.normal(size=(3, 64))
     w = rotate(wa, np.cos(ta), np.sin(ta), rotate(wb, np.cos(tb), np.sin(tb), u))
-    a, b, g2 = sp2(wa, wb, u, w)
+    (a, ca, sa), (b, cb, sb), g2 = sp2(wa, wb, u, w)
     assert np.all(g2 > -1e-9)
     for k in range(2):
-        back = rotate(wa, np.cos(a[k]), np.sin(a[k]), rotate(wb, np.cos(b[k]), np.sin(b[k]), u))
+        back = rotate(wa, ca[k], sa[k], rotate(wb, cb[k], sb[k], u))
         np.testing.assert_allclose(back, w, atol=1e-9)
+        np.testing.assert_allclose([ca[k], sa[k]], [np.cos(a[k]), np.sin(a[k])], atol=1e-12)
     # the original pair is one of the two roots
     hit = [
         np.abs(np.angle(np.exp(1j * (a[k] - ta)))) + np.abs(np.angle(np.exp(1j * (b[k] - tb))))
@@ -70,11 +74,11 @@ def test_sp3_puts_the_point_at_the_distance(seed, kind):
     th = rng.uniform(-np.pi, np.pi, 32)
     moved = r[:, None] + rotate(w, np.cos(th), np.sin(th), p - r)
     delta = np.linalg.norm(moved - q[:, None], axis=0)
-    th0, phi, cphi = sp3_const(w, r, p, q, delta)
+    plus, minus, cphi = sp3_const(w, r, p, q, delta)
     assert np.all(np.abs(cphi) <= 1 + 1e-9)
-    for sign in (1.0, -1.0):
-        t = th0 + sign * phi
-        again = r[:, None] + rotate(w, np.cos(t), np.sin(t), p - r)
+    for t, c, s in (plus, minus):
+        np.testing.assert_allclose([c, s], [np.cos(t), np.sin(t)], atol=1e-9)
+        again = r[:, None] + rotate(w, c, s, p - r)
         np.testing.assert_allclose(np.linalg.norm(again - q[:, None], axis=0), delta, atol=1e-7)
     # farther than the point can ever get: reported through |cos φ| > 1
     _, _, c_far = sp3_const(w, r, p, q, np.array([1e3]))

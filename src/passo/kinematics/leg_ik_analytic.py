@@ -19,6 +19,9 @@ Each step has two roots; the one inside the joint limits and nearest the referen
 kept. Targets whose greedy pick fails are retried over all 2³ root combinations. Every answer
 is checked by forward kinematics: ``ok`` is False when the target is out of reach or only
 reachable outside the joint limits — nothing is clamped.
+
+Angles travel as ``(θ, cos θ, sin θ)``: each subproblem's ``atan2`` arguments give the cosine
+and sine for free, so the batch evaluates few transcendental functions (the hot path).
 """
 
 from __future__ import annotations
@@ -38,17 +41,31 @@ def _matvec(R: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.stack([R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2] for i in range(3)])
 
 
-def _rot(geom: LegGeometry, k: int, theta: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return rotate(geom.omega[k], np.cos(theta), np.sin(theta), v)
+Angle = tuple  # (θ, cos θ, sin θ), arrays of one shape
 
 
-def _wrap(theta: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
-    """Shift by 2π into ``[lo, hi]`` when possible; returns (angle, violation ≥ 0)."""
+def _neg(a: Angle) -> tuple[np.ndarray, np.ndarray]:
+    """``(cos, sin)`` of ``−θ``."""
+    return a[1], -a[2]
+
+
+def _negated(a: Angle) -> Angle:
+    """``−θ`` as ``(−θ, cos θ, −sin θ)``."""
+    return (-a[0], a[1], -a[2])
+
+
+def _wrap(theta: np.ndarray, lo: float, hi: float, shift: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Shift by 2π into ``[lo, hi]`` when possible; returns (angle, violation ≥ 0).
+
+    ``shift=False`` says ``theta`` comes from ``atan2`` (in (−π, π]): limits inside [−π, π]
+    then need no shift.
+    """
     if not np.isfinite(lo):
         return np.mod(theta + np.pi, TWO_PI) - np.pi, np.zeros_like(theta)
     if lo >= -np.pi and hi <= np.pi:
-        # the roots come from atan2 (± one acos), within (−2π, 2π): one shift into (−π, π]
-        t = theta + TWO_PI * ((theta <= -np.pi).astype(float) - (theta > np.pi))
+        t = theta
+        if shift:  # θ₀ ± φ lies in (−2π, 2π): one shift into (−π, π]
+            t = theta + TWO_PI * ((theta <= -np.pi).astype(float) - (theta > np.pi))
         return t, np.maximum(t - hi, 0.0) + np.maximum(lo - t, 0.0)
     t = lo + np.mod(theta - lo, TWO_PI)
     over = t - hi
@@ -58,38 +75,50 @@ def _wrap(theta: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarr
     return t, np.where(use_low, under, np.maximum(over, 0.0))
 
 
-def _score(geom: LegGeometry, ref: np.ndarray, ks: tuple[int, ...], thetas: list[np.ndarray]):
+def _score(geom, ref, ks, angles, shift):
     """Wrapped angles and a score: limit violation (weighted) + distance to the reference."""
     out, score = [], 0.0
-    for k, th in zip(ks, thetas):
-        t, viol = _wrap(th, geom.lower[k], geom.upper[k])
-        out.append(t)
+    for k, a in zip(ks, angles):
+        t, viol = _wrap(a[0], geom.lower[k], geom.upper[k], shift)
+        out.append((t, a[1], a[2]))
         score = score + LIMIT_WEIGHT * viol + np.abs(t - ref[k])
     return out, score
 
 
-def _pick(geom, ref, ks, plus, minus, force):
+def _pick(geom, ref, ks, plus, minus, force, shift=False) -> list[Angle]:
     """Choose per target between the ``+`` and ``−`` roots (or the forced one)."""
     if force is not None:
-        return _score(geom, ref, ks, plus if force > 0 else minus)[0]
-    a, sa = _score(geom, ref, ks, plus)
-    b, sb = _score(geom, ref, ks, minus)
+        return _score(geom, ref, ks, plus if force > 0 else minus, shift)[0]
+    a, sa = _score(geom, ref, ks, plus, shift)
+    b, sb = _score(geom, ref, ks, minus, shift)
     take_a = sa <= sb
-    return [np.where(take_a, x, y) for x, y in zip(a, b)]
+    return [tuple(np.where(take_a, x, y) for x, y in zip(pa, pb)) for pa, pb in zip(a, b)]
 
 
-def fk_batch(geom: LegGeometry, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _roots(a: Angle, b: Angle) -> tuple[list[Angle], list[Angle]]:
+    """The ``+`` and ``−`` rows of two ``(2, N)`` angles, as two candidate lists."""
+    return [tuple(x[0] for x in a), tuple(x[0] for x in b)], [
+        tuple(x[1] for x in a),
+        tuple(x[1] for x in b),
+    ]
+
+
+def fk_batch(
+    geom: LegGeometry, q: np.ndarray, cs: list[tuple[np.ndarray, np.ndarray]] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """``T_root_foot`` for ``q`` ``(n, N)``: rotation ``(3, 3, N)`` and translation ``(3, N)``.
 
-    Product of exponentials applied right to left to the foot origin and two axes of ``M``.
+    Product of exponentials applied right to left to the foot origin and two axes of ``M``;
+    ``cs`` may give each joint's ``(cos, sin)`` already known.
     """
     N = q.shape[1]
     M = geom.M
     V = np.repeat(M[:3, [3, 0, 1], None], N, axis=2)
     for k in range(len(geom.joints) - 1, -1, -1):
         r = geom.point[k][:, None]
+        c, s = (np.cos(q[k]), np.sin(q[k])) if cs is None else cs[k]
         V[:, 0] -= r
-        V = rotate(geom.omega[k], np.cos(q[k]), np.sin(q[k]), V)
+        V = rotate(geom.omega[k], c, s, V)
         V[:, 0] += r
     p, x, y = V[:, 0], V[:, 1], V[:, 2]
     z = np.stack((x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]))
@@ -100,60 +129,65 @@ def _knee(geom, GR, Gt, ref, k, force):
     """Knee angle from the hip–ankle distance (Kajita eq. 7.7 as SP3): ``(p_A − H, q_k, valid)``."""
     H, A0 = geom.H, geom.A
     d = _matvec(GR, A0) + Gt - H[:, None]
-    th0, phi, cphi = sp3_const(geom.omega[k], geom.point[k], A0, H, np.sqrt(dot(d, d)))
-    (qk,) = _pick(geom, ref, (k,), [th0 + phi], [th0 - phi], force)
+    plus, minus, cphi = sp3_const(geom.omega[k], geom.point[k], A0, H, np.sqrt(dot(d, d)))
+    (qk,) = _pick(geom, ref, (k,), [plus], [minus], force, shift=True)
     return d, qk, np.abs(cphi) <= 1.0 + 1e-12
 
 
 def _solve6(geom, GR, Gt, ref, force=(None, None, None)):
     H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
     _, q4, valid = _knee(geom, GR, Gt, ref, 3, force[0])
-    c4, s4 = np.cos(q4), -np.sin(q4)
+    c4, s4 = _neg(q4)
     # ankle (Kajita eq. 7.8–7.10): the hip centre seen from the foot
     y = _matvec(np.swapaxes(GR, 0, 1), H[:, None] - Gt)
     x = r[3][:, None] + rotate(w[3], c4, s4, H - r[3])
     u, v = x - A0[:, None], y - A0[:, None]
-    ta, tb, g2 = sp2(w[5], w[4], u, v)
+    a6, a5, g2 = sp2(w[5], w[4], u, v)  # Rot₆(−q₆) Rot₅(−q₅) u = v
     valid &= g2 >= -1e-12 * np.maximum(1.0, dot(u, u))
-    q5, q6 = _pick(geom, ref, (4, 5), [-tb[0], -ta[0]], [-tb[1], -ta[1]], force[1])
+    plus, minus = _roots(_negated(a5), _negated(a6))
+    q5, q6 = _pick(geom, ref, (4, 5), plus, minus, force[1])
     # hip (Kajita eq. 7.11–7.16): what is left of the rotation, applied to ω₃ and e ⟂ ω₃
     e = np.cross(w[2], [1.0, 0.0, 0.0])
     if np.linalg.norm(e) < 0.5:
         e = np.cross(w[2], [0.0, 1.0, 0.0])
     e = e / np.linalg.norm(e)
-    Z = rotate(
-        w[3], c4, s4, np.repeat(np.stack((w[2], e), axis=1)[:, :, None], q4.shape[0], axis=2)
-    )
-    Z = _rot(geom, 5, -q6, _rot(geom, 4, -q5, Z))
+    Z = rotate(w[3], c4, s4, np.repeat(np.stack((w[2], e), axis=1)[:, :, None], u.shape[1], axis=2))
+    Z = rotate(w[5], *_neg(q6), rotate(w[4], *_neg(q5), Z))
     Z = _matvec(GR, Z)
-    q1, q2, _ = sp2(w[0], w[1], w[2], Z[:, 0])
-    back = _rot(geom, 1, -q2, _rot(geom, 0, -q1, Z[:, 1][:, None]))
-    q3 = sp1(w[2], e, back)
-    q1, q2, q3 = _pick(geom, ref, (0, 1, 2), [q1[0], q2[0], q3[0]], [q1[1], q2[1], q3[1]], force[2])
-    return np.stack([q1, q2, q3, q4, q5, q6]), valid
+    a1, a2, _ = sp2(w[0], w[1], w[2], Z[:, 0])
+    back = rotate(w[1], a2[1], -a2[2], rotate(w[0], a1[1], -a1[2], Z[:, 1][:, None]))
+    a3 = sp1(w[2], e, back)
+    plus = [tuple(x[0] for x in a) for a in (a1, a2, a3)]
+    minus = [tuple(x[1] for x in a) for a in (a1, a2, a3)]
+    q1, q2, q3 = _pick(geom, ref, (0, 1, 2), plus, minus, force[2])
+    angles = [q1, q2, q3, q4, q5, q6]
+    return np.stack([a[0] for a in angles]), valid, [(a[1], a[2]) for a in angles]
 
 
 def _solve5(geom, GR, Gt, ref, force=(None, None, None)):
     H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
     d, q3, valid = _knee(geom, GR, Gt, ref, 2, force[0])
-    x = r[2][:, None] + _rot(geom, 2, q3, A0 - r[2])
+    x = r[2][:, None] + rotate(w[2], q3[1], q3[2], A0 - r[2])
     u = x - H[:, None]
-    q1, q2, g2 = sp2(w[0], w[1], u, d)
+    a1, a2, g2 = sp2(w[0], w[1], u, d)
     valid &= g2 >= -1e-12 * np.maximum(1.0, dot(u, u))
-    q1, q2 = _pick(geom, ref, (0, 1), [q1[0], q2[0]], [q1[1], q2[1]], force[2])
+    plus, minus = _roots(a1, a2)
+    q1, q2 = _pick(geom, ref, (0, 1), plus, minus, force[2])
     # ankle: the sole normal; the foot's yaw follows the pelvis
     n0 = geom.M[:3, :3] @ geom.sole_normal
     nt = _matvec(GR, n0)
-    wv = _rot(geom, 2, -q3, _rot(geom, 1, -q2, _rot(geom, 0, -q1, nt)))
-    q4, q5, _ = sp2(w[3], w[4], n0, wv)
-    q4, q5 = _pick(geom, ref, (3, 4), [q4[0], q5[0]], [q4[1], q5[1]], force[1])
-    return np.stack([q1, q2, q3, q4, q5]), valid
+    wv = rotate(w[2], *_neg(q3), rotate(w[1], *_neg(q2), rotate(w[0], *_neg(q1), nt)))
+    a4, a5, _ = sp2(w[3], w[4], n0, wv)
+    plus, minus = _roots(a4, a5)
+    q4, q5 = _pick(geom, ref, (3, 4), plus, minus, force[1])
+    angles = [q1, q2, q3, q4, q5]
+    return np.stack([a[0] for a in angles]), valid, [(a[1], a[2]) for a in angles]
 
 
-def _errors(geom, q, TR, Tt):
+def _errors(geom, q, TR, Tt, cs=None):
     """Residuals of a candidate: position [m], orientation (sole normal for 5-DoF) and full
     orientation error (Frobenius norm of the first two columns; the third follows)."""
-    R, p = fk_batch(geom, q)
+    R, p = fk_batch(geom, q, cs)
     dR = R[:, :2] - TR[:, :2]
     full = np.sqrt(np.sum(dR * dR, axis=(0, 1)))
     if geom.kind == "analytic6":
@@ -189,15 +223,15 @@ def solve_analytic(
         inside = (q >= geom.lower[:, None] - 1e-12) & (q <= geom.upper[:, None] + 1e-12)
         return valid & np.all(inside | ~finite, axis=0) & (ep < tol) & (er < tol)
 
-    q, valid = solver(geom, GR, Gt, ref)
-    ep, er, full = _errors(geom, q, TR, Tt)
+    q, valid, cs = solver(geom, GR, Gt, ref)
+    ep, er, full = _errors(geom, q, TR, Tt, cs)
     ok = accept(q, valid, ep, er)
     retry = np.flatnonzero(~ok | (full >= tol))
     for force in itertools.product((1, -1), repeat=3):
         if retry.size == 0:
             break
-        qb, vb = solver(geom, GR[..., retry], Gt[:, retry], ref, force)
-        eb, rb, fb = _errors(geom, qb, TR[..., retry], Tt[:, retry])
+        qb, vb, csb = solver(geom, GR[..., retry], Gt[:, retry], ref, force)
+        eb, rb, fb = _errors(geom, qb, TR[..., retry], Tt[:, retry], csb)
         better = accept(qb, vb, eb, rb) & (~ok[retry] | (fb < full[retry]))
         idx = retry[better]
         q[:, idx], ep[idx], er[idx], full[idx], ok[idx] = (

@@ -17,6 +17,8 @@ No library offers these batched over N targets, hence written here.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 
@@ -65,19 +67,33 @@ def rotate(w: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> np.nda
     )
 
 
-def sp1(w: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Angle about ``w`` turning ``u`` into ``v`` (their components across ``w``)."""
+def sp1(w: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Angle about ``w`` turning ``u`` into ``v`` (their components across ``w``).
+
+    Returns:
+        ``(θ, cos θ, sin θ)`` — the cosine and sine come from the same ``atan2`` arguments
+        (normalized), which is cheaper than evaluating them again.
+    """
     k = _axis_index(w)
     if k >= 0:
         i, j = (k + 1) % 3, (k + 2) % 3
-        ang = np.arctan2(u[i] * v[j] - u[j] * v[i], u[i] * v[i] + u[j] * v[j])
-        return ang if w[k] > 0 else -ang
-    wu, wv = dot_const(w, u), dot_const(w, v)
-    det = dot_const(
-        w,
-        np.stack((u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])),
-    )
-    return np.arctan2(det, dot(u, v) - wu * wv)
+        y = u[i] * v[j] - u[j] * v[i]
+        x = u[i] * v[i] + u[j] * v[j]
+        if w[k] < 0:
+            y = -y
+    else:
+        wu, wv = dot_const(w, u), dot_const(w, v)
+        y = dot_const(
+            w,
+            np.stack(
+                (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+            ),
+        )
+        x = dot(u, v) - wu * wv
+    r = np.sqrt(x * x + y * y)
+    zero = r == 0.0
+    inv = 1.0 / (r + zero)
+    return np.arctan2(y, x), x * inv + zero, y * inv
 
 
 def dot_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -90,7 +106,7 @@ def dot_const(w: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def sp2(
     wa: np.ndarray, wb: np.ndarray, u: np.ndarray, w: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[Any, Any, np.ndarray]:
     """Both solutions of ``Rot(wa, θa) Rot(wb, θb) u = w`` for axes through a common point.
 
     With ``c = wa·wb`` the intermediate vector ``z = Rot(wb, θb) u = Rot(wa, −θa) w`` is
@@ -102,8 +118,9 @@ def sp2(
         u, w: vectors from the common point, ``(3, N)`` or constant ``(3,)``.
 
     Returns:
-        ``(θa (2, N), θb (2, N), γ² (N,))``; row 0 is the ``+γ`` root; ``γ² < 0`` means no
-        solution (the vectors cannot be matched).
+        ``(θa, θb, γ² (N,))`` with ``θa`` and ``θb`` as ``(angle, cos, sin)`` of shape
+        ``(2, N)`` each; row 0 is the ``+γ`` root; ``γ² < 0`` means no solution (the vectors
+        cannot be matched).
     """
     c = float(wa @ wb)
     den = c * c - 1.0
@@ -122,11 +139,12 @@ def sp2(
 
 def sp3_const(
     w: np.ndarray, r: np.ndarray, p: np.ndarray, q: np.ndarray, delta: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[Any, Any, np.ndarray]:
     """Angle about the line (w through r) putting the constant point p at distance δ of q.
 
     Returns:
-        ``(θ₀, φ, cos φ)``: the solutions are ``θ₀ ± φ``; ``|cos φ| > 1`` means unreachable.
+        ``(plus, minus, cos φ)``: the roots ``θ₀ ± φ`` as ``(angle, cos, sin)`` each;
+        ``|cos φ| > 1`` means unreachable.
     """
     u, v = p - r, q - r
     up, vp = u - w * (w @ u), v - w * (w @ v)
@@ -134,5 +152,9 @@ def sp3_const(
     nu, nv = float(np.linalg.norm(up)), float(np.linalg.norm(vp))
     dp2 = delta * delta - float(w @ (p - q)) ** 2
     cphi = (nu * nu + nv * nv - dp2) / (2.0 * nu * nv)
-    phi = np.arccos(np.clip(cphi, -1.0, 1.0))
-    return np.full_like(delta, theta0), phi, cphi
+    cc = np.clip(cphi, -1.0, 1.0)
+    phi, sphi = np.arccos(cc), np.sqrt(1.0 - cc * cc)
+    c0, s0 = np.cos(theta0), np.sin(theta0)
+    plus = (theta0 + phi, c0 * cc - s0 * sphi, s0 * cc + c0 * sphi)
+    minus = (theta0 - phi, c0 * cc + s0 * sphi, s0 * cc - c0 * sphi)
+    return plus, minus, cphi
