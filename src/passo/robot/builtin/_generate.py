@@ -44,7 +44,7 @@ class Link:
     box: Box  # collision geometry and the inertia's shape
     color: str = "body"
     extra_visual: list[tuple[str, Vec, Vec, str]] = field(default_factory=list)
-    # (kind "cyl:r,l" | "sph:r", xyz, rpy, color)
+    # (kind "cyl:r,l" | "sph:r" | "box:x,y,z", xyz, rpy, color)
 
 
 @dataclass
@@ -100,6 +100,8 @@ def build_urdf(name: str, links: list[Link], joints: list[Joint], colors: dict[s
             vals = [float(a) for a in args.split(",")]
             if shape == "cyl":
                 ET.SubElement(geom, "cylinder", radius=f"{vals[0]:.6g}", length=f"{vals[1]:.6g}")
+            elif shape == "box":
+                ET.SubElement(geom, "box", size=_fmt(tuple(vals)))
             else:
                 ET.SubElement(geom, "sphere", radius=f"{vals[0]:.6g}")
             ET.SubElement(vis, "material", name=color)
@@ -164,9 +166,13 @@ def humanoid(d: Dims) -> str:
     m = d.masses
     w = d.limb
     bracket = Box((0.6 * w, 0.6 * w, 0.6 * w))
+    tx, ty, tz = d.torso
+    chest_panel = (f"box:0.004,{0.6 * ty:.6g},{0.45 * tz:.6g}", (tx / 2, 0.0, 0.62 * tz), (0.0, 0.0, 0.0), "limb")
+    belt = (f"box:{d.pelvis[0] + 0.002:.6g},{d.pelvis[1] + 0.002:.6g},{0.3 * d.pelvis[2]:.6g}",
+            (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), "servo")
     links = [
-        Link("base_link", m["pelvis"], Box(d.pelvis), "body"),
-        Link("torso", m["torso"], Box(d.torso, (0.0, 0.0, d.torso[2] / 2)), "body"),
+        Link("base_link", m["pelvis"], Box(d.pelvis), "body", [belt]),
+        Link("torso", m["torso"], Box(d.torso, (0.0, 0.0, d.torso[2] / 2)), "body", [chest_panel]),
     ]
     joints = [Joint("torso_fixed", "base_link", "torso", "fixed", (0.0, 0.0, d.torso_z))]
     head_parent = "torso"
@@ -190,7 +196,7 @@ def humanoid(d: Dims) -> str:
             Link(f"{side}_upper_arm", m["upper_arm"], Box((w, w, d.upper_arm), (0.0, 0.0, -d.upper_arm / 2)),
                  "limb", [SERVO_X]),
             Link(f"{side}_forearm", m["forearm"], Box((w, w, d.forearm), (0.0, 0.0, -d.forearm / 2)),
-                 "limb2", [SERVO_Y]),
+                 "limb2", [SERVO_Y, (f"sph:{0.55 * w:.6g}", (0.0, 0.0, -d.forearm), (0.0, 0.0, 0.0), "servo")]),
         ]
         joints += [
             Joint(f"{side}_shoulder_pitch", "torso", sh, "revolute", (0.0, s * d.shoulder_y, d.shoulder_z),

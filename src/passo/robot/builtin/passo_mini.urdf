@@ -35,6 +35,13 @@
       </geometry>
       <material name="body" />
     </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <geometry>
+        <box size="0.062 0.102 0.0105" />
+      </geometry>
+      <material name="servo" />
+    </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0" />
       <geometry>
@@ -54,6 +61,13 @@
         <box size="0.065 0.1 0.1" />
       </geometry>
       <material name="body" />
+    </visual>
+    <visual>
+      <origin xyz="0.0325 0 0.062" rpy="0 0 0" />
+      <geometry>
+        <box size="0.004 0.06 0.045" />
+      </geometry>
+      <material name="limb" />
     </visual>
     <collision>
       <origin xyz="0 0 0.05" rpy="0 0 0" />
@@ -187,6 +201,13 @@
       <origin xyz="0 0 0" rpy="1.5708 0 0" />
       <geometry>
         <cylinder radius="0.009" length="0.036" />
+      </geometry>
+      <material name="servo" />
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.075" rpy="0 0 0" />
+      <geometry>
+        <sphere radius="0.0154" />
       </geometry>
       <material name="servo" />
     </visual>
@@ -430,6 +451,13 @@
       <origin xyz="0 0 0" rpy="1.5708 0 0" />
       <geometry>
         <cylinder radius="0.009" length="0.036" />
+      </geometry>
+      <material name="servo" />
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.075" rpy="0 0 0" />
+      <geometry>
+        <sphere radius="0.0154" />
       </geometry>
       <material name="servo" />
     </visual>

@@ -35,6 +35,13 @@
       </geometry>
       <material name="body" />
     </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <geometry>
+        <box size="0.052 0.077 0.009" />
+      </geometry>
+      <material name="servo" />
+    </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0" />
       <geometry>
@@ -54,6 +61,13 @@
         <box size="0.06 0.09 0.085" />
       </geometry>
       <material name="body" />
+    </visual>
+    <visual>
+      <origin xyz="0.03 0 0.0527" rpy="0 0 0" />
+      <geometry>
+        <box size="0.004 0.054 0.03825" />
+      </geometry>
+      <material name="limb" />
     </visual>
     <collision>
       <origin xyz="0 0 0.0425" rpy="0 0 0" />
@@ -167,6 +181,13 @@
       <origin xyz="0 0 0" rpy="1.5708 0 0" />
       <geometry>
         <cylinder radius="0.009" length="0.036" />
+      </geometry>
+      <material name="servo" />
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.065" rpy="0 0 0" />
+      <geometry>
+        <sphere radius="0.01375" />
       </geometry>
       <material name="servo" />
     </visual>
@@ -383,6 +404,13 @@
       <origin xyz="0 0 0" rpy="1.5708 0 0" />
       <geometry>
         <cylinder radius="0.009" length="0.036" />
+      </geometry>
+      <material name="servo" />
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.065" rpy="0 0 0" />
+      <geometry>
+        <sphere radius="0.01375" />
       </geometry>
       <material name="servo" />
     </visual>
