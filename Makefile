@@ -29,9 +29,16 @@ lint: install-test
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
 
-bench: install
-	$(BIN)/python -m pip install --quiet -e ".[bench]"
-	for f in benchmarks/bench_*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
+# placo (the anchor of several benchmarks) pins an older pinocchio, so it lives in its own
+# environment and the benchmarks call it there, on the same targets, in the same run.
+PLACO_VENV ?= .venv-placo
+
+$(PLACO_VENV)/bin/python:
+	$(PY) -m venv $(PLACO_VENV)
+	$(PLACO_VENV)/bin/python -m pip install --quiet placo
+
+bench: install $(PLACO_VENV)/bin/python
+	for f in benchmarks/bench_*.py; do echo "== $$f"; PASSO_PLACO_PYTHON=$(PLACO_VENV)/bin/python $(BIN)/python $$f || exit 1; done
 
 clean:
-	rm -rf $(VENV) $(DEMO_DIR) build dist src/*.egg-info
+	rm -rf $(VENV) $(PLACO_VENV) $(DEMO_DIR) build dist src/*.egg-info

@@ -84,6 +84,7 @@ def placo_python() -> list[str] | None:
         pass
     candidates = [
         os.environ.get("PASSO_PLACO_PYTHON", ""),
+        str(ROOT / ".venv-placo" / "bin" / "python"),  # made by `make bench`
         str(ROOT.parent / "placo-venv" / "bin" / "python"),
     ]
     for c in candidates:
