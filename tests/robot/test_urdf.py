@@ -47,6 +47,22 @@ def test_xacro_with_arguments(tmp_path: Path) -> None:
     assert r.urdf_path.suffix == ".urdf" and r.urdf_path.is_file()
 
 
+def test_xacro_find_and_include(tmp_path: Path) -> None:
+    """``$(find pkg)`` resolves through passo's package search (no ROS needed)."""
+    pkg = tmp_path / "pkgs" / "toy_description"
+    (pkg / "urdf").mkdir(parents=True)
+    body = biped().split("?>", 1)[1].replace('<robot name="toy_biped">', "").replace("</robot>", "")
+    (pkg / "urdf" / "legs.xacro").write_text(
+        '<robot xmlns:xacro="http://www.ros.org/wiki/xacro">' + body + "</robot>")
+    main = tmp_path / "main.urdf.xacro"
+    main.write_text('<robot name="toy" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+                    '<xacro:include filename="$(find toy_description)/urdf/legs.xacro"/></robot>')
+    r = load_robot(main, package_paths=[tmp_path / "pkgs"])
+    assert r.humanoid.legs["left"].foot_frame == "l_foot"
+    with pytest.raises(PackageNotFound, match="toy_description"):
+        load_robot(main)
+
+
 def test_xacro_missing_argument(tmp_path: Path) -> None:
     text = ('<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">'
             '<link name="a"><visual><geometry><box size="$(arg size) 1 1"/></geometry></visual></link></robot>')

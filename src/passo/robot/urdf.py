@@ -13,19 +13,20 @@ joints limited to [-π, π] — so that every one-DoF joint has exactly one entr
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import math
 import os
 import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from passo.errors import FileMissing, URDFError
-from passo.robot.packages import package_search_roots, resolve_uri
+from passo.errors import FileMissing, PackageNotFound, URDFError
+from passo.robot.packages import find_package, package_search_roots, resolve_uri
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MESH_FORMATS = (".stl", ".dae", ".obj")
@@ -123,13 +124,40 @@ def _attr_float(el: ET.Element, key: str, default: float | None, where: str) -> 
     return v
 
 
-def expand_xacro(path: Path, args: Mapping[str, str] | None = None) -> str:
-    """The URDF text of a xacro file (PyPI ``xacro``); a missing argument is a :class:`URDFError`."""
+@contextlib.contextmanager
+def _xacro_find(roots: Sequence[Path]) -> Iterator[None]:
+    """Make xacro's ``$(find NAME)`` use passo's package search instead of a ROS install."""
+    from xacro import substitution_args as sa
+
+    def find(pkg: str) -> str:
+        return str(find_package(pkg, roots))
+
+    saved = sa._eval_find, sa._eval_dict.get("find")
+    sa._eval_find = find
+    sa._eval_dict["find"] = find
+    try:
+        yield
+    finally:
+        sa._eval_find = saved[0]
+        sa._eval_dict["find"] = saved[1]
+
+
+def expand_xacro(path: Path, args: Mapping[str, str] | None = None, roots: Sequence[Path] = ()) -> str:
+    """The URDF text of a xacro file (PyPI ``xacro``); a missing argument is a :class:`URDFError`.
+
+    ``$(find NAME)`` resolves through ``roots`` (the package search of :mod:`passo.robot.packages`).
+    """
     import xacro
 
     try:
-        doc = xacro.process_file(str(path), mappings=dict(args or {}))
+        with _xacro_find(roots):
+            doc = xacro.process_file(str(path), mappings=dict(args or {}))
+    except PackageNotFound:
+        raise
     except Exception as e:  # xacro raises XacroException, RuntimeError, ExpatError…
+        cause = e.__cause__ or e.__context__
+        if isinstance(cause, PackageNotFound):
+            raise cause from e
         msg = " ".join(str(e).split())
         raise URDFError(
             f"xacro could not expand {path}: {msg}; give every xacro:arg a value "
@@ -292,8 +320,9 @@ def read_urdf(
     text = src.read_text(errors="replace")
     is_xacro = src.suffix == ".xacro" or "http://www.ros.org/wiki/xacro" in text
     path = src
+    roots = package_search_roots(src.parent, package_paths)
     if is_xacro:
-        text = expand_xacro(src, xacro_args)
+        text = expand_xacro(src, xacro_args, roots)
         path = _expanded_file(src, text)
     try:
         root_el = ET.fromstring(text)
@@ -327,7 +356,6 @@ def read_urdf(
             lim.set("lower", repr(-math.pi))
             lim.set("upper", repr(math.pi))
     root = _find_root(name, link_els, joints)
-    roots = package_search_roots(src.parent, package_paths)
     links: dict[str, URDFLink] = {}
     meshes: list[Path] = []
     for lname, el in link_els.items():
