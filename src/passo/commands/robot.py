@@ -50,6 +50,11 @@ def robot_summary(robot: Any) -> dict[str, Any]:
     }
 
 
+def _z(v: float) -> float:
+    """``v`` with tiny values shown as 0 (not -0.000)."""
+    return 0.0 if abs(v) < 5e-4 else float(v)
+
+
 def _table(robot: Any) -> str:
     from passo.robot.srdf import planning_groups
 
@@ -62,7 +67,7 @@ def _table(robot: Any) -> str:
     for n, lo, hi, v, e in zip(robot.joint_names, robot.lower, robot.upper, robot.velocity_limit,
                                robot.effort_limit, strict=True):
         lines.append(f"    {n:<{w}}  {robot.joint_types[n]:<10} [{lo:+.3f}, {hi:+.3f}]  "
-                     f"vel {v:.2f}  effort {e:.2f}  standing {spec.standing[n]:+.3f}")
+                     f"vel {v:.2f}  effort {e:.2f}  standing {_z(spec.standing[n]):+.3f}")
     lines.append("  groups:")
     for g in planning_groups(robot).values():
         chain = f" ({g.chain[0]} -> {g.chain[1]})" if g.chain else ""

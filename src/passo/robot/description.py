@@ -169,6 +169,7 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
                 "give the leg joints' standing values in an override file (standing = {joint = value})")
     for j, v in standing_over.items():
         q[robot.joint_q_index(j)] = float(v)
+    q[7:][np.abs(q[7:]) < 1e-12] = 0.0  # round-off of the solve, not a pose
     # place the root: soles' midpoint at the origin on z = 0, the robot facing +x
     pin.framesForwardKinematics(model, data, q)
     soles = {s: data.oMf[robot.frame_id(legs[s].foot_frame)] * legs[s].T_foot_sole for s in SIDES}
