@@ -2,10 +2,8 @@
 
 Each world is a union of axis-aligned boxes (``trimesh.creation.box``) so that it voxelizes
 exactly at any resolution and can be rebuilt for physics from the same boxes. Every world has a
-floor slab whose top face lies 1 mm below ``z = 0``: OctoMap voxels are half-open
-(``key = floor(coord / resolution)``), so a floor surface exactly at ``z = 0`` would fill the
-voxel layer *above* the floor; 1 mm lower it fills the layer ``[-r, 0)`` for every resolution
-``r`` ≥ 1 mm, and the floor map's standing height comes out as 0.
+5 cm floor slab with its top face at ``z = 0`` (the voxelizer puts a face lying on a voxel
+boundary into the voxel behind it, so the floor's voxels end at 0 and the standing height is 0).
 
 Worlds (``BUILTIN_WORLDS``):
 
@@ -30,7 +28,7 @@ from passo.errors import UnknownName
 Box = tuple[float, float, float, float, float, float]  # x_min, y_min, z_min, x_max, y_max, z_max
 Pose2D = tuple[float, float, float]  # x [m], y [m], yaw [rad]
 
-FLOOR_TOP = -0.001  # [m] top of every floor slab (see the module docstring)
+FLOOR_TOP = 0.0  # [m] top of every floor slab
 FLOOR_THICKNESS = 0.05  # [m]
 WALL = 0.1  # [m] wall thickness
 WALL_HEIGHT = 0.8  # [m]

@@ -25,6 +25,7 @@ from passo.world.floor_map import FREE, OCCUPIED, UNKNOWN, FloorMap
 
 STAND_DEPTH = 0.3  # [m] how far below the band a surface still counts as a floor
 _TOL = 1e-6  # [m]
+_CELL_TOL = 1e-3  # [cells] leaf faces this close to a cell face are on it (octomap's float32)
 
 
 def _cells(lo: NDArray[np.float64], hi: NDArray[np.float64], origin: float, r: float, n: int,
@@ -36,9 +37,9 @@ def _cells(lo: NDArray[np.float64], hi: NDArray[np.float64], origin: float, r: f
     a = (lo - origin) / r
     b = (hi - origin) / r
     if centre:
-        i0, i1 = np.ceil(a - 0.5 - _TOL), np.ceil(b - 0.5 - _TOL)
+        i0, i1 = np.ceil(a - 0.5 - _CELL_TOL), np.ceil(b - 0.5 - _CELL_TOL)
     else:
-        i0, i1 = np.floor(a + _TOL), np.ceil(b - _TOL)
+        i0, i1 = np.floor(a + _CELL_TOL), np.ceil(b - _CELL_TOL)
     return np.clip(i0, 0, n).astype(np.int64), np.clip(i1, 0, n).astype(np.int64)
 
 
@@ -77,9 +78,9 @@ def project_floor(centres: NDArray[np.float64], sizes: NDArray[np.float64], occu
     """
     z0, z1 = float(z_band[0]), float(z_band[1])
     r = float(resolution)
-    origin = np.floor(np.asarray(xy_bounds[0], dtype=float) / r) * r
-    w = max(1, int(np.ceil((xy_bounds[1][0] - origin[0]) / r - _TOL)))
-    h = max(1, int(np.ceil((xy_bounds[1][1] - origin[1]) / r - _TOL)))
+    origin = np.floor(np.asarray(xy_bounds[0], dtype=float) / r + _CELL_TOL) * r
+    w = max(1, int(np.ceil((xy_bounds[1][0] - origin[0]) / r - _CELL_TOL)))
+    h = max(1, int(np.ceil((xy_bounds[1][1] - origin[1]) / r - _CELL_TOL)))
     half = sizes / 2
     bottom, top = centres[:, 2] - half, centres[:, 2] + half
     near = (top > z0 - stand_depth - _TOL) & (bottom < z1)
@@ -115,7 +116,8 @@ def project_floor(centres: NDArray[np.float64], sizes: NDArray[np.float64], occu
         overlap = np.minimum(tp[f], known_top) - np.maximum(bot[f], z0)
         ix0, ix1 = _cells(x0[f], x1[f], origin[0], r, w, centre=True)
         iy0, iy1 = _cells(y0[f], y1[f], origin[1], r, h, centre=True)
-        known = _raster((h, w), ix0, ix1, iy0, iy1, overlap) >= (known_top - z0) - 1e-3
+        need = known_top - z0
+        known = (_raster((h, w), ix0, ix1, iy0, iy1, overlap) >= need - 1e-3) & (need > _TOL)
     else:
         known = np.ones((h, w), dtype=bool)
     grid = np.full((h, w), UNKNOWN, dtype=np.int8)

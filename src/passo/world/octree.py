@@ -293,7 +293,12 @@ def _read_leaves(tree: octomap.OcTree) -> tuple[NDArray[np.float64], NDArray[np.
         s[i] = it.getSize()
         o[i] = it.getValue() > thres
         i += 1
-    return c[:i], s[:i], o[:i]
+    c, s, o = c[:i], s[:i], o[:i]
+    # octomap computes coordinates in float32: snap the cubes back onto the voxel grid.
+    r = float(tree.getResolution())
+    s = r * np.round(s / r)
+    c = (np.round((c - s[:, None] / 2) / r) * r) + s[:, None] / 2
+    return c, s, o
 
 
 def _parse_header(path: Path) -> tuple[int, float]:

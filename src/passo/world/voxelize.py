@@ -15,9 +15,13 @@ triangles' bounding boxes (a diagonal wall's box is mostly empty). Everything ru
 of ``(triangle, column)`` pairs over numpy arrays.
 
 Voxels are OctoMap's: voxel ``i`` along an axis is ``[i·r, (i+1)·r)`` (``key = floor(x / r)``),
-half-open, so a surface lying exactly on a voxel face belongs to the voxel above it, as a point
-on it does in ``octomap.OcTree.coordToKey``. The half-open box is tested as the closed box
-``[i, i + 1 − ε]`` in voxel units.
+half-open. A triangle merely touching a voxel's face, edge or corner does not occupy it (boxes
+are tested shrunk by ε = 10⁻⁹ voxel on every side), so a wall ending on a grid line does not
+spill into the next voxel. A face lying exactly on a voxel face (a floor at ``z = 0``, a wall on a grid line) would touch
+the voxels on both sides of it; it is moved by 10⁻⁶ voxel against its normal first, so it fills
+only the voxel on the solid's side: a floor's voxels end at its top, where a foot stands, and
+a wall's start at its base. (Outward normals: for a mesh with flipped normals the face goes to
+the other side, still within one voxel of the surface.)
 
 Why hand-written: trimesh's ``voxelized`` samples points (holes) and is too memory-hungry, and
 no library in the dependency set offers exact surface voxelization.
@@ -32,7 +36,8 @@ from numpy.typing import NDArray
 
 from passo.errors import InvalidArgument, ResourceLimit
 
-_EPS = 1e-9  # [voxel units] shrinks each box's upper faces: half-open voxels
+_EPS = 1e-9  # [voxel units] shrinks each box on every side: touching a face is not overlapping
+_INSET = 1e-6  # [voxel units] triangles move this far against their normal (into the solid)
 _CHUNK = 250_000  # (triangle, row) and (triangle, column) pairs per numpy chunk
 KEY_LIMIT = 32768  # OctoMap keys are 16 bits, centred: voxel indices in [-32768, 32767]
 BYTES_PER_VOXEL = 120  # peak bytes per surface voxel: keys, Morton codes, the octree's nodes
@@ -186,8 +191,8 @@ def _column_voxels(tw: NDArray[np.float64], planes: tuple[NDArray[np.float64], .
     lo_t, hi_t = wmin[tri_i], wmax[tri_i]
     w_lo = np.where(f, np.clip(wc - spread_uv[tri_i], lo_t, hi_t), lo_t)
     w_hi = np.where(f, np.clip(wc + spread_uv[tri_i], lo_t, hi_t), hi_t)
-    k0 = np.floor(w_lo).astype(np.int64)
-    nk = np.maximum(np.floor(w_hi).astype(np.int64) - k0 + 1, 0)
+    k0 = np.floor(w_lo + _EPS).astype(np.int64)
+    nk = np.maximum(np.floor(w_hi - _EPS).astype(np.int64) - k0 + 1, 0)
     # One candidate in a column the triangle's projection touches: it is touched.
     one = (nk == 1) & f
     found = np.empty((int(one.sum()), 3), dtype=np.int64)
@@ -199,7 +204,7 @@ def _column_voxels(tw: NDArray[np.float64], planes: tuple[NDArray[np.float64], .
         rep = np.repeat(many, nkm)
         kk = k0[rep] + (np.arange(rep.size) - np.repeat(np.cumsum(nkm) - nkm, nkm))
         cand = np.stack([iu[rep], iv[rep], kk], axis=1)
-        hit = triangle_box_overlap(tw[tri_i[rep]], cand + (0.5 - _EPS / 2), half)
+        hit = triangle_box_overlap(tw[tri_i[rep]], cand + 0.5, half)
         found = np.empty((int(hit.sum()), 3), dtype=np.int64)
         found[:, [u, v, w]] = cand[hit]
         res.append(found)
@@ -242,7 +247,11 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
     ext = t.max(axis=1) - t.min(axis=1)
     degenerate = np.linalg.norm(normal, axis=1) <= 1e-12 * np.maximum(ext.max(axis=1), 1e-300) ** 2
     w_axis = np.where(degenerate, ext.argmin(axis=1), np.abs(normal).argmax(axis=1))
-    half = 0.5 - _EPS / 2
+    # A face lying exactly on a voxel face goes to the voxel behind it (inside the solid).
+    n_len = np.linalg.norm(normal, axis=1)
+    inward = np.where(degenerate[:, None], 0.0, normal / np.where(degenerate, 1.0, n_len)[:, None])
+    t = t - _INSET * inward[:, None, :]
+    half = 0.5 - _EPS
     out: list[NDArray[np.int64]] = []
     for w in range(3):
         sel = np.flatnonzero(w_axis == w)
@@ -251,8 +260,8 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         u, v = (w + 1) % 3, (w + 2) % 3
         tw = t[sel][:, :, [u, v, w]]  # permuted so that the dominant axis is last
         nw = normal[sel][:, [u, v, w]]
-        v_lo = np.floor(tw[:, :, 1].min(axis=1)).astype(np.int64)
-        v_hi = np.floor(tw[:, :, 1].max(axis=1)).astype(np.int64)
+        v_lo = np.floor(tw[:, :, 1].min(axis=1) + _EPS).astype(np.int64)
+        v_hi = np.floor(tw[:, :, 1].max(axis=1) - _EPS).astype(np.int64)
         wmin, wmax = tw[:, :, 2].min(axis=1), tw[:, :, 2].max(axis=1)
         flat = ~degenerate[sel]
         inv = np.where(flat, 1.0 / np.where(flat, nw[:, 2], 1.0), 0.0)
@@ -260,12 +269,13 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         spread_uv = half * (np.abs(slope_u) + np.abs(slope_v))
         d0 = np.einsum("kj,kj->k", nw, tw[:, 0]) * inv
         planes = (flat, d0, slope_u, slope_v, spread_uv, wmin, wmax)
-        for tri_r, iv_r in _rows(v_lo, v_hi - v_lo + 1):
+        for tri_r, iv_r in _rows(v_lo, np.maximum(v_hi - v_lo + 1, 0)):
             # Columns of each row: the u-extent of the triangle clipped to the row's strip.
-            u_min, u_max = _strip_extent(tw[tri_r, :, :2], iv_r.astype(float), iv_r + (1 - _EPS))
-            hit_row = np.isfinite(u_min)  # rounding can leave a touching row empty
-            iu0 = np.floor(np.where(hit_row, u_min, 0.0)).astype(np.int64)
-            n_u = np.where(hit_row, np.floor(np.where(hit_row, u_max, 0.0)).astype(np.int64) - iu0 + 1, 0)
+            u_min, u_max = _strip_extent(tw[tri_r, :, :2], iv_r + _EPS, iv_r + (1 - _EPS))
+            hit_row = np.isfinite(u_min)  # a row the triangle only touches is empty
+            iu0 = np.floor(np.where(hit_row, u_min, 0.0) + _EPS).astype(np.int64)
+            iu1 = np.floor(np.where(hit_row, u_max, 0.0) - _EPS).astype(np.int64)
+            n_u = np.where(hit_row, iu1 - iu0 + 1, 0)
             n_u = np.maximum(n_u, 0)
             cum = np.cumsum(n_u)
             cuts = np.searchsorted(cum, np.arange(_CHUNK, int(cum[-1]) + _CHUNK, _CHUNK), side="right")
@@ -279,6 +289,8 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
                 rep = np.repeat(np.arange(nu_s.size), nu_s)
                 iu = iu0[s][rep] + (np.arange(rep.size) - np.repeat(np.cumsum(nu_s) - nu_s, nu_s))
                 out.extend(_column_voxels(tw, planes, tri_r[s][rep], iu, iv_r[s][rep], (u, v, w), half))
+    if not out:
+        return np.zeros((0, 3), dtype=np.int64)
     keys = np.concatenate(out)
     return unique_voxels(keys) if unique else keys
 

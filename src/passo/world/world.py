@@ -128,26 +128,52 @@ def fill_interiors(keys: NDArray[np.int64], *, max_bytes: int | None = None,
     return np.concatenate([keys, extra + lo])
 
 
-def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple[float, bool]:
-    """``(floor_z, has_floor)``: the top of the floor slab if a horizontal layer covers at least a
-    quarter of the xy bounds, else the lowest point and no floor."""
+def _exposed_tops(octree: OccupancyOctree) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Top heights [m] and areas [m²] of the occupied leaves with no occupied voxel on top."""
     c, s = octree.occupied_leaves()
-    if len(c) == 0:
+    r = octree.resolution
+    top = c[:, 2] + s / 2
+    k = np.round((c - s[:, None] / 2) / r).astype(np.int64)  # min corner voxel of each leaf
+    fine = np.round(s / r).astype(np.int64) == 1
+
+    def pack(a: NDArray[np.int64]) -> NDArray[np.int64]:
+        a = a + 32768
+        return (a[:, 0] << 34) | (a[:, 1] << 17) | a[:, 2]
+
+    table = np.sort(pack(k[fine]))
+    above = pack(k + np.array([0, 0, 1]) * np.round(s / r).astype(np.int64)[:, None])
+    i = np.minimum(np.searchsorted(table, above), max(table.size - 1, 0))
+    covered = (table[i] == above) if table.size else np.zeros(len(c), dtype=bool)
+    # Leaves the fine voxels do not cover: ask the tree (a coarse leaf may sit on top).
+    ask = np.flatnonzero(~covered)
+    if ask.size:
+        probe = np.ascontiguousarray(c[ask] + np.stack([np.zeros(ask.size), np.zeros(ask.size),
+                                                        s[ask] / 2 + r / 2], axis=1))
+        covered[ask] = np.asarray(octree.tree.getLabels(probe)) == 1
+    return top[~covered], s[~covered] ** 2
+
+
+def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple[float, bool]:
+    """``(floor_z, has_floor)``.
+
+    The floor is the lowest layer of upward-facing surfaces (occupied leaves with nothing
+    occupied on top) covering at least a quarter of the xy bounds; of a floor slab modelled as
+    a hollow box, the top face (the highest such layer within 15 cm). Without one: the lowest
+    point, and no floor in the model.
+    """
+    if len(octree.occupied_leaves()[0]) == 0:
         return float(bounds[0, 2]), False
     r = octree.resolution
     area_xy = float(np.prod(np.maximum(bounds[1, :2] - bounds[0, :2], r)))
-    # Area of occupied leaves per voxel layer (a leaf of size s spans s/r layers).
-    k_lo = np.round((c[:, 2] - s / 2) / r).astype(np.int64)
-    n = np.round(s / r).astype(np.int64)
-    layers = np.repeat(k_lo, n) + (np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n))
-    area = np.repeat(s**2, n)
-    z_idx, inv = np.unique(layers, return_inverse=True)
+    top, area = _exposed_tops(octree)
+    layer = np.round(top / r).astype(np.int64)
+    z_idx, inv = np.unique(layer, return_inverse=True)
     per_layer = np.bincount(inv, weights=area)
     big = z_idx[per_layer >= _FLOOR_AREA_SHARE * area_xy]
     if big.size == 0:
         return float(bounds[0, 2]), False
     slab = big[big <= big[0] + int(np.ceil(_FLOOR_SLAB / r))]
-    return float((slab.max() + 1) * r), True
+    return float(slab.max() * r), True
 
 
 def _world_from_mesh(name: str, mesh: trimesh.Trimesh, resolution: float, *, fill: bool,
