@@ -7,6 +7,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from tests.robot.urdf_snippets import biped, joint, link, write
 
 from passo.errors import FileMissing, FrameNotFound, InvalidArgument, NotAHumanoid
@@ -121,3 +123,27 @@ def test_a_robot_whose_root_faces_minus_x(tmp_path: Path) -> None:
     ankle = data.oMf[r.frame_id("l_foot")].translation
     assert soles["left"].translation[0] - ankle[0] == pytest.approx(0.01, abs=2e-3)
     assert h.standing["l_knee"] > 0.2
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(thigh=st.floats(0.05, 0.4), shin=st.floats(0.05, 0.4), hip_y=st.floats(0.045, 0.15),
+       foot_dx=st.floats(-0.02, 0.03), pelvis_mass=st.floats(0.05, 3.0))
+def test_standing_of_any_toy_biped(tmp_path: Path, thigh: float, shin: float, hip_y: float, foot_dx: float,
+                                   pelvis_mass: float) -> None:
+    """Whatever the proportions: soles flat on z = 0, CoM above their midpoint, knees bent,
+    the feet hip-width apart and the leg length hip-to-sole."""
+    text = biped(thigh=thigh, shin=shin, hip_y=hip_y, foot_dx=foot_dx, pelvis_mass=pelvis_mass)
+    r = load_robot(write(tmp_path, text))
+    h = r.humanoid
+    data = r.new_data()
+    pin.framesForwardKinematics(r.model, data, r.q_standing)
+    soles = [data.oMf[r.frame_id(leg.foot_frame)] * leg.T_foot_sole for leg in h.legs.values()]
+    for T in soles:
+        assert abs(T.translation[2]) < 1e-7
+        assert T.rotation == pytest.approx(np.eye(3), abs=1e-6)
+    mid = (soles[0].translation + soles[1].translation) / 2
+    com = pin.centerOfMass(r.model, data, r.q_standing)
+    assert abs(com[0] - mid[0]) < 1e-3
+    assert h.standing["l_knee"] > 0.1 and h.standing["r_knee"] > 0.1
+    assert h.foot_separation == pytest.approx(2 * hip_y, abs=1e-6)
+    assert h.leg_length == pytest.approx(thigh + shin + 0.03, abs=1e-6)

@@ -35,19 +35,21 @@ def robot(name: str, *parts: str) -> str:
     return f'<?xml version="1.0"?>\n<robot name="{name}">' + "".join(parts) + "</robot>\n"
 
 
-def biped(name: str = "toy_biped", foot: str | None = None, extra: str = "") -> str:
+def biped(name: str = "toy_biped", foot: str | None = None, extra: str = "", *, thigh: float = 0.1,
+          shin: float = 0.1, hip_y: float = 0.05, sole: tuple[float, float] = (0.1, 0.06),
+          foot_dx: float = 0.01, pelvis_mass: float = 0.1) -> str:
     """A minimal biped: pelvis, two 4-joint legs with box (or ``foot`` mesh) soles, and ``extra``."""
-    parts = [link("pelvis", (0.08, 0.12, 0.04))]
+    parts = [link("pelvis", (0.08, 2 * hip_y + 0.02, 0.04), mass=pelvis_mass)]
     for side, s in (("l", 1), ("r", -1)):
         parts += [
             link(f"{side}_hip", (0.02, 0.02, 0.02)),
-            link(f"{side}_thigh", (0.03, 0.03, 0.1), (0, 0, -0.05)),
-            link(f"{side}_shin", (0.03, 0.03, 0.1), (0, 0, -0.05)),
-            link(f"{side}_foot", (0.1, 0.06, 0.01), (0.01, 0, -0.025), mesh=foot),
-            joint(f"{side}_hip_roll", "pelvis", f"{side}_hip", xyz=(0, s * 0.05, -0.03), axis="1 0 0"),
+            link(f"{side}_thigh", (0.03, 0.03, thigh), (0, 0, -thigh / 2)),
+            link(f"{side}_shin", (0.03, 0.03, shin), (0, 0, -shin / 2)),
+            link(f"{side}_foot", (sole[0], sole[1], 0.01), (foot_dx, 0, -0.025), mesh=foot),
+            joint(f"{side}_hip_roll", "pelvis", f"{side}_hip", xyz=(0, s * hip_y, -0.03), axis="1 0 0"),
             joint(f"{side}_hip_pitch", f"{side}_hip", f"{side}_thigh"),
-            joint(f"{side}_knee", f"{side}_thigh", f"{side}_shin", xyz=(0, 0, -0.1), lower=0.0, upper=2.0),
-            joint(f"{side}_ankle", f"{side}_shin", f"{side}_foot", xyz=(0, 0, -0.1)),
+            joint(f"{side}_knee", f"{side}_thigh", f"{side}_shin", xyz=(0, 0, -thigh), lower=0.0, upper=2.0),
+            joint(f"{side}_ankle", f"{side}_shin", f"{side}_foot", xyz=(0, 0, -shin)),
         ]
     return robot(name, *parts, extra)
 

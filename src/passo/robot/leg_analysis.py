@@ -33,7 +33,7 @@ def find_knee(robot: Robot, data: pin.Data, joints: list[str], foot_frame: int) 
     """The pitch joint farthest from both the hip and the foot (``None`` when the leg has none)."""
     hip = data.oMi[robot.model.getJointId(joints[0])].translation
     foot = data.oMf[foot_frame].translation
-    best, best_d = None, 0.2 * float(np.linalg.norm(hip - foot))
+    best, best_d = None, 0.05 * float(np.linalg.norm(hip - foot))
     for j in joints:
         if robot.description.joints[j].type not in ("revolute", "continuous"):
             continue
