@@ -22,6 +22,7 @@ def test_builtin_robot_stands_five_seconds(builtin_robot) -> None:
     params = SimulationParams(keyframes=0, hold_time=0.0, settle_time=0.0)
     res, sim = simulate_trajectory(builtin_robot, standing(builtin_robot, 5.0), params)
     assert not res.fell
+    assert res.extra["obstacle_contact"] is None  # the floor is not an obstacle
     assert res.sim_time_s >= 5.0
     assert res.max_tilt_rad < 0.02
     assert res.goal_error_m < 0.005
@@ -99,6 +100,9 @@ def test_obstacle_boxes_carry_the_robot(builtin_robot) -> None:
     res, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0), world=world)
     assert not res.fell
     assert np.allclose(res.samples["sole"][-1, :, 2], 0.06, atol=2e-3)
+    feet = {builtin_robot.humanoid.legs[s].foot_frame for s in ("left", "right")}
+    touched = res.extra["obstacle_contact"]
+    assert touched["first_time_s"] == 0.0 and feet <= set(touched["links"])
     on_floor, _ = simulate_trajectory(builtin_robot, traj, SimulationParams(keyframes=0, obstacles="none"), world=world)
     assert on_floor.samples["sole"][-1, :, 2].max() < 0.01  # without the box it drops to the floor
 

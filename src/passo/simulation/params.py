@@ -81,8 +81,8 @@ class SimulationParams:
     """
 
     timestep: float = 0.001
-    kp: float = 6.0
-    kd: float = 0.06
+    kp: float = 12.0
+    kd: float = 0.15
     torque_limit: float | None = None
     joints: Mapping[str, JointGains] = field(default_factory=dict)
     armature: float = 0.005

@@ -43,6 +43,8 @@ class SimResult:
             ``tilt``, ``cop`` (N, 2), ``zmp_ref`` (N, 2), ``sole`` (N, 2, 3), ``foot_fz`` (N, 2),
             ``com`` (N, 3), ``base_ref`` (N, 3)).
         keyframes: ``[(time, qpos)]`` for rendering.
+        extra: more for ``sim.json``; ``obstacle_contact`` is ``None`` or ``{"first_time_s",
+            "first_links", "links"}``: the robot's links that touched anything but the floor.
     """
 
     fell: bool
@@ -152,6 +154,8 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     plan_h = ref.qpos[:, 2] - ref.sole[:, :, 2].min(axis=1)
     R_plan = [quat_to_mat(q) for q in ref.qpos[:, 3:7]]
     com_vel = np.zeros(3)
+    first_bump: tuple[float, tuple[int, ...]] | None = None
+    bumped: set[int] = set()
     start = wallclock.perf_counter()
     step = 0
     while step < stop_step:
@@ -172,6 +176,10 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
             if step in key_times:
                 keyframes.append((step * dt, d.qpos.copy()))
             contact = contact or sensor.read(d)
+            if contact.obstacle_bodies:
+                if first_bump is None:
+                    first_bump = (tau, contact.obstacle_bodies)
+                bumped.update(contact.obstacle_bodies)
             R = d.xmat[sim.root_body].reshape(3, 3)
             tilt = tilt_angle(R, R_plan[i])
             h = d.xpos[sim.root_body][2] - ref.sole[i, :, 2].min()
@@ -207,6 +215,12 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     loaded = samples["foot_fz"] > 0.1 * weight
     slip = foot_slip(samples["sole"][:, :, :2], loaded)
     sim_time = step * dt
+    names = {b: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b) or str(b) for b in bumped}
+    obstacle_contact = None if first_bump is None else {
+        "first_time_s": float(first_bump[0]),
+        "first_links": sorted(names[b] for b in first_bump[1]),
+        "links": sorted(names.values()),
+    }
     return SimResult(
         fell=fell_at is not None, fall_time_s=fell_at,
         final_base=[float(p_end[0]), float(p_end[1]), float(p_end[2]), yaw_of(R_end)],
@@ -219,5 +233,5 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         final_stance=final_stance.tolist(),
         planned_final_stance=[float(v) for v in np.asarray(planned_final_stance)[:2]],
         stabilizer=params.stabilizer, sim_time_s=sim_time, wall_time_s=wall,
-        samples=samples, keyframes=keyframes,
+        samples=samples, keyframes=keyframes, extra={"obstacle_contact": obstacle_contact},
     )

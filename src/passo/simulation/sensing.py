@@ -30,12 +30,14 @@ class ContactState:
         fz: total vertical contact force [N].
         foot_fz: ``(2,)`` vertical force on the left and right foot [N].
         foot_cop: ``(2, 2)`` centre of pressure under each foot [m] (NaN when unloaded).
+        obstacle_bodies: robot bodies touching world geoms other than the floor.
     """
 
     cop: np.ndarray
     fz: float
     foot_fz: np.ndarray
     foot_cop: np.ndarray
+    obstacle_bodies: tuple[int, ...] = ()
 
 
 class ContactSensor:
@@ -55,6 +57,7 @@ class ContactSensor:
                 if a == foot:
                     self._foot_of_body[b] = k
         self._geom_body = m.geom_bodyid.copy()
+        self._floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "passo_floor")
         self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._f6 = np.zeros(6)
 
@@ -79,7 +82,10 @@ class ContactSensor:
             fz = np.array([self._normal_force(d, int(i)) for i in idx]) * np.abs(frame[:, 2])
         p = con.pos[idx, :2]
         g = geom[idx]
-        body = self._geom_body[np.where(rg[idx, 0], g[:, 0], g[:, 1])]
+        robot_first = rg[idx, 0]
+        body = self._geom_body[np.where(robot_first, g[:, 0], g[:, 1])]
+        other = np.where(robot_first, g[:, 1], g[:, 0])
+        bumped = tuple(int(b) for b in np.unique(body[other != self._floor]))
         foot = self._foot_of_body[body] + 1
         w = np.bincount(foot, weights=fz, minlength=3)
         mx = np.bincount(foot, weights=fz * p[:, 0], minlength=3)
@@ -88,7 +94,8 @@ class ContactSensor:
         cop = np.array([mx.sum(), my.sum()]) / total if total > 1e-9 else np.full(2, np.nan)
         with np.errstate(invalid="ignore", divide="ignore"):
             foot_cop = np.where(w[1:, None] > 1e-9, np.column_stack([mx[1:], my[1:]]) / w[1:, None], np.nan)
-        return ContactState(cop=cop, fz=float(total), foot_fz=w[1:].copy(), foot_cop=foot_cop)
+        return ContactState(cop=cop, fz=float(total), foot_fz=w[1:].copy(), foot_cop=foot_cop,
+                            obstacle_bodies=bumped)
 
     def _normal_force(self, d: mujoco.MjData, i: int) -> float:
         mujoco.mj_contactForce(self.sim.model, d, i, self._f6)
