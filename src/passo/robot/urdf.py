@@ -13,20 +13,18 @@ joints limited to [-π, π] — so that every one-DoF joint has exactly one entr
 
 from __future__ import annotations
 
-import contextlib
-import hashlib
 import math
 import os
-import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from passo.errors import FileMissing, PackageNotFound, URDFError
-from passo.robot.packages import find_package, package_search_roots, resolve_uri
+from passo.errors import FileMissing, URDFError
+from passo.robot.packages import package_search_roots, resolve_uri
+from passo.robot.xacro_expand import expand_xacro, expanded_file
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MESH_FORMATS = (".stl", ".dae", ".obj")
@@ -122,61 +120,6 @@ def _attr_float(el: ET.Element, key: str, default: float | None, where: str) -> 
     if not math.isfinite(v):
         raise URDFError(f"{where}: {key}={text!r} is not finite")
     return v
-
-
-@contextlib.contextmanager
-def _xacro_find(roots: Sequence[Path]) -> Iterator[None]:
-    """Make xacro's ``$(find NAME)`` use passo's package search instead of a ROS install."""
-    from xacro import substitution_args as sa
-
-    def find(pkg: str) -> str:
-        return str(find_package(pkg, roots))
-
-    saved = sa._eval_find, sa._eval_dict.get("find")
-    sa._eval_find = find
-    sa._eval_dict["find"] = find
-    try:
-        yield
-    finally:
-        sa._eval_find = saved[0]
-        sa._eval_dict["find"] = saved[1]
-
-
-def expand_xacro(path: Path, args: Mapping[str, str] | None = None, roots: Sequence[Path] = ()) -> str:
-    """The URDF text of a xacro file (PyPI ``xacro``); a missing argument is a :class:`URDFError`.
-
-    ``$(find NAME)`` resolves through ``roots`` (the package search of :mod:`passo.robot.packages`).
-    """
-    import xacro
-
-    try:
-        with _xacro_find(roots):
-            doc = xacro.process_file(str(path), mappings=dict(args or {}))
-    except PackageNotFound:
-        raise
-    except Exception as e:  # xacro raises XacroException, RuntimeError, ExpatError…
-        cause = e.__cause__ or e.__context__
-        if isinstance(cause, PackageNotFound):
-            raise cause from e
-        msg = " ".join(str(e).split())
-        raise URDFError(
-            f"xacro could not expand {path}: {msg}; give every xacro:arg a value "
-            "(xacro_args={{name: value}}) or a default"
-        ) from e
-    return str(doc.toprettyxml(indent="  "))
-
-
-def _expanded_file(source: Path, text: str) -> Path:
-    """Where the expanded xacro is kept (a cache file named by the content's hash)."""
-    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
-    folder = Path(tempfile.gettempdir()) / "passo-xacro"
-    folder.mkdir(parents=True, exist_ok=True)
-    out = folder / f"{source.stem.removesuffix('.urdf')}-{digest}.urdf"
-    if not out.exists():
-        tmp = out.with_suffix(f".{os.getpid()}.part")
-        tmp.write_text(text)
-        os.replace(tmp, out)
-    return out
 
 
 def _check_inertial(link: str, el: ET.Element, warnings: list[str]) -> float:
@@ -323,7 +266,7 @@ def read_urdf(
     roots = package_search_roots(src.parent, package_paths)
     if is_xacro:
         text = expand_xacro(src, xacro_args, roots)
-        path = _expanded_file(src, text)
+        path = expanded_file(src, text)
     try:
         root_el = ET.fromstring(text)
     except ET.ParseError as e:

@@ -1,0 +1,74 @@
+"""Expanding xacro files with the PyPI ``xacro`` package, without a ROS install.
+
+``$(find NAME)`` resolves through passo's package search (:mod:`passo.robot.packages`); a
+missing argument or any other xacro failure becomes a :class:`~passo.errors.URDFError` that
+says which file and what to give. The expansion is kept in a cache file named by its content's
+hash, because the rest of passo (MuJoCo, the viewer, ``summary.json``) wants a URDF file.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+
+from passo.errors import PackageNotFound, URDFError
+from passo.robot.packages import find_package
+
+
+@contextlib.contextmanager
+def _xacro_find(roots: Sequence[Path]) -> Iterator[None]:
+    """Make xacro's ``$(find NAME)`` use passo's package search instead of a ROS install."""
+    from xacro import substitution_args as sa
+
+    def find(pkg: str) -> str:
+        return str(find_package(pkg, roots))
+
+    saved = sa._eval_find, sa._eval_dict.get("find")
+    sa._eval_find = find
+    sa._eval_dict["find"] = find
+    try:
+        yield
+    finally:
+        sa._eval_find = saved[0]
+        sa._eval_dict["find"] = saved[1]
+
+
+def expand_xacro(path: Path, args: Mapping[str, str] | None = None, roots: Sequence[Path] = ()) -> str:
+    """The URDF text of a xacro file (PyPI ``xacro``); a missing argument is a :class:`URDFError`.
+
+    ``$(find NAME)`` resolves through ``roots`` (the package search of :mod:`passo.robot.packages`).
+    """
+    import xacro
+
+    try:
+        with _xacro_find(roots):
+            doc = xacro.process_file(str(path), mappings=dict(args or {}))
+    except PackageNotFound:
+        raise
+    except Exception as e:  # xacro raises XacroException, RuntimeError, ExpatError…
+        cause = e.__cause__ or e.__context__
+        if isinstance(cause, PackageNotFound):
+            raise cause from e
+        msg = " ".join(str(e).split())
+        raise URDFError(
+            f"xacro could not expand {path}: {msg}; give every xacro:arg a value "
+            "(xacro_args={{name: value}}) or a default"
+        ) from e
+    return str(doc.toprettyxml(indent="  "))
+
+
+def expanded_file(source: Path, text: str) -> Path:
+    """Where the expanded xacro is kept (a cache file named by the content's hash)."""
+    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
+    folder = Path(tempfile.gettempdir()) / "passo-xacro"
+    folder.mkdir(parents=True, exist_ok=True)
+    out = folder / f"{source.stem.removesuffix('.urdf')}-{digest}.urdf"
+    if not out.exists():
+        tmp = out.with_suffix(f".{os.getpid()}.part")
+        tmp.write_text(text)
+        os.replace(tmp, out)
+    return out
