@@ -124,6 +124,7 @@ def test_optimizing_planners_improve_with_time(narrow: problems.Case) -> None:
     p = narrow.problem
     quick = make_planner("RRTstar", rng=2).solve(p, 5.0)
     p2 = problems.MotionProblem(p.space, p.is_valid, p.start, p.goal, cost_threshold=0.0)
-    longer = make_planner("RRTstar", rng=2).solve(p2, Termination(None, max_iterations=1500))
+    more = Termination(None, max_iterations=quick.stats.iterations + 400)
+    longer = make_planner("RRTstar", rng=2).solve(p2, more)  # same seed: same tree, then more
     assert longer.solved and quick.solved
     assert longer.length <= quick.length + 1e-9

@@ -110,6 +110,31 @@ def check_group_values(space: JointGroupSpace, values: Sequence[float], what: st
     return x
 
 
+def moving_links(robot: Any, joints: Sequence[str]) -> set[str]:
+    """The links that move when any of ``joints`` moves (those below them in the tree)."""
+    model = robot.model
+    ids = {model.getJointId(j) for j in joints}
+    out = set()
+    for f in model.frames:
+        if ids & set(model.supports[f.parentJoint]):
+            out.add(f.name)
+    return out
+
+
+def planning_acm(robot: Any, acm: Any, joints: Sequence[str]) -> list[tuple[str, str]]:
+    """The matrix's disabled pairs plus every pair of links that both stay still."""
+    from passo.collision.acm import disabled_link_pairs
+
+    disabled = {tuple(sorted(p)) for p in disabled_link_pairs(acm, robot.model, robot.collision_model)}
+    moving = moving_links(robot, joints)
+    links = sorted(set(robot.geometry_link()))
+    still = [lk for lk in links if lk not in moving]
+    for i, a in enumerate(still):
+        for b in still[i + 1 :]:
+            disabled.add((a, b))
+    return sorted(p for p in disabled if len(p) == 2)  # type: ignore[misc]
+
+
 class LimbSetup:
     """A robot standing at ``base_pose`` in ``world``, ready to plan ``group``.
 
@@ -124,6 +149,10 @@ class LimbSetup:
         margin: clearance [m] the planning checks demand of the exact geometry, so that the
             motions between checked states are collision-free too (the final path is
             re-checked exactly with no margin at a 4× finer resolution).
+        sphere_min_batch: calls with fewer states than this go to the exact check directly:
+            the sphere check costs a fixed few milliseconds per call, the exact one a fixed
+            cost per state, so small batches are cheaper exactly (a constant, not a timing,
+            so that the same seed gives the same path).
     """
 
     def __init__(
@@ -137,6 +166,7 @@ class LimbSetup:
         acm: Any = None,
         floor_z: float | None = 0.0,
         margin: float = 0.005,
+        sphere_min_batch: int = 64,
     ) -> None:
         from passo.collision import RobotCollisionChecker, SphereCollisionChecker
 
@@ -151,17 +181,24 @@ class LimbSetup:
         vel = np.asarray(robot.velocity_limit, float)[ji]
         self.velocity_limit = np.where(np.isfinite(vel) & (vel > 0), vel, np.nan)
         self.acm = acm if acm is not None else robot.self_collision_matrix()
-        self.exact = RobotCollisionChecker(robot, world, self.acm, floor_z=floor_z)
+        # start and goal are checked with the full matrix; while the group moves, pairs of
+        # links that all stay still cannot change, so the planning checks skip them
+        self.full = RobotCollisionChecker(robot, world, self.acm, floor_z=floor_z)
+        self.plan_acm = planning_acm(robot, self.acm, self.joint_names)
+        self.exact = RobotCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z)
         self.margin = float(margin)
+        self.sphere_min_batch = int(sphere_min_batch)
         self.exact_margin = (
-            RobotCollisionChecker(robot, world, self.acm, floor_z=floor_z, security_margin=margin)
+            RobotCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z,
+                                  security_margin=margin)
             if margin > 0 else self.exact
         )
         # the distance field only needs to cover what the robot can reach from its stance
         reach = float(getattr(robot.humanoid, "height", 2.0) or 2.0) * 1.2
         p = self.q_fixed[:3]
         region = (p - reach, p + reach)
-        self.spheres = SphereCollisionChecker(robot, world, self.acm, floor_z=floor_z, region=region)
+        self.spheres = SphereCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z,
+                                              region=region)
 
     # --- configurations ----------------------------------------------------------------------
 
@@ -191,6 +228,8 @@ class LimbSetup:
         margin) only for the states the spheres flag. Spheres cover the links, so a state they
         call free is free; the flagged ones may be false alarms, which the exact check settles."""
         q = self.to_q(states)
+        if len(q) < self.sphere_min_batch:
+            return np.fromiter((self.exact_margin.is_free(x) for x in q), dtype=bool, count=len(q))
         free = ~self.spheres.check_batch(q)
         for i in np.nonzero(~free)[0]:
             free[i] = self.exact_margin.is_free(q[i])
@@ -220,7 +259,7 @@ class LimbSetup:
         s = check_group_values(self.space, start, "start")
         g = check_group_values(self.space, goal, "goal")
         for what, x, err in (("start", s, StartInCollision), ("goal", g, GoalInCollision)):
-            rep = self.exact.check(self.to_q(x)[0])
+            rep = self.full.check(self.to_q(x)[0])
             if rep.in_collision:
                 raise err(f"{what} configuration of {self.group}", [f"{a}-{b}" for a, b in rep.pairs])
         if not np.all(self.valid_exact(np.stack([s, g]))):
@@ -232,8 +271,7 @@ class LimbSetup:
                 "to an obstacle or another link"
             )
         return MotionProblem(self.space, self.validity(mode), s, g, cost_threshold=np.inf,
-                             name=f"{self.robot.name}:{self.group}",
-                             first_chunk=None if mode == "spheres" else 4)
+                             name=f"{self.robot.name}:{self.group}")
 
 
 @dataclass

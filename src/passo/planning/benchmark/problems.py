@@ -36,14 +36,17 @@ class BenchProblem:
     Attributes:
         name: its name; problem: with the exact (batch) validity function;
         one: the same validity function for one state (what OMPL calls);
-        default: passo's default solve ``(planner, time_limit, seed) -> (solved, time_s)``, when
-            it differs from planning with the exact function.
+        default: passo's default solve ``(planner, time_limit, seed) -> (solved, time_s,
+            checks)``, when it differs from planning with the exact function;
+        one_full: the plain exact check of the whole robot (every pair of the matrix, no
+            margin), one state: what a straightforward OMPL set-up calls.
     """
 
     name: str
     problem: MotionProblem
     one: Callable[[np.ndarray], bool]
     default: Callable[[str, float, int], tuple[bool, float, int]] | None = None
+    one_full: Callable[[np.ndarray], bool] | None = None
     info: dict[str, Any] = field(default_factory=dict)
 
 
@@ -106,7 +109,10 @@ def limb_problem(
             planner=planner, time_limit=time_limit, simplify=False), rng=seed)
         return plan.status.value == "exact", plan.time_s, plan.result.stats.state_checks
 
-    return BenchProblem(name, p, setup.valid_exact_one, default,
+    def one_full(x: np.ndarray) -> bool:
+        return bool(setup.full.is_free(setup.to_q(x)[0]))
+
+    return BenchProblem(name, p, setup.valid_exact_one, default, one_full,
                         {"robot": robot.name, "group": group, "dof": len(setup.joint_names)})
 
 
@@ -164,3 +170,44 @@ def load_problem(name_or_file: str) -> BenchProblem:
     world = resolve_world(d["world"])
     return limb_problem(robot, world, d["group"], d["pose"], d["start"], d["goal"],
                         os.path.splitext(path.name)[0])
+
+
+def mesh_robot(robot: Any, subdivisions: int = 3) -> Any:
+    """``robot`` with every box collision geometry replaced by a triangle mesh of the same box
+    (``4^subdivisions × 12`` triangles, a coal ``BVHModelOBBRSS``): the exact check then costs
+    what it costs on a robot with mesh collision geometry, as in the issue's anchor."""
+    import dataclasses
+
+    import coal
+    import trimesh
+
+    gm = robot.collision_model.copy()
+    for go in gm.geometryObjects:
+        g = go.geometry
+        if not isinstance(g, coal.Box):
+            continue
+        m = trimesh.creation.box(extents=2.0 * np.asarray(g.halfSide))
+        for _ in range(subdivisions):
+            m = m.subdivide()
+        bvh = coal.BVHModelOBBRSS()
+        bvh.beginModel(len(m.faces), len(m.vertices))
+        bvh.addVertices(np.asarray(m.vertices, dtype=float))
+        bvh.addTriangles(np.asarray(m.faces, dtype=np.int64))
+        bvh.endModel()
+        go.geometry = bvh
+    return dataclasses.replace(robot, collision_model=gm, _matrices=robot._matrices)
+
+
+def arm_box_mesh() -> BenchProblem:
+    """``arm_box`` with the robot's collision boxes as triangle meshes (768 triangles each)."""
+    base = arm_box()
+    setup = base.problem.is_valid.__self__  # type: ignore[attr-defined]
+    robot = mesh_robot(setup.robot)
+    world = setup.exact.world
+    bp = limb_problem(robot, world, "left_arm", (0.0, 0.0, 0.0), ARM_START, ARM_GOAL,
+                      "arm_box_mesh")
+    return bp
+
+
+BUILTIN_PROBLEMS["arm_box_mesh"] = arm_box_mesh
+DESCRIPTIONS["arm_box_mesh"] = "arm_box with the robot's collision boxes as triangle meshes"

@@ -3,7 +3,8 @@
 Each run is one job ``(problem, planner, run index, time limit, seed, kind)`` where ``kind``
 says ``"passo"`` (passo's planner, exact validity), ``"default"`` (passo's default limb set-up:
 batched spheres while planning, exact re-check) or ``"ompl"`` (OMPL's planner, same exact
-validity one state at a time). Jobs go to a process pool (``fork``: problems are built once per
+validity one state at a time) or ``"ompl_full"`` (OMPL's planner with the plain exact check of
+the whole robot, as a straightforward OMPL set-up has it). Jobs go to a process pool (``fork``: problems are built once per
 worker and cached) or, with ``ray_address``, to Ray tasks; Ray is an optional extra.
 """
 
@@ -37,7 +38,9 @@ class Job:
 
     @property
     def label(self) -> str:
-        return {"passo": "passo", "default": "passo_default", "ompl": "ompl"}[self.kind] + "_" + self.planner
+        kinds = {"passo": "passo", "default": "passo_default", "ompl": "ompl",
+                 "ompl_full": "ompl_fullcheck"}
+        return kinds[self.kind] + "_" + self.planner
 
 
 def _problem(name: str) -> BenchProblem:
@@ -51,10 +54,11 @@ def run_job(job: Job) -> dict[str, object]:
     bp = _problem(job.problem)
     seed = job.seed * 1_000_003 + job.run
     t0 = time.perf_counter()
-    if job.kind == "ompl":
+    if job.kind in ("ompl", "ompl_full"):
         from passo.planning.ompl_bridge import solve_with_ompl
 
-        r = solve_with_ompl(bp.problem, job.planner, job.time_limit, seed=seed, is_valid_one=bp.one)
+        one = bp.one_full if job.kind == "ompl_full" and bp.one_full is not None else bp.one
+        r = solve_with_ompl(bp.problem, job.planner, job.time_limit, seed=seed, is_valid_one=one)
         status, checks, elapsed = r.status, r.stats.state_checks, r.stats.time_s
         length, states, iters = r.length, 0, 0
     elif job.kind == "default" and bp.default is not None:
@@ -117,6 +121,7 @@ def benchmark(
     seed: int = 0,
     ompl: bool = False,
     default: bool = False,
+    ompl_full: bool = False,
     workers: int | None = None,
     ray_address: str | None = None,
 ) -> list[Experiment]:
@@ -138,6 +143,8 @@ def benchmark(
                 kinds.append("default")
             if ompl and name in OMPL_PLANNERS:
                 kinds.append("ompl")
+            if ompl_full and name in OMPL_PLANNERS and _problem(prob).one_full is not None:
+                kinds.append("ompl_full")
             for kind in kinds:
                 jobs += [Job(prob, name, k, time_limit, seed, kind) for k in range(runs)]
     t0 = time.perf_counter()

@@ -22,7 +22,7 @@ from passo.planning.tree import Tree
 class ESTOptions(RRTOptions):
     """OMPL's EST defaults: range 0.2 × extent, goal bias 0.05."""
 
-    batch: int = 2
+    batch: int = 4
 
 
 @register_planner
@@ -42,8 +42,8 @@ class EST(Planner):
         while not ctx.done():
             ctx.iterations += o.batch
             n = len(tree)
-            w = 1.0 / (1.0 + counts[:n])
-            sel = ctx.rng.choice(n, size=o.batch, p=w / w.sum())
+            cw = np.cumsum(1.0 / (1.0 + counts[:n]))
+            sel = np.minimum(np.searchsorted(cw, ctx.rng.random(o.batch) * cw[-1]), n - 1)
             x = sp.sample_uniform_near(ctx.rng, tree.x[sel], ctx.range)
             goal = ctx.rng.random(o.batch) < o.goal_bias
             x[goal] = ctx.goal

@@ -1,0 +1,59 @@
+"""The whole thing: passo's default limb set-up against OMPL with the exact check.
+
+passo's default: batched sphere checks while planning (exact check only for the states the
+spheres flag, and for calls of fewer than 64 states), only the link pairs that can change
+while the group moves, then the exact re-check of the final path at 4× finer resolution.
+OMPL: its planner with the plain exact pinocchio + coal check of the whole robot written in
+Python, one state at a time (every pair of the self-collision matrix and the world). Problem:
+the built-in passo-mini humanoid's left arm reaching around a box, its collision boxes turned
+into triangle meshes (``arm_box_mesh``: the exact check then costs what a mesh robot's does;
+``--problem arm_box`` keeps the primitive boxes). Prints, per
+planner, the median times, OMPL/passo (target ≥ 10 at equal success), both success rates, the
+exact check's cost per state measured here, and the issue's anchor (OMPL 2.0.1, 0.53 ms per
+state on a 29-DoF mesh humanoid, 4-DoF arm around a box).
+
+Run: ``.venv/bin/python benchmarks/bench_planning_whole.py [--runs N]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from passo.planning.benchmark import benchmark, load_problem, summarize
+
+ANCHOR_S = {"RRTConnect": 0.09, "KPIECE1": 0.12, "LBKPIECE1": 0.40, "BKPIECE1": 0.49,
+            "RRT": 0.15, "PRM": 0.05}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=20)
+    ap.add_argument("--time-limit", type=float, default=5.0)
+    ap.add_argument("--problem", default="arm_box_mesh", help="arm_box_mesh (default) or arm_box")
+    ap.add_argument("--planners", default=",".join(ANCHOR_S))
+    a = ap.parse_args()
+    bp = load_problem(a.problem)
+    x = bp.problem.space.sample_uniform(np.random.default_rng(0), 400)
+    t0 = time.perf_counter()
+    for s in x:
+        bp.one_full(s)
+    per_state = (time.perf_counter() - t0) / len(x)
+    planners = a.planners.split(",")
+    exps = benchmark([a.problem], planners, runs=a.runs, time_limit=a.time_limit,
+                     ompl_full=True, default=True, workers=1)
+    rows = {r["planner"]: r for r in summarize(exps[0])}
+    print(f"exact check here: {per_state * 1e3:.3f} ms per state (anchor: 0.53 ms)")
+    print(f"{'planner':11s} {'passo dflt [s]':>14s} {'OMPL exact [s]':>14s} {'OMPL/passo':>10s} "
+          f"{'ok passo':>8s} {'ok OMPL':>8s} {'anchor OMPL [s]':>15s}  (target >= 10x)")
+    for p in planners:
+        d, o = rows[f"passo_default_{p}"], rows[f"ompl_fullcheck_{p}"]
+        print(f"{p:11s} {d['median_time_s']:14.4f} {o['median_time_s']:14.4f} "
+              f"{o['median_time_s'] / d['median_time_s']:10.2f} {d['success']:8.0%} "
+              f"{o['success']:8.0%} {ANCHOR_S[p]:15.2f}")
+
+
+if __name__ == "__main__":
+    main()
