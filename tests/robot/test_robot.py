@@ -71,3 +71,9 @@ def test_q_from_places_the_stance(robovie: Robot) -> None:
     assert np.allclose(mid, [1.0, 2.0, 0.0], atol=1e-9)
     # left foot is at +y of the robot: after turning by 90 deg it is at -x
     assert soles[0].translation[0] < soles[1].translation[0]
+
+
+def test_repr_and_feet(robovie: Robot) -> None:
+    assert repr(robovie).startswith("Robot('robovie-x', 17 joints, nq=24")
+    feet = robovie.humanoid.feet()
+    assert feet["left"]["frame"] == "l_foot" and len(feet["right"]["sole"]) == 4

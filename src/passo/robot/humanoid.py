@@ -81,6 +81,10 @@ class HumanoidSpec:
     step_limits: StepLimits
     chains: dict[str, tuple[str, str]] = field(default_factory=dict)  # group → (base link, tip link)
 
+    def feet(self) -> dict[str, dict[str, object]]:
+        """``{"left": {"frame", "sole": [[x, y], …]}, "right": …}`` as the walk files write it."""
+        return {side: {"frame": leg.foot_frame, "sole": leg.sole.tolist()} for side, leg in self.legs.items()}
+
 
 # --- finding the parts ----------------------------------------------------------------------
 

@@ -59,6 +59,10 @@ class Robot:
                 self, samples=samples, rng=np.random.default_rng(seed))
         return self._matrices[key]
 
+    def __repr__(self) -> str:
+        return (f"Robot({self.name!r}, {len(self.joint_names)} joints, nq={self.nq}, "
+                f"urdf={str(self.urdf_path)!r})")
+
     # --- indices ------------------------------------------------------------------------
 
     @property
