@@ -45,3 +45,17 @@ def test_bad_robot_exits_2_one_line_no_output(tmp_path: Path, capsys: pytest.Cap
     assert main(["robot", "robovie-x", "--samples", "-3"]) == 2
     assert "--samples" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.urdf"]
+
+
+def test_xacro_args_on_the_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.robot.urdf_snippets import biped
+
+    body = biped().split("?>", 1)[1]
+    text = body.replace('<robot name="toy_biped">', '<robot name="toy_biped" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+                        '<xacro:arg name="w" default="0.06"/>', 1).replace("0.1 0.06 0.01", "0.1 $(arg w) 0.01")
+    (tmp_path / "toy.xacro").write_text(text)
+    assert main(["robot", str(tmp_path / "toy.xacro"), "--xacro-arg", "w:=0.07", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["legs"]["left"]["sole"][0] == pytest.approx([0.05, 0.035])
+    assert main(["robot", str(tmp_path / "toy.xacro"), "--xacro-arg", "w=0.07"]) == 2
+    assert "NAME:=VALUE" in capsys.readouterr().err

@@ -25,9 +25,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--frames", metavar="OUT", help="write the frame tree (.dot, .png, .svg or .pdf)")
     p.add_argument("--overrides", metavar="FILE", help="TOML file with what the humanoid description "
                    "cannot infer (legs, feet, soles, standing joints)")
+    p.add_argument("--xacro-arg", action="append", default=[], metavar="NAME:=VALUE",
+                   help="value of a xacro argument (repeatable)")
     add_package_path(p)
     add_seed(p)
     p.set_defaults(func=run)
+
+
+def parse_xacro_args(items: list[str]) -> dict[str, str]:
+    """``["a:=1", "b:=x"]`` → ``{"a": "1", "b": "x"}``."""
+    from passo.errors import InvalidArgument
+
+    out = {}
+    for item in items:
+        name, sep, value = item.partition(":=")
+        if not sep or not name.strip():
+            raise InvalidArgument(f"--xacro-arg takes NAME:=VALUE, got {item!r}")
+        out[name.strip()] = value
+    return out
 
 
 def robot_summary(robot: Any) -> dict[str, Any]:
@@ -91,7 +106,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.samples < 0:
         raise InvalidArgument(f"--samples must be ≥ 0, got {args.samples}")
-    robot = load_robot(args.robot, package_paths=args.package_path, overrides=args.overrides)
+    robot = load_robot(args.robot, package_paths=args.package_path, overrides=args.overrides,
+                       xacro_args=parse_xacro_args(args.xacro_arg))
     if args.srdf:
         from passo.robot.srdf import planning_description, write_srdf
 
