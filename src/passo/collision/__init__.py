@@ -15,17 +15,22 @@ from passo.collision.acm import adjacent_link_pairs, disabled_link_pairs
 from passo.collision.batch_fk import BatchKinematics
 from passo.collision.checker import RobotCollisionChecker
 from passo.collision.distance_field import VoxelDistanceField
+from passo.collision.moving_scene import METHODS, MovingObjectsScene, brute_force_pairs
+from passo.collision.pose import PoseCheck, check_pose, standing_configuration
 from passo.collision.report import WORLD, CollisionReport, DistanceReport, PairDistance
 from passo.collision.sphere_checker import SphereCollisionChecker
 from passo.collision.sphere_model import SphereModel, SphereModelOptions
 from passo.collision.world_geometry import WorldGeometry
 
 __all__ = [
+    "METHODS",
     "WORLD",
     "BatchKinematics",
     "CollisionReport",
     "DistanceReport",
+    "MovingObjectsScene",
     "PairDistance",
+    "PoseCheck",
     "RobotCollisionChecker",
     "SphereCollisionChecker",
     "SphereModel",
@@ -33,5 +38,8 @@ __all__ = [
     "VoxelDistanceField",
     "WorldGeometry",
     "adjacent_link_pairs",
+    "brute_force_pairs",
+    "check_pose",
     "disabled_link_pairs",
+    "standing_configuration",
 ]
