@@ -44,25 +44,35 @@ def box_map(map_factory):
     return map_factory(1.3, 0.9, 0.02, BOX)
 
 
+# Exhaustive searches run on a smaller map, so the reference Dijkstra stays quick.
+S_START, S_GOAL = (0.22, 0.36, 0.0), (0.86, 0.36, 0.0)
+
+
+@pytest.fixture(scope="module")
+def small_box_map(map_factory):
+    return map_factory(1.08, 0.72, 0.02, ((0.48, 0.24, 0.58, 0.50),))
+
+
 @pytest.mark.parametrize("forward", [True, False])
-def test_eps_one_matches_exhaustive_dijkstra(forward, box_map, nao, nao_set, small_params,
+def test_eps_one_matches_exhaustive_dijkstra(forward, small_box_map, nao, nao_set, small_params,
                                              reference_dijkstra, exact_sole_free):
     params = replace(small_params, initial_epsilon=1.0, forward_search=forward)
-    planner = FootstepPlanner(box_map, nao, params, footstep_set=nao_set)
-    plan = planner.plan(START, GOAL)
-    check_plan(plan, box_map, nao, exact_sole_free)
-    opt = reference_dijkstra(planner.build(START, GOAL))
+    planner = FootstepPlanner(small_box_map, nao, params, footstep_set=nao_set)
+    plan = planner.plan(S_START, S_GOAL)
+    check_plan(plan, small_box_map, nao, exact_sole_free, start=S_START, goal=S_GOAL)
+    opt = reference_dijkstra(planner.build(S_START, S_GOAL))
     assert plan.cost == pytest.approx(opt, rel=1e-9)
     assert planner.last_result.cost == pytest.approx(opt, rel=1e-9)
 
 
-def test_anytime_bound_and_monotone(box_map, nao, nao_set, small_params, reference_dijkstra, exact_sole_free):
+def test_anytime_bound_and_monotone(small_box_map, nao, nao_set, small_params, reference_dijkstra,
+                                    exact_sole_free):
     params = replace(small_params, initial_epsilon=3.0, epsilon_decrease=0.5)
-    planner = FootstepPlanner(box_map, nao, params, footstep_set=nao_set)
+    planner = FootstepPlanner(small_box_map, nao, params, footstep_set=nao_set)
     seen = []
-    plan = planner.plan(START, GOAL, on_solution=seen.append)
-    check_plan(plan, box_map, nao, exact_sole_free)
-    opt = reference_dijkstra(planner.build(START, GOAL))
+    plan = planner.plan(S_START, S_GOAL, on_solution=seen.append)
+    check_plan(plan, small_box_map, nao, exact_sole_free, start=S_START, goal=S_GOAL)
+    opt = reference_dijkstra(planner.build(S_START, S_GOAL))
     costs = [s.cost for s in plan.solutions]
     assert len(seen) == len(costs) >= 2
     assert all(b <= a + 1e-9 for a, b in itertools.pairwise(costs))

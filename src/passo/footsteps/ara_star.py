@@ -11,7 +11,8 @@ while time remains. Plain A* is ``initial_epsilon = 1``; weighted A* is a single
 has been expanded and the problem is infeasible.
 
 Written by hand because SBPL has no Python binding; the loop is lean (ints in a binary heap,
-dicts for ``g`` and back pointers, lazy deletion of stale heap entries) and the graph supplies
+ties broken towards smaller ``h``, dicts for ``g`` and back pointers, lazy deletion of stale
+heap entries) and the graph supplies
 successors in batches (``expand`` returns all successors of a state at once, computed with numpy).
 """
 
@@ -114,7 +115,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
     h: dict[int, float] = {root: graph.heuristic_of_root(), target: 0.0}
     bp: dict[int, int] = {}
     eps = float(options.initial_epsilon)
-    open_heap: list[tuple[float, float, int]] = [(eps * h[root], 0.0, root)]
+    open_heap: list[tuple[float, float, float, int]] = [(eps * h[root], h[root], 0.0, root)]
     incons: set[int] = set()
     solutions: list[Solution] = []
     expansions = 0
@@ -130,7 +131,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
             if not open_heap:
                 exhausted = True
                 break
-            f, gs, s = open_heap[0]
+            f, _, gs, s = open_heap[0]
             if gs > g[s] or s in closed:
                 heappop(open_heap)
                 continue
@@ -152,7 +153,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
                     if n in closed:
                         incons.add(n)
                     else:
-                        heappush(open_heap, (ng + eps * hn, ng, n))
+                        heappush(open_heap, (ng + eps * hn, hn, ng, n))
         found = g.get(target, INF) < INF
         if found and not timed_out and (not solutions or g[target] < solutions[-1].cost - 1e-12
                                          or eps < solutions[-1].epsilon):
@@ -168,9 +169,9 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
         if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
-        live = {s for _, gs, s in open_heap if gs <= g[s]} | incons
+        live = {s for _, _, gs, s in open_heap if gs <= g[s]} | incons
         incons = set()
-        open_heap = [(g[s] + eps * h[s], g[s], s) for s in live]
+        open_heap = [(g[s] + eps * h[s], h[s], g[s], s) for s in live]
         heapq.heapify(open_heap)
 
     if g.get(target, INF) < INF:

@@ -59,7 +59,7 @@ class FootstepGraph:
         self.three_d = three_d
         self.root, self.target = (START, GOAL) if forward else (GOAL, START)
         self.z: dict[int, float] = {}
-        self._sole_cache: dict[int, bool] = {}
+        self._sole_cache = checker.cache
         res = float(checker.res)
         cs = lattice.cell_size
         cx = lattice.origin[0] + (np.arange(lattice.nx) + 0.5) * cs
@@ -67,9 +67,19 @@ class FootstepGraph:
         self._x, self._y = cx, cy
         self._mx = np.floor((cx - checker.origin[0]) / res).astype(np.int64)
         self._my = np.floor((cy - checker.origin[1]) / res).astype(np.int64)
-        heuristic.bind(cx, cy)
+        heuristic.bind(cx, cy, (np.arange(lattice.bins) * lattice.angle_step))
         self._ox = cx - (checker.origin[0] + (self._mx + 0.5) * res)
         self._oy = cy - (checker.origin[1] + (self._my + 0.5) * res)
+        # Scalar thresholds of the circle tests on D(c), with the largest lattice-to-map-cell
+        # offset (exact when the map cell is 1 or 2 lattice cells, the usual case).
+        off = float(np.hypot(np.abs(self._ox).max(), np.abs(self._oy).max()))
+        r_free = checker.r_in if checker.mode == "incircle" else checker.r_circ
+        self._t_free = r_free + off + checker.half_cell_diag
+        self._t_maybe = checker.r_in - off if checker.mode == "recursive" else np.inf
+        self._margin = int(max(np.abs(t[0]).max(initial=0) for t in table.forward + table.backward)) + 1
+        self._margin = max(self._margin, int(max(np.abs(t[1]).max(initial=0) for t in table.forward + table.backward)) + 1)
+        self._flat_my_w = self._my * checker.shape[1]
+        self._Dflat = checker.D.ravel()
         self.start_edges = self._connect(start, first=True)
         self.goal_edges = self._connect(goal, first=False)
         self.direct: tuple[float, int] | None = self._direct()
@@ -99,10 +109,13 @@ class FootstepGraph:
         for side in (LEFT, RIGHT):
             foot = feet[side]
             other = feet[1 - side]
-            fix, fiy, _ = lat.discretize(foot[0], foot[1], foot[2])
+            fix, fiy, fb = lat.discretize(foot[0], foot[1], foot[2])
             g = np.arange(-n, n + 1)
-            ix, iy, b = (a.ravel() for a in np.meshgrid(fix + g, fiy + g, np.arange(lat.bins), indexing="ij"))
-            keep = lat.inside(ix, iy)
+            turn = max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0
+            nb = min(lat.bins // 2, math.ceil(turn / lat.angle_step) + 1)
+            bins = np.unique((int(fb) + np.arange(-nb, nb + 1)) % lat.bins)
+            ix, iy, b = (a.ravel() for a in np.meshgrid(fix + g, fiy + g, bins, indexing="ij"))
+            keep = lat.inside(ix, iy) & ((ix - fix) ** 2 + (iy - fiy) ** 2 <= n * n)
             ix, iy, b = ix[keep], iy[keep], b[keep]
             x, y, t = lat.pose(ix, iy, b)
             cand_side = 1 - side
@@ -145,7 +158,8 @@ class FootstepGraph:
     def heuristic_of_root(self) -> float:
         """``h`` of the root: towards the target stance, from the root stance's feet."""
         feet = self.start if self.forward else self.goal
-        return float(np.min(self.heuristic(np.array([f[0] for f in feet]), np.array([f[1] for f in feet]))))
+        return float(np.min(self.heuristic.with_turn(np.array([f[0] for f in feet]), np.array([f[1] for f in feet]),
+                                                     np.array([f[2] for f in feet]))))
 
     def expand(self, s: int) -> tuple[list[int], list[float], list[float]]:
         """All successors of ``s`` in search direction, with edge costs and heuristic values."""
@@ -166,17 +180,16 @@ class FootstepGraph:
             dix, diy, nb, cost, did = self.table.backward[b * 2 + side]
         nix = dix + ix
         niy = diy + iy
-        ins = (nix >= 0) & (nix < nx) & (niy >= 0) & (niy < lat.ny)
-        if not ins.all():
+        m = self._margin
+        if not (m <= ix < nx - m and m <= iy < lat.ny - m):
+            ins = (nix >= 0) & (nix < nx) & (niy >= 0) & (niy < lat.ny)
             nix, niy, nb, cost, did = nix[ins], niy[ins], nb[ins], cost[ins], did[ins]
+        d = self._Dflat[self._flat_my_w[niy] + self._mx[nix]]
+        ok = d >= self._t_free
+        und = ~ok & (d >= self._t_maybe)
+        if und.any():
+            self._resolve(ok, np.flatnonzero(und), cell * (2 * B) + did, nix, niy, nb)
         ck = self.checker
-        d = ck.D[self._my[niy], self._mx[nix]]
-        off = np.hypot(self._ox[nix], self._oy[niy])
-        ok = d - off - ck.half_cell_diag >= (ck.r_circ if ck.mode != "incircle" else ck.r_in)
-        if ck.mode == "recursive":
-            und = ~ok & (d + off >= ck.r_in)
-            if und.any():
-                self._resolve(ok, np.flatnonzero(und), cell * (2 * B) + did, nix, niy, nb)
         ids = cell * (2 * B) + did + new_side
         if self.three_d:
             z, flat = ck.sole_height(self._x[nix], self._y[niy], nb * lat.angle_step)
@@ -186,10 +199,10 @@ class FootstepGraph:
             for k, zz in zip(ids[ok].tolist(), z[ok].tolist()):
                 self.z[k] = zz
         if not ok.all():
-            ids, cost, nix, niy = ids[ok], cost[ok], nix[ok], niy[ok]
+            ids, cost, nix, niy, nb = ids[ok], cost[ok], nix[ok], niy[ok], nb[ok]
         out_ids = ids.tolist()
         out_cost = cost.tolist()
-        out_h = self.heuristic.at_cells(nix, niy).tolist()
+        out_h = self.heuristic.at_cells(nix, niy, nb).tolist()
         link = self.goal_edges if self.forward else self.start_edges
         c = link.get(s)
         if c is not None:
@@ -220,8 +233,8 @@ class FootstepGraph:
         if s != self.root:
             return [], [], []
         ids = np.fromiter(edges.keys(), dtype=np.int64, count=len(edges))
-        ix, iy, _, _ = self.lattice.decode_array(ids)
-        hs = self.heuristic.at_cells(ix, iy).tolist() if len(ids) else []
+        ix, iy, b, _ = self.lattice.decode_array(ids)
+        hs = self.heuristic.at_cells(ix, iy, b).tolist() if len(ids) else []
         out_ids, out_cost = ids.tolist(), list(edges.values())
         if self.direct is not None:
             out_ids.append(self.target)

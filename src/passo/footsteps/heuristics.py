@@ -15,6 +15,13 @@ The three of Hornung's ``footstep_planner``, each vectorized over positions:
   The Dijkstra runs in :func:`scipy.sparse.csgraph.dijkstra` on a grid of ``cell`` metres
   (the floor map's resolution or a multiple of it); cells it cannot reach fall back to the
   Euclidean estimate, so infeasibility is still decided by the footstep search itself.
+
+Beyond the anchor, every kind also bounds the **turn** still to make: the footholds' headings
+change by at most ``T`` (the largest turn of a step) per step, and every step costs at least
+``c_min = max_inward + step_cost`` (a step moves the foot sideways by ``max_inward`` at
+least), so ``h_turn = ⌈|θ - θ_target| / T⌉ · c_min``. It is consistent (one step lowers the
+ceiling by at most one), so ``h = max(h_distance, h_turn)`` keeps ARA*'s bound while steering
+the search away from the wrong headings near the target, where the distance says nothing.
 """
 
 from __future__ import annotations
@@ -52,17 +59,23 @@ class Heuristic:
         root: Where the search starts (``"path_cost"``): the Dijkstra stops at a cost bound
             that covers it with a margin (``limit`` of scipy's Dijkstra, doubled until the
             root is reached), so distant parts of a large map cost nothing.
+        target_yaw, max_turn, min_step_cost: The turn bound ``h_turn`` (off when ``max_turn``
+            is 0 or ``target_yaw`` is ``None``).
     """
 
     def __init__(self, kind: str, targets: Any, *, step_cost: float, max_step: float,
                  floor_map: Any = None, inradius: float = 0.0, cell: float | None = None,
-                 root: Any = None) -> None:
+                 root: Any = None, target_yaw: float | None = None, max_turn: float = 0.0,
+                 min_step_cost: float = 0.0) -> None:
         if kind not in HEURISTICS:
             raise UnknownName("heuristic", kind, HEURISTICS)
         self.kind = kind
         self.targets = np.asarray(targets, dtype=float).reshape(-1, 2)
         self.factor = 1.0 if kind == "euclidean" else 1.0 + step_cost / max(max_step, 1e-9)
         self.grid: NDArray[np.float64] | None = None
+        self.target_yaw = target_yaw
+        self.max_turn = float(max_turn)
+        self.min_step_cost = float(min_step_cost)
         if kind == "path_cost":
             self._dijkstra(floor_map, inradius, cell, root)
 
@@ -128,7 +141,16 @@ class Heuristic:
             grid[passable] = dist
         self.grid = grid
 
-    def bind(self, x_centres: NDArray[np.float64], y_centres: NDArray[np.float64]) -> None:
+    def turn_bound(self, yaw: Any) -> NDArray[np.float64]:
+        """``h_turn`` of headings ``yaw`` [rad] (zeros when off)."""
+        yaw = np.asarray(yaw, dtype=float)
+        if self.target_yaw is None or self.max_turn <= 0:
+            return np.zeros(yaw.shape)
+        d = np.abs((yaw - self.target_yaw + math.pi) % (2 * math.pi) - math.pi)
+        return np.ceil(d / self.max_turn - 1e-9) * self.min_step_cost
+
+    def bind(self, x_centres: NDArray[np.float64], y_centres: NDArray[np.float64],
+             bin_yaws: NDArray[np.float64] | None = None) -> None:
         """Precompute lookups for a lattice whose cell centres are ``x_centres`` × ``y_centres``.
 
         After this :meth:`at_cells` evaluates ``h`` from lattice indices with a handful of
@@ -137,6 +159,8 @@ class Heuristic:
         """
         self._lx, self._ly = np.asarray(x_centres, float), np.asarray(y_centres, float)
         self._m = self.targets.mean(axis=0)
+        self._turn = None if bin_yaws is None or self.target_yaw is None or self.max_turn <= 0 \
+            else self.turn_bound(bin_yaws)
         self._rho = float(np.hypot(*(self.targets - self._m).T).max())
         if self.grid is not None:
             H, W = self.grid.shape
@@ -145,12 +169,16 @@ class Heuristic:
             g = self.grid - self.cell * math.sqrt(2)
             self._g = np.where(np.isfinite(g), g, -np.inf)
 
-    def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64]) -> NDArray[np.float64]:
-        """``h`` at lattice cells (after :meth:`bind`)."""
+    def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64],
+                 b: NDArray[np.int64] | None = None) -> NDArray[np.float64]:
+        """``h`` at lattice cells and heading bins (after :meth:`bind`)."""
         e = np.hypot(self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]) - self._rho
         if self.grid is not None:
             e = np.maximum(e, self._g[self._hy[iy], self._hx[ix]])
-        return np.maximum(e, 0.0) * self.factor
+        e = np.maximum(e, 0.0) * self.factor
+        if self._turn is not None and b is not None:
+            e = np.maximum(e, self._turn[b])
+        return e
 
     def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
         """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""
@@ -166,3 +194,7 @@ class Heuristic:
         p = self.grid[iy, ix] - self.cell * math.sqrt(2)
         p = np.where(np.isfinite(p), p, e)
         return np.maximum(e, p) * self.factor
+
+    def with_turn(self, x: Any, y: Any, yaw: Any) -> NDArray[np.float64]:
+        """``h`` at poses: ``max(h(x, y), h_turn(yaw))``."""
+        return np.maximum(self(x, y), self.turn_bound(yaw))

@@ -181,14 +181,16 @@ class FootstepPlanner:
 
     def _heuristic(self, targets: list[Pose], root: list[Pose]) -> Heuristic:
         p = self.params
-        key = (p.heuristic, *[round(v, 6) for t in targets for v in t[:2]])
+        key = (p.heuristic, *[round(v, 6) for t in targets for v in t[:3]])
         h = self._heuristic_cache.get(key)
         root_xy = np.mean([r[:2] for r in root], axis=0)
         if h is None or not h.covers(root_xy):
             h = Heuristic(p.heuristic, [t[:2] for t in targets], step_cost=p.step_cost,
                           max_step=max(self.table.max_step, self.spec.max_step_length),
                           floor_map=self.floor_map, inradius=self.spec.inradius, cell=p.heuristic_cell,
-                          root=root_xy)
+                          root=root_xy, target_yaw=targets[0][2],
+                          max_turn=max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0,
+                          min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)
             self._heuristic_cache = {key: h}
         return h
 

@@ -88,7 +88,7 @@ class SoleChecker:
         self.pad = P = math.ceil(0.5 * math.hypot(self.spec.sole_length, self.spec.sole_width) / self.res) + 2
         self._Dp = np.full((h + 2 * P, w + 2 * P), -np.inf)
         self._Dp[P:P + h, P:P + w] = self.D
-        self._version = getattr(self, "_version", 0) + 1
+        self.cache: dict[int, bool] = {}  # recursive results per lattice (cell, bin), see FootstepGraph
 
     # --- the circle tests --------------------------------------------------------------------
 

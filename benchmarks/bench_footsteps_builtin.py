@@ -1,0 +1,77 @@
+"""Footstep planning on the built-in world: first solution ≤ 50 ms, ε = 1 within 1 s.
+
+The built-in ``room`` (a partition with a 0.45 m doorway, a table, boxes) from
+:func:`passo.world.load_world`, its floor map at 0.02 m, the built-in ``passo-mini`` robot, the
+world's demo route (through the doorway). Planner: passo's defaults, which are the anchor's
+(Hornung's ``footstep_planner`` planning_params.yaml: ARA*, ε₀ = 8, backward search, path-cost
+heuristic, recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget). Measured: time of
+the first solution (heuristic set-up included), the smallest ε reached within 1 s and the
+time at which ε = 1 is reached (if it is, within the 7 s budget), expansions per second.
+Anchor in the same run: the anchor's *code* defaults (Euclidean heuristic, ε₀ = 3), emulated
+with passo's planner; the anchor's own figure is its 7 s default budget.
+
+The machine is shared: timings are noisy; the median of ``RUNS`` runs is printed.
+
+Run: ``.venv/bin/python benchmarks/bench_footsteps_builtin.py``
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+
+from passo.footsteps import FootSpec, FootstepPlanner, FootstepPlannerParams
+from passo.robot import load_robot
+from passo.world import builtin_world_route, load_world
+
+RUNS = 3
+FIRST_TARGET_S = 0.050
+EPS1_TARGET_S = 1.0
+ANCHOR_BUDGET_S = 7.0
+
+
+def run(fm, spec, start, goal, params):
+    planner = FootstepPlanner(fm, spec, params)
+    plan = planner.plan(start, goal)
+    sols = plan.solutions
+    first = sols[0].time_s if sols else float("inf")
+    within_1s = [s.epsilon for s in sols if s.time_s <= 1.0]
+    eps1 = next((s.time_s for s in sols if s.epsilon <= 1.0), float("inf"))
+    rate = plan.expansions / max(plan.planning_time_s - planner.last_build_time_s, 1e-9)
+    return first, min(within_1s, default=float("inf")), eps1, rate, plan
+
+
+def main() -> None:
+    os.environ.setdefault("PASSO_QUIET", "1")
+    world = load_world("room")
+    fm = world.floor_map(resolution=0.02)
+    robot = load_robot("passo-mini")
+    spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
+    start, goal = builtin_world_route("room")
+    print(f"room floor map {fm.shape[1]}×{fm.shape[0]} cells at 0.02 m; {robot.name}; {start} → {goal}")
+    rows = {}
+    for label, params in (
+        ("passo (anchor config defaults)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
+        ("anchor code defaults (euclidean, ε₀=3)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="euclidean", initial_epsilon=3.0)),
+    ):
+        res = [run(fm, spec, start, goal, params) for _ in range(RUNS)]
+        first = statistics.median(r[0] for r in res)
+        eps_1s = statistics.median(r[1] for r in res)
+        eps1 = statistics.median(r[2] for r in res)
+        rate = statistics.median(r[3] for r in res)
+        p = res[-1][4]
+        rows[label] = first
+        print(f"{label}: first solution {first * 1e3:.1f} ms, smallest ε within 1 s {eps_1s:g}, "
+              f"ε = 1 at {eps1:.2f} s, {rate:,.0f} expansions/s, final: {p.status} ε {p.epsilon:g} "
+              f"cost {p.cost:.3f} ({p.steps} steps, {p.expansions} expansions)")
+    first = rows["passo (anchor config defaults)"]
+    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {first * 1e3:.1f} ms "
+          f"(ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
+    print(f"ratio first solution / anchor default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.4f}; "
+          f"vs anchor code defaults (same run): "
+          f"{first / rows['anchor code defaults (euclidean, ε₀=3)']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
