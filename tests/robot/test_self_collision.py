@@ -106,7 +106,7 @@ def test_same_seed_same_matrix(mini: Robot) -> None:
 def test_standing_pose_has_no_enabled_collision(builtin_robot: Robot) -> None:
     from passo.robot.self_collision import _PairChecker
 
-    m = builtin_robot.self_collision_matrix(samples=500)
+    m = builtin_robot.self_collision_matrix()  # the default one, as passo.collision uses it
     checker = _PairChecker(builtin_robot)
     checker.set_pairs(m.enabled_pairs())
     assert checker.colliding(builtin_robot.q_standing) == set()
