@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from passo._io import atomic_dir, write_json
-from passo.errors import GoalInCollision, StartInCollision, Unreachable
+from passo.errors import GoalInCollision, StartInCollision, Unreachable, WalkingError
 from passo.progress import stage
 from passo.scenario import Scenario
 from passo.walking import (
@@ -38,6 +38,7 @@ from passo.walking import (
     check_limits,
     check_zmp,
     generate,
+    step_velocity_ratios,
 )
 
 
@@ -135,18 +136,31 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     """Generator + whole body + checks on a footstep plan (no files)."""
     tm = timer or _Timer()
     spec = robot.humanoid
-    for attempt in range(3):
-        with tm("walking pattern"):
-            wb = WholeBodyIK(robot, params)
-            z_c = params.com_height or wb.default_com_height()
-            plan = generate(footsteps, spec, params, floor_map=floor_map, com_height=z_c)
-        with tm("whole-body IK"):
-            body = wb.solve(plan)
-        limits = check_limits(robot, body.trajectory.positions, body.trajectory.joint_names, plan.dt)
-        if limits.velocity_ratio <= 1.0 or attempt == 2:
+    best: tuple[Any, ...] | None = None
+    scale: dict[int, float] = {}
+    for attempt in range(4):
+        try:
+            with tm("walking pattern"):
+                wb = WholeBodyIK(robot, params)
+                z_c = params.com_height or wb.default_com_height()
+                plan = generate(footsteps, spec, params, floor_map=floor_map, com_height=z_c, step_scale=scale)
+            with tm("whole-body IK"):
+                body = wb.solve(plan)
+        except WalkingError:
+            if best is None:
+                raise
+            break  # the slower walk is out of reach: keep the faster one (its limits are reported)
+        traj = body.trajectory
+        limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
+        best = (plan, body, limits)
+        if limits.velocity_ratio <= 1.0 or attempt == 3:
             break
-        k = 1.05 * limits.velocity_ratio
-        params = params.with_(single_support=params.single_support * k, double_support=params.double_support * k)
+        # Stretch only the steps whose swing is too fast for the joints' velocity limits.
+        for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
+            if ratio > 1.0:
+                scale[step] = scale.get(step, 1.0) * 1.15 * ratio
+    assert best is not None
+    plan, body, limits = best
     with tm("check: multibody ZMP"):
         zmp = check_zmp(robot, plan, body.q, required=params.check_margin)
     with tm("check: collisions"):

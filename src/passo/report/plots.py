@@ -35,10 +35,23 @@ def _save(fig: Any, path: str | os.PathLike[str]) -> None:
     _plt().close(fig)
 
 
+MAX_POINTS = 2500
+"""Lines are decimated to at most this many points (a 200 Hz walk of a minute has 12 000)."""
+
+
+def _every(n: int) -> slice:
+    return slice(None, None, max(1, -(-n // MAX_POINTS)))
+
+
 def _shade_phases(ax: Any, plan: CentroidalPlan) -> None:
-    for ph in plan.phase_list:
-        if ph.kind == "single":
-            ax.axvspan(ph.t0, ph.t1, color=SIDE_COLOURS[ph.support[0]], alpha=0.08, lw=0)
+    """Single-support phases shaded by the support side (one artist per side)."""
+    from passo.walking.timeline import LEFT, RIGHT
+
+    t = plan.time
+    for side, bit in (("left", LEFT), ("right", RIGHT)):
+        only = plan.support == bit
+        ax.fill_between(t, 0, 1, where=only, transform=ax.get_xaxis_transform(), color=SIDE_COLOURS[side],
+                        alpha=0.08, lw=0, step="post")
 
 
 def plot_com_zmp_plane(plan: CentroidalPlan, path: str | os.PathLike[str], *, zmp_multibody: np.ndarray | None = None,
@@ -56,10 +69,11 @@ def plot_com_zmp_plane(plan: CentroidalPlan, path: str | os.PathLike[str], *, zm
         if ph.kind in ("start", "double", "stop"):
             hull = support_hull([ph.poses["left"], ph.poses["right"]], [plan.soles["left"], plan.soles["right"]])
             ax.add_patch(Polygon(hull, closed=True, fill=True, facecolor="0.5", alpha=0.06, edgecolor="none"))
-    ax.plot(plan.com[:, 0], plan.com[:, 1], "-", color="k", lw=1.4, label="CoM (plan)")
-    ax.plot(plan.zmp[:, 0], plan.zmp[:, 1], "-", color="#2ca02c", lw=1.0, label="ZMP (plan)")
+    e = slice(None, None, max(1, len(plan.time) // (4 * MAX_POINTS) + 1))
+    ax.plot(plan.com[e, 0], plan.com[e, 1], "-", color="k", lw=1.4, label="CoM (plan)")
+    ax.plot(plan.zmp[e, 0], plan.zmp[e, 1], "-", color="#2ca02c", lw=1.0, label="ZMP (plan)")
     if zmp_multibody is not None:
-        ax.plot(zmp_multibody[:, 0], zmp_multibody[:, 1], ":", color="#9467bd", lw=1.0, label="ZMP (multibody)")
+        ax.plot(zmp_multibody[e, 0], zmp_multibody[e, 1], ":", color="#9467bd", lw=1.0, label="ZMP (multibody)")
     ax.plot([], [], "s", mfc="none", color=SIDE_COLOURS["left"], label="left sole")
     ax.plot([], [], "s", mfc="none", color=SIDE_COLOURS["right"], label="right sole")
     ax.set_aspect("equal")
@@ -78,26 +92,34 @@ def plot_com_zmp_time(plan: CentroidalPlan, path: str | os.PathLike[str], *, zmp
     plt = _plt()
     rows = 3 if margin is not None else 2
     fig, axes = plt.subplots(rows, 1, figsize=(10, 2.6 * rows), dpi=110, sharex=True)
-    t = plan.time
+    e = _every(len(plan.time))
+    t = plan.time[e]
     for k, (ax, lab) in enumerate(zip(axes[:2], ("x", "y"), strict=True)):
         _shade_phases(ax, plan)
-        ax.plot(t, plan.com[:, k], "k-", lw=1.3, label="CoM")
-        ax.plot(t, plan.zmp[:, k], "-", color="#2ca02c", lw=1.0, label="ZMP (plan)")
-        ax.plot(t, plan.zmp_ref[:, k], "--", color="#2ca02c", lw=0.6, alpha=0.6, label="ZMP reference")
+        ax.plot(t, plan.com[e, k], "k-", lw=1.3, label="CoM")
+        ax.plot(t, plan.zmp[e, k], "-", color="#2ca02c", lw=1.0, label="ZMP (plan)")
+        ax.plot(t, plan.zmp_ref[e, k], "--", color="#2ca02c", lw=0.6, alpha=0.6, label="ZMP reference")
         if zmp_multibody is not None:
-            ax.plot(t, zmp_multibody[:, k], ":", color="#9467bd", lw=1.0, label="ZMP (multibody)")
+            ax.plot(t, zmp_multibody[e, k], ":", color="#9467bd", lw=1.0, label="ZMP (multibody)")
         ax.set_ylabel(f"{lab} [m]")
-    axes[0].legend(loc="best", fontsize=8, ncol=4)
+    axes[0].legend(loc="upper left", fontsize=8, ncol=4)
     if margin is not None:
         ax = axes[2]
         _shade_phases(ax, plan)
-        ax.plot(t, margin * 1000.0, "-", color="#9467bd", lw=1.0, label="multibody ZMP margin")
-        ax.plot(t, plan.zmp_margins() * 1000.0, "-", color="#2ca02c", lw=0.8, alpha=0.7, label="plan ZMP margin")
+        # the minimum over each decimation window, so no dip is hidden
+        step = e.step or 1
+        n = len(margin) // step * step
+        mb = margin[:n].reshape(-1, step).min(axis=1) if step > 1 else margin
+        pm_all = plan.zmp_margins()
+        pm = pm_all[:n].reshape(-1, step).min(axis=1) if step > 1 else pm_all
+        tt = plan.time[:n:step]
+        ax.plot(tt, mb * 1000.0, "-", color="#9467bd", lw=1.0, label="multibody ZMP margin")
+        ax.plot(tt, pm * 1000.0, "-", color="#2ca02c", lw=0.8, alpha=0.7, label="plan ZMP margin")
         if required is not None:
             ax.axhline(required * 1000.0, color="r", ls="--", lw=0.8, label=f"required {required * 1000:.0f} mm")
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel("margin [mm]")
-        ax.legend(loc="best", fontsize=8, ncol=3)
+        ax.legend(loc="upper left", fontsize=8, ncol=3)
     axes[-1].set_xlabel("time [s] (shaded: single support, blue left / red right)")
     fig.suptitle(f"CoM and ZMP over time ({plan.generator})", fontsize=10)
     fig.tight_layout()
@@ -115,7 +137,8 @@ def plot_joints(time: np.ndarray, names: list[str], positions: np.ndarray, path:
     fig, axes = plt.subplots(rows, cols, figsize=(10, 1.6 * rows + 0.6), dpi=100, sharex=True, squeeze=False)
     for k, name in enumerate(names):
         ax = axes[k % rows, k // rows]
-        ax.plot(time, positions[:, k], lw=1.0)
+        e = _every(len(time))
+        ax.plot(time[e], positions[e, k], lw=1.0)
         for lim in (lower, upper):
             if lim is not None and name in lim and np.isfinite(lim[name]):
                 v = lim[name]

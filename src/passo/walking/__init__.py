@@ -19,6 +19,7 @@ from passo.walking.checks import (
     check_limits,
     check_zmp,
     finite_differences,
+    step_velocity_ratios,
 )
 from passo.walking.generate import generate
 from passo.walking.lip import (
@@ -61,6 +62,7 @@ __all__ = [
     "modified_foot_placement",
     "primitive",
     "primitive_end_velocity",
+    "step_velocity_ratios",
     "swing_trajectory",
     "time_constant",
 ]

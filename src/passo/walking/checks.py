@@ -155,3 +155,20 @@ def check_limits(robot: Any, positions: np.ndarray, joint_names: list[str], dt: 
     ratio = np.where(np.isfinite(vmax) & (vmax > 0), rate / np.where(vmax > 0, vmax, 1.0), 0.0)
     k = int(np.argmax(ratio))
     return LimitCheck(pos_ok, float(ratio[k]), joint_names[k])
+
+
+def step_velocity_ratios(robot: Any, plan: CentroidalPlan, positions: np.ndarray,
+                         joint_names: list[str]) -> dict[int, float]:
+    """Per step (footstep index): the largest ``|Δq| / (v_max Δt)`` during its single support."""
+    vmax = np.asarray(robot.velocity_limit, dtype=float)[[list(robot.joint_names).index(j) for j in joint_names]]
+    vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
+    rate = np.abs(np.diff(positions, axis=0)) / plan.dt / vmax
+    out: dict[int, float] = {}
+    for ph in plan.phase_list:
+        if ph.kind != "single":
+            continue
+        i0, i1 = np.searchsorted(plan.time, [ph.t0 - 1e-9, ph.t1 + 1e-9])
+        i0, i1 = max(0, int(i0) - 1), min(len(rate), int(i1))
+        if i1 > i0:
+            out[ph.step] = float(rate[i0:i1].max())
+    return out

@@ -8,6 +8,7 @@ interpolates smoothly).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -32,6 +33,14 @@ def _soles(plan: Any, spec: Any) -> dict[str, np.ndarray]:
                        "or a footstep plan with 'feet'")
 
 
+def _slices(time: np.ndarray, starts: list[float]) -> list[slice]:
+    """The tick slices of consecutive intervals starting at ``starts`` (the last one runs to the end)."""
+    i = np.searchsorted(time, np.asarray(starts) - 1e-9, side="left")
+    i[0] = 0
+    ends = np.r_[i[1:], len(time)]
+    return [slice(int(a), int(b)) for a, b in zip(i, ends, strict=True)]
+
+
 def _time_grid(t_end: float, dt: float) -> np.ndarray:
     n = int(np.floor(t_end / dt + 1e-9))
     t = np.arange(n + 1) * dt
@@ -41,7 +50,8 @@ def _time_grid(t_end: float, dt: float) -> np.ndarray:
 
 
 def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *,
-             floor_map: Any = None, com_height: float | None = None) -> CentroidalPlan:
+             floor_map: Any = None, com_height: float | None = None,
+             step_scale: Mapping[int, float] | None = None) -> CentroidalPlan:
     """The CoM, ZMP and feet of a walk over a footstep plan.
 
     Args:
@@ -53,6 +63,8 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         floor_map: a :class:`~passo.world.FloorMap` whose heights the swing feet clear.
         com_height: ``z_c`` [m] when ``params.com_height`` is ``None`` (the whole-body stage
             passes the robot's); else ``spec.leg_length``.
+        step_scale: footstep index → factor stretching that step's single support (a step the
+            legs must swing fast takes longer).
 
     Returns:
         The :class:`CentroidalPlan` at ``params.control_rate``.
@@ -73,9 +85,9 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     dt = params.dt
     if params.zmp_inward is None:
         half_width = min(float(np.ptp(soles[s][:, 1])) / 2 for s in SIDES)
-        params = params.with_(zmp_inward=max(0.0, 0.5 * (half_width - params.zmp_margin)))
+        params = params.with_(zmp_inward=max(0.0, 0.8 * (half_width - params.zmp_margin)))
     phases = build_timeline(sides, poses, single=params.single_support, double=params.double_support,
-                            start=params.start_duration, stop=params.stop_duration)
+                            start=params.start_duration, stop=params.stop_duration, single_scale=step_scale)
 
     if params.generator == "lipm":
         phases, segments = lipm_pattern(phases, soles, params, z_c)
@@ -84,11 +96,9 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         vel = np.empty_like(com)
         acc = np.empty_like(com)
         zmp_ref = np.empty_like(com)
-        idx = np.minimum(np.searchsorted([s[1] for s in segments], time, side="right"), len(segments) - 1)
-        for k, (t0, _, ev) in enumerate(segments):
-            m = idx == k
-            if np.any(m):
-                com[m], vel[m], acc[m], zmp_ref[m] = ev(time[m] - t0)
+        for sl, (t0, _, ev) in zip(_slices(time, [sg[0] for sg in segments]), segments, strict=True):
+            if sl.stop > sl.start:
+                com[sl], vel[sl], acc[sl], zmp_ref[sl] = ev(time[sl] - t0)
         zmp = com - z_c / G * acc
     else:
         time = _time_grid(phases[-1].t1, dt)
@@ -97,14 +107,13 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
                                                       inward=params.zmp_inward)
 
     n = len(time)
-    ph_idx = np.minimum(np.searchsorted([p.t1 for p in phases], time, side="right"), len(phases) - 1)
+    slices = _slices(time, [p.t0 for p in phases])
     feet = {s: np.empty((n, 4)) for s in SIDES}
     support = np.empty(n, dtype=np.int64)
     step = np.empty(n, dtype=np.int64)
     floor_knots_t, floor_knots_z = [], []
     apexes = []
-    for k, ph in enumerate(phases):
-        m = ph_idx == k
+    for m, ph in zip(slices, phases, strict=True):
         support[m] = support_mask(ph.support)
         step[m] = ph.step
         for s in SIDES:
@@ -131,5 +140,6 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         time=time, com=com3, com_vel=vel3, com_acc=acc3, zmp=zmp, zmp_ref=zmp_ref, feet=feet,
         support=support, step=step, pelvis_yaw=pelvis_yaw, phase_list=phases, soles=soles,
         sides=list(sides), footsteps=poses, generator=params.generator, com_height=float(z_c),
-        meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0},
+        meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0,
+              "step_scale": dict(step_scale or {}), "zmp_inward": params.zmp_inward},
     )

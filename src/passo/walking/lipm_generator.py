@@ -38,7 +38,7 @@ def _rot(yaw: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def _target(support: np.ndarray, next_point: np.ndarray, params: WalkingParams, t_c: float,
+def _target(support: np.ndarray, next_point: np.ndarray, t_sup: float, t_dbl: float, t_c: float,
             xi_d: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     # support / next_point: (x, y, yaw) of the support points (see timeline.support_point)
     """Desired end-of-single-support state: the walking primitive toward ``next_point``.
@@ -54,7 +54,7 @@ def _target(support: np.ndarray, next_point: np.ndarray, params: WalkingParams, 
     yaw = float(support[2] + 0.5 * wrap_angle(next_point[2] - support[2]))
     r = _rot(yaw)
     stride = r.T @ (next_point[:2] - support[:2])
-    x_bar, v_bar = primitive(stride, params.single_support, params.double_support, t_c)
+    x_bar, v_bar = primitive(stride, t_sup, t_dbl, t_c)
     x_d, v_d = support[:2] + r @ x_bar, r @ v_bar
     if xi_d is not None:
         s_d = x_d - t_c * v_d
@@ -306,8 +306,9 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
     xi_d = _dcm_targets(phases, t_c, inward)
     first = phases[singles[0]]
     p1 = _point(first, inward)
-    x_d, v_d = _target(p1, _point(first, inward, landing=True), params, t_c, xi_d[singles[0]])
-    xb, vb, _, _ = lip_state(np.array([-params.single_support]), x_d, v_d, p1[:2], t_c)
+    x_d, v_d = _target(p1, _point(first, inward, landing=True), first.duration, params.double_support, t_c,
+                       xi_d[singles[0]])
+    xb, vb, _, _ = lip_state(np.array([-first.duration]), x_d, v_d, p1[:2], t_c)
     xb, vb = xb[0], vb[0]
     both = [soles["left"], soles["right"]]
     T0, ev0, _ = _transition_segment(c0, zero, c0, xb, vb, p1[:2], t_c, stance0, both, margin,
@@ -324,14 +325,16 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
             continue  # built together with the following single support
         if ph.kind == "single":
             sup = ph.poses[ph.support[0]]
-            x_d, v_d = _target(_point(ph, inward), _point(ph, inward, landing=True), params, t_c, xi_d[idx])
+            t_sup = ph.duration
+            x_d, v_d = _target(_point(ph, inward), _point(ph, inward, landing=True), t_sup, params.double_support,
+                               t_c, xi_d[idx])
             has_ds = phases[idx - 1].kind == "double"
             t_dbl = phases[idx - 1].duration if has_ds else 0.0
             if idx == singles[0]:
                 p = p_prev
             else:
                 a_w, b_w = params.placement_weights
-                p = best_support_point(state_x, state_v, p_prev, x_d, v_d, params.single_support,
+                p = best_support_point(state_x, state_v, p_prev, x_d, v_d, t_sup,
                                        t_dbl, t_c, a_w, b_w)
                 p = clamp_into(p, place_sole(sup, soles[ph.support[0]]), margin)
             if has_ds:
@@ -346,8 +349,8 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
             def ev_ss(t: np.ndarray, x0=x0, v0=v0, p=p):  # type: ignore[no-untyped-def]
                 return lip_state(t, x0, v0, p, t_c)
             evaluators.append(ev_ss)
-            lengths.append(params.single_support)
-            xe, ve, _, _ = lip_state(np.array([params.single_support]), x0, v0, p, t_c)
+            lengths.append(t_sup)
+            xe, ve, _, _ = lip_state(np.array([t_sup]), x0, v0, p, t_c)
             state_x, state_v = xe[0], ve[0]
             if not np.all(np.isfinite(state_x)):
                 raise WalkingError(f"the LIP diverged at step {ph.step}; shorten walking.single_support")

@@ -39,7 +39,7 @@ class WalkingParams:
         control_rate: ticks per second of the plan and the joint trajectory [Hz].
         zmp_margin: distance kept between the planned ZMP and the support polygon edge [m].
         zmp_inward: how far inside the sole centre, toward the other foot, the single-support
-            ZMP is aimed [m] (less lateral sway); ``None``: half of (half the sole width − margin).
+            ZMP is aimed [m] (less lateral sway); ``None``: 0.8 × (half the sole width − margin).
         placement_weights: ``(a, b)`` of the modified foot placement (eq. 9.28).
         preview_horizon: preview time of the ZMP preview controller [s].
         preview_qe: weight of the ZMP tracking error (Kajita 2003).
@@ -55,7 +55,7 @@ class WalkingParams:
     start_duration: float = 1.0
     stop_duration: float = 1.2
     com_height: float | None = None
-    com_drop: float = 0.1
+    com_drop: float = 0.07
     step_height: float | None = None
     swing_clearance: float = 0.01
     control_rate: float = 200.0

@@ -15,7 +15,6 @@ from typing import Any
 
 import numpy as np
 
-from passo.walking.polygons import place_sole
 from passo.walking.timeline import wrap_angle
 
 LIFT_FRACTION = 0.1
@@ -49,7 +48,9 @@ def obstacle_height_along(floor_map: Any, p_from: np.ndarray, p_to: np.ndarray, 
     # The sole's corners, edge midpoints and centre, placed at each sample.
     sole = np.asarray(sole, dtype=float)
     probe = np.vstack([sole, 0.5 * (sole + np.roll(sole, -1, axis=0)), [[0.0, 0.0]]])
-    pts = np.stack([place_sole(np.array([x, y, 0.0, a]), probe) for (x, y), a in zip(xy, yaw, strict=True)])
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.stack([np.stack([c, -s], axis=-1), np.stack([s, c], axis=-1)], axis=-2)  # (samples, 2, 2)
+    pts = np.einsum("nij,kj->nki", rot, probe) + xy[:, None, :]
     h = np.asarray(floor_map.height_at(pts.reshape(-1, 2)), dtype=float).reshape(samples, -1)
     inside = np.asarray(floor_map.in_bounds(pts.reshape(-1, 2))).reshape(samples, -1)
     h = np.where(np.isfinite(h) & inside, h, -np.inf)

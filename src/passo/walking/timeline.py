@@ -90,8 +90,13 @@ def footstep_arrays(plan: Any) -> tuple[list[str], np.ndarray]:
 
 
 def build_timeline(sides: Sequence[str], poses: np.ndarray, *, single: float, double: float,
-                   start: float, stop: float) -> list[Phase]:
-    """The phases of a walk over ``poses`` (see the module docstring)."""
+                   start: float, stop: float, single_scale: Mapping[int, float] | None = None) -> list[Phase]:
+    """The phases of a walk over ``poses`` (see the module docstring).
+
+    ``single_scale`` stretches the single support of some steps (footstep index → factor ≥ 1,
+    with the double support after them): a long step can take longer than the others.
+    """
+    scale = single_scale or {}
     current = {sides[0]: poses[0].copy(), sides[1]: poses[1].copy()}
     phases: list[Phase] = []
     t = 0.0
@@ -101,8 +106,9 @@ def build_timeline(sides: Sequence[str], poses: np.ndarray, *, single: float, do
     for i in range(2, n):
         swing = sides[i]
         other = "right" if swing == "left" else "left"
-        phases.append(Phase("single", t, t + single, (other,), swing, i, dict(current), poses[i].copy()))
-        t += single
+        k = float(scale.get(i, 1.0))
+        phases.append(Phase("single", t, t + single * k, (other,), swing, i, dict(current), poses[i].copy()))
+        t += single * k
         current[swing] = poses[i].copy()
         if i < n - 1 and double > 0:
             phases.append(Phase("double", t, t + double, SIDES, None, i, dict(current)))

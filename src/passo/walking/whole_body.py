@@ -40,9 +40,23 @@ def _rz(yaw: np.ndarray) -> np.ndarray:
     return R
 
 
-def _quat_xyzw(R: np.ndarray) -> np.ndarray:
-    """``(N, 4)`` unit quaternions ``x, y, z, w`` of rotation matrices ``(N, 3, 3)``."""
-    return np.array([pin.Quaternion(r).coeffs() for r in R])
+def _yaw_then(yaw: np.ndarray, q_const: np.ndarray) -> np.ndarray:
+    """``(N, 4)`` quaternions ``x, y, z, w`` of ``R_z(yaw) · R(q_const)`` (Hamilton product)."""
+    h = 0.5 * np.asarray(yaw, dtype=float)
+    sz, w1 = np.sin(h), np.cos(h)
+    x2, y2, z2, w2 = q_const
+    # (0, 0, sz, w1) ⊗ (x2, y2, z2, w2)
+    return np.column_stack([w1 * x2 - sz * y2, w1 * y2 + sz * x2, w1 * z2 + sz * w2, w1 * w2 - sz * z2])
+
+
+def _rigid_inverse(T: np.ndarray) -> np.ndarray:
+    """Inverse of ``(N, 4, 4)`` rigid transforms: ``[Rᵀ, −Rᵀ p]``."""
+    out = np.zeros_like(T)
+    Rt = np.transpose(T[:, :3, :3], (0, 2, 1))
+    out[:, :3, :3] = Rt
+    out[:, :3, 3] = -np.einsum("nij,nj->ni", Rt, T[:, :3, 3])
+    out[:, 3, 3] = 1.0
+    return out
 
 
 @dataclass
@@ -96,6 +110,7 @@ class WholeBodyIK:
         T_w_pelvis = data.oMf[self.model.getFrameId(self.spec.pelvis)]
         self.T_pelvis_base = (T_w_pelvis.inverse() * T_w_base).homogeneous
         self.R_pelvis0 = T_w_pelvis.rotation.copy()  # standing orientation (yaw 0)
+        self.q_base0 = pin.Quaternion(self.R_pelvis0 @ self.T_pelvis_base[:3, :3]).coeffs().copy()
         self.com_standing = self.com_of(self.q_nominal[None])[0]
         self.pelvis_minus_com = T_w_pelvis.translation - self.com_standing
         self.sole_z = min(float((data.oMf[self.model.getFrameId(self.spec.legs[s].foot_frame)]
@@ -114,19 +129,21 @@ class WholeBodyIK:
         world = np.einsum("jabn,jb->jan", R, self.levers) + p  # (njoints, 3, N)
         return (np.einsum("j,jan->an", self.masses, world) / self.total_mass).T
 
-    def configurations(self, p_pelvis: np.ndarray, R_pelvis: np.ndarray,
+    def configurations(self, p_pelvis: np.ndarray, yaw: np.ndarray,
                        T_world_foot: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
-        """``q (N, nq)``, ``ok (N,)`` and foot errors for pelvis poses and foot targets."""
+        """``q (N, nq)``, ``ok (N,)`` and foot errors for pelvis positions and yaws and foot targets.
+
+        The pelvis orientation is ``R_z(yaw) · R_pelvis0`` (its standing roll and pitch).
+        """
         n = len(p_pelvis)
         T_wp = np.zeros((n, 4, 4))
-        T_wp[:, :3, :3] = R_pelvis
+        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
         T_wp[:, :3, 3] = p_pelvis
         T_wp[:, 3, 3] = 1.0
-        T_pw = np.linalg.inv(T_wp)
-        T_wb = T_wp @ self.T_pelvis_base
+        T_pw = _rigid_inverse(T_wp)
         q = np.tile(self.q_nominal, (n, 1))
-        q[:, :3] = T_wb[:, :3, 3]
-        q[:, 3:7] = _quat_xyzw(T_wb[:, :3, :3])
+        q[:, :3] = T_wp[:, :3, 3] + np.einsum("nij,j->ni", T_wp[:, :3, :3], self.T_pelvis_base[:3, 3])
+        q[:, 3:7] = _yaw_then(yaw, self.q_base0)
         ok = np.ones(n, dtype=bool)
         err: dict[str, np.ndarray] = {}
         for s in SIDES:
@@ -140,12 +157,10 @@ class WholeBodyIK:
         """``J⁻¹``, ``J = ∂c/∂p_pelvis`` with the feet held, at the standing pose (finite differences)."""
         if self._J_inv is None:
             p0 = (self.com_standing + self.pelvis_minus_com)[None]
-            R0 = self.R_pelvis0[None]
             h = 1e-3
             P = np.vstack([p0, p0 + h * np.eye(3)])
-            Rs = np.repeat(R0, 4, axis=0)
             feet = {s: np.repeat(T_world_foot0[s][:1], 4, axis=0) for s in SIDES}
-            q, _, _ = self.configurations(P, Rs, feet)
+            q, _, _ = self.configurations(P, np.zeros(4), feet)
             c = self.com_of(q)
             J = (c[1:] - c[0]).T / h
             self._J_inv = np.linalg.inv(J)
@@ -172,7 +187,7 @@ class WholeBodyIK:
             WalkingError: a step the legs cannot reach (named: index, side, pose, time).
         """
         feet = self.foot_targets(plan)
-        R_pelvis = _rz(plan.pelvis_yaw) @ self.R_pelvis0
+        yaw = plan.pelvis_yaw
         offset = np.einsum("nij,j->ni", _rz(plan.pelvis_yaw), self.pelvis_minus_com)
         p = plan.com + offset
         # J at the standing pose, with the standing feet.
@@ -180,10 +195,10 @@ class WholeBodyIK:
         J_inv = self._com_jacobian_inv(stand_feet)
         iterations = int(self.params.com_iterations)
         for _ in range(iterations):
-            q, ok, err = self.configurations(p, R_pelvis, feet)
+            q, ok, err = self.configurations(p, yaw, feet)
             c = self.com_of(q)
             p = p + (plan.com - c) @ J_inv.T
-        q, ok, err = self.configurations(p, R_pelvis, feet)
+        q, ok, err = self.configurations(p, yaw, feet)
         c = self.com_of(q)
         if not np.all(ok):
             self._raise_unreachable(plan, ok, q, feet)
