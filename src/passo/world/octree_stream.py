@@ -32,26 +32,24 @@ TREE_DEPTH = 16
 _OCC, _FREE, _INNER = 2, 1, 3
 
 
-def _part1by2(x: NDArray[np.int64]) -> NDArray[np.int64]:
-    """Spread the 16 low bits of ``x`` to every third bit (in place; bit b → bit 3b)."""
-    x &= 0xFFFF
-    x |= x << 16
-    x &= 0x0000FF0000FF
-    x |= x << 8
-    x &= 0x00F00F00F00F
-    x |= x << 4
-    x &= 0x0C30C30C30C3
-    x |= x << 2
-    x &= 0x249249249249
-    return x
+def _spread_table() -> NDArray[np.int64]:
+    """``T[k]``: the 16 bits of ``k`` spread to every third bit (bit b → bit 3b)."""
+    k = np.arange(1 << TREE_DEPTH, dtype=np.int64)
+    t = np.zeros_like(k)
+    for b in range(TREE_DEPTH):
+        t |= ((k >> b) & 1) << (3 * b)
+    return t
+
+
+_SPREAD = _spread_table()
 
 
 def morton(keys: NDArray[np.int64]) -> NDArray[np.int64]:
     """48-bit Morton codes of OctoMap keys ``(N, 3)`` in ``[0, 65535]`` (x lowest bit)."""
     k = np.asarray(keys, dtype=np.int64)
-    code = _part1by2(k[:, 0].copy())
-    code |= _part1by2(k[:, 1].copy()) << 1
-    code |= _part1by2(k[:, 2].copy()) << 2
+    code = _SPREAD[k[:, 0]]
+    code |= _SPREAD[k[:, 1]] << 1
+    code |= _SPREAD[k[:, 2]] << 2
     return code
 
 
