@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from passo.robot import Robot
 
@@ -77,3 +80,21 @@ def test_repr_and_feet(robovie: Robot) -> None:
     assert repr(robovie).startswith("Robot('robovie-x', 17 joints, nq=24")
     feet = robovie.humanoid.feet()
     assert feet["left"]["frame"] == "l_foot" and len(feet["right"]["sole"]) == 4
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-5, 5), st.floats(-5, 5), st.floats(-np.pi, np.pi))
+def test_q_from_any_stance(mini: Robot, x: float, y: float, yaw: float) -> None:
+    """The soles' midpoint lands on (x, y, 0), the soles turned by yaw, left foot to the left."""
+    q = mini.q_from((x, y, yaw))
+    data = mini.new_data()
+    pin.framesForwardKinematics(mini.model, data, q)
+    legs = mini.humanoid.legs
+    soles = {s: data.oMf[mini.frame_id(leg.foot_frame)] * leg.T_foot_sole for s, leg in legs.items()}
+    mid = (soles["left"].translation + soles["right"].translation) / 2
+    assert mid == pytest.approx([x, y, 0.0], abs=1e-9)
+    R = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+    for T in soles.values():
+        assert T.rotation == pytest.approx(R, abs=1e-9)
+    left_in_robot = R.T @ (soles["left"].translation - mid)
+    assert left_in_robot[1] == pytest.approx(mini.humanoid.foot_separation / 2, abs=1e-9)

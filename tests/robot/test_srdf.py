@@ -6,10 +6,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from passo.errors import FileMissing, FrameNotFound, URDFError
 from passo.robot import Robot
 from passo.robot.srdf import (
+    PlanningDescription,
+    PlanningGroup,
+    VirtualJoint,
     chain_joints,
     planning_description,
     planning_groups,
@@ -69,3 +74,25 @@ def test_read_bad_srdf(robovie: Robot, tmp_path: Path) -> None:
     (tmp_path / "c.srdf").write_text("<robot name='x'><group name='g'><joint name='elbow'/></group></robot>")
     with pytest.raises(FrameNotFound, match="elbow"):
         read_srdf(tmp_path / "c.srdf", robovie)
+
+
+_names = st.text(alphabet="abcdefghij_", min_size=1, max_size=6)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.dictionaries(st.tuples(_names, _names).filter(lambda p: p[0] != p[1]),
+                       st.sampled_from(["Adjacent", "Default", "Always", "Never", "User"]), max_size=25),
+       st.integers(0, 100_000))
+def test_any_matrix_survives_write_and_read(tmp_path_factory: pytest.TempPathFactory,
+                                            pairs: dict[tuple[str, str], str], samples: int) -> None:
+    from passo.robot.self_collision import SelfCollisionMatrix, pair
+
+    disabled = {pair(a, b): r for (a, b), r in pairs.items()}
+    links = tuple(sorted({lk for p in disabled for lk in p}))
+    pd = PlanningDescription("toy", {"g": PlanningGroup("g", ("j1", "j2"))}, {}, VirtualJoint(child_link="base"),
+                             SelfCollisionMatrix(links, disabled, samples))
+    out = tmp_path_factory.mktemp("srdf") / "toy.srdf"
+    write_srdf(out, pd)
+    back = read_srdf(out)
+    assert back.matrix.disabled == disabled and back.matrix.links == links and back.matrix.samples == samples
+    assert back.groups == pd.groups and back.virtual_joint == pd.virtual_joint
