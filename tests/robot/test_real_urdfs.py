@@ -34,6 +34,8 @@ CASES = [  # file, left foot, leg joints, arm joints, head joints
 @pytest.mark.parametrize(("path", "left_foot", "n_leg", "n_arm", "n_head"), CASES)
 def test_real_humanoid(path: str, left_foot: str, n_leg: int, n_arm: int, n_head: int) -> None:
     assert ROBOTS is not None
+    if not (ROBOTS / path).is_file():
+        pytest.skip(f"{path} is not in this version of example-robot-data")
     r = load_robot(ROBOTS / path, package_paths=[ROBOTS])
     h = r.humanoid
     assert h is not None
@@ -52,6 +54,9 @@ def test_real_humanoid(path: str, left_foot: str, n_leg: int, n_arm: int, n_head
 
 def test_quadruped_and_arm_are_refused() -> None:
     assert ROBOTS is not None
+    for f in ("anymal_c_simple_description/urdf/anymal.urdf", "ur_description/urdf/ur5_robot.urdf"):
+        if not (ROBOTS / f).is_file():
+            pytest.skip(f"{f} is not in this version of example-robot-data")
     with pytest.raises(NotAHumanoid, match="found 4 foot-like"):
         load_robot(ROBOTS / "anymal_c_simple_description/urdf/anymal.urdf", package_paths=[ROBOTS])
     with pytest.raises(NotAHumanoid, match="looks for two legs"):
