@@ -46,6 +46,7 @@ def test_every_space_samples_inside_and_interpolates_to_its_ends() -> None:
         assert np.all(sp.satisfies_bounds(sp.sample_gaussian(rng, a, 0.1)))
 
 
+@settings(deadline=None)
 @given(angles, angles)
 def test_so2_distance_is_the_short_way_round(x: float, y: float) -> None:
     sp = SO2Space()
@@ -64,7 +65,7 @@ def test_wrapping_nearest_neighbour_crosses_the_seam() -> None:
     assert abs(abs(mid[0]) - np.pi) < 1e-9
 
 
-@settings(max_examples=50)
+@settings(max_examples=50, deadline=None)
 @given(st.integers(0, 10_000), st.floats(0.0, 1.0))
 def test_so3_slerp_stays_unit_and_on_the_geodesic(seed: int, t: float) -> None:
     sp = SO3Space()

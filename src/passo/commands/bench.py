@@ -60,9 +60,9 @@ def run(args: argparse.Namespace) -> int:
                      ompl=args.ompl, default=args.default, workers=args.workers,
                      ray_address=args.ray)
     write_log(args.output, exps)
-    for e in exps:
-        for row in summarize(e):
-            print(f"{e.name:16s} {row['planner']:26s} median {row['median_time_s']:.4f} s  "
+    for exp in exps:
+        for row in summarize(exp):
+            print(f"{exp.name:16s} {row['planner']:26s} median {row['median_time_s']:.4f} s  "
                   f"success {row['success']:.0%}  checks {row['median_checks']:.0f}", file=sys.stdout)
     print(f"wrote {args.output}")
     return 0

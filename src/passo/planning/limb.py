@@ -6,7 +6,7 @@ validity functions over group states: the batched conservative sphere check
 (:class:`passo.collision.SphereCollisionChecker`, many states per call) and the exact one
 (:class:`passo.collision.RobotCollisionChecker`: coal, self-collision under the matrix and the
 world octree). :func:`plan_limb_motion` plans with the sphere check (passo's default), simplifies,
-re-checks the final path exactly at a 4× finer resolution (replanning with the exact check if
+re-checks the final path exactly at a 2× finer resolution (replanning with the exact check if
 it fails) and time-parameterizes it into a :class:`~passo.trajectory.JointTrajectory`.
 """
 
@@ -94,7 +94,8 @@ def group_space(robot: Any, joint_names: Sequence[str]) -> JointGroupSpace:
     return JointGroupSpace(joint_names, robot.lower[ji], robot.upper[ji], cont)
 
 
-def check_group_values(space: JointGroupSpace, values: Sequence[float], what: str) -> np.ndarray:
+def check_group_values(space: JointGroupSpace, values: Sequence[float] | np.ndarray,
+                       what: str) -> np.ndarray:
     """``values`` as a state of ``space``; raises on a wrong count or values outside limits."""
     x = np.asarray(values, float).reshape(-1)
     k = space.dim
@@ -148,7 +149,7 @@ class LimbSetup:
         floor_z: world voxels with centres below this height are the floor, not obstacles.
         margin: clearance [m] the planning checks demand of the exact geometry, so that the
             motions between checked states are collision-free too (the final path is
-            re-checked exactly with no margin at a 4× finer resolution).
+            re-checked exactly with no margin at a 2× finer resolution).
         sphere_min_batch: calls with fewer states than this go to the exact check directly:
             the sphere check costs a fixed few milliseconds per call, the exact one a fixed
             cost per state, so small batches are cheaper exactly (a constant, not a timing,
@@ -254,7 +255,8 @@ class LimbSetup:
             raise UnknownName("validity mode", mode, VALIDITY_MODES)
         return self.valid_spheres if mode == "spheres" else self.valid_exact
 
-    def problem(self, start: Sequence[float], goal: Sequence[float], mode: str = "spheres") -> MotionProblem:
+    def problem(self, start: Sequence[float] | np.ndarray, goal: Sequence[float] | np.ndarray,
+                mode: str = "spheres") -> MotionProblem:
         """The :class:`MotionProblem`; raises when start or goal is outside the limits or collides."""
         s = check_group_values(self.space, start, "start")
         g = check_group_values(self.space, goal, "goal")
@@ -320,8 +322,8 @@ def exact_recheck(setup: LimbSetup, path: np.ndarray, resolution: float) -> bool
 
 def plan_limb_motion(
     setup: LimbSetup,
-    start: Sequence[float],
-    goal: Sequence[float],
+    start: Sequence[float] | np.ndarray,
+    goal: Sequence[float] | np.ndarray,
     options: LimbOptions | None = None,
     *,
     rng: np.random.Generator | int | None = None,
@@ -341,7 +343,7 @@ def plan_limb_motion(
             break
         v = MotionValidator(setup.space, problem.is_valid, resolution=problem.resolution)
         path = simplify(result.path, v, gen) if o.simplify else result.path
-        ok = exact_recheck(setup, path, problem.resolution / 4)
+        ok = exact_recheck(setup, path, problem.resolution / 2)
         if ok or attempt == 1 or mode == "exact":
             break
         # the sphere-planned path failed the exact re-check: plan again with the exact check

@@ -15,12 +15,11 @@ from passo.errors import InputError
 
 def resolve_world(source: str, *, resolution: float = 0.02) -> Any:
     """A world object the collision checkers take (``World`` or ``WorldGeometry``)."""
-    try:
-        from passo.world import load_world  # type: ignore[attr-defined]
-    except ImportError:
-        load_world = None
-    if load_world is not None:
-        return load_world(source, resolution=resolution)
+    import passo.world
+
+    loader = getattr(passo.world, "load_world", None)
+    if loader is not None:
+        return loader(source, resolution=resolution)
     from passo.collision import WorldGeometry
     from passo.world.builtin import BUILTIN_WORLDS, builtin_world
 

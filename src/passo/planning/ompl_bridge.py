@@ -52,7 +52,9 @@ def ompl_space(space: StateSpace):
     ob, _, _ = _ompl()
     if isinstance(space, SE3Space):
         sp = ob.SE3StateSpace()
-        sp.setBounds(_bounds(ob, space.parts[0].low, space.parts[0].high))
+        rv = space.parts[0]
+        assert isinstance(rv, RealVectorSpace)
+        sp.setBounds(_bounds(ob, rv.low, rv.high))
 
         def to_np(s):
             r = s.rotation()
@@ -66,7 +68,9 @@ def ompl_space(space: StateSpace):
         return sp, to_np, set_state
     if isinstance(space, SE2Space):
         sp = ob.SE2StateSpace()
-        sp.setBounds(_bounds(ob, space.parts[0].low, space.parts[0].high))
+        rv2 = space.parts[0]
+        assert isinstance(rv2, RealVectorSpace)
+        sp.setBounds(_bounds(ob, rv2.low, rv2.high))
 
         def to_np2(s):
             return np.array([s.getX(), s.getY(), s.getYaw()])

@@ -117,6 +117,7 @@ class SolveContext:
         self.range = range_
         self.start = problem.start
         self.goal = problem.goal
+        self.goal_tolerance = float(problem.goal_tolerance or 0.0)
         self.iterations = 0
         self.graph_states = 0
         self.extra: dict[str, float] = {}
@@ -127,7 +128,7 @@ class SolveContext:
 
     def reaches_goal(self, states: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: within the goal tolerance."""
-        return self.space.distance(np.atleast_2d(states), self.goal) <= self.problem.goal_tolerance
+        return self.space.distance(np.atleast_2d(states), self.goal) <= self.goal_tolerance
 
     def goal_distance(self, states: np.ndarray) -> np.ndarray:
         """Distance of each state to the goal."""

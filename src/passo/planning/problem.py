@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -44,8 +45,8 @@ class MotionProblem:
 
     space: StateSpace
     is_valid: ValidityFn
-    start: np.ndarray
-    goal: np.ndarray
+    start: Any
+    goal: Any
     goal_tolerance: float | None = None
     resolution: float = LONGEST_VALID_SEGMENT_FRACTION
     allow_approximate: bool = False

@@ -84,8 +84,8 @@ def rod_hole() -> BenchProblem:
     sp = SE3Space([-1, -1, -1], [1, 1, 1])
     qz = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), np.pi / 2)
     qy = quat_from_axis_angle(np.array([0.0, 1.0, 0.0]), np.pi / 2)
-    start = np.concatenate([[-0.6, 0.3, 0.0], qz])
-    goal = np.concatenate([[0.6, -0.3, 0.2], quat_multiply(qy, qz)])
+    start = np.concatenate([[-0.6, 0.6, 0.5], qz])
+    goal = np.concatenate([[0.6, 0.6, -0.5], quat_multiply(qy, qz)])  # the straight line hits the wall
     p = MotionProblem(sp, _rod_valid, start, goal, cost_threshold=np.inf, name="rod_hole")
     return BenchProblem("rod_hole", p, lambda s: bool(_rod_valid(s[None])[0]))
 

@@ -49,8 +49,8 @@ def _s_of_t(t: np.ndarray, T: float, sd: float, sdd: float) -> np.ndarray:
 
 def time_parameterize(
     path: np.ndarray,
-    velocity_limit: Sequence[float] | np.ndarray,
-    acceleration_limit: Sequence[float] | np.ndarray,
+    velocity_limit: float | Sequence[float] | np.ndarray,
+    acceleration_limit: float | Sequence[float] | np.ndarray,
     *,
     dt: float = 0.01,
     difference=None,

@@ -90,7 +90,7 @@ class StateSpace(abc.ABC):
             from passo.errors import InvalidArgument
 
             raise InvalidArgument(
-                f"states must have {self.dim} coordinates, got shape {np.shape(x)}"
+                f"states must have {self.dim} coordinates, got shape {a.shape}"
             )
         return a
 

@@ -33,7 +33,7 @@ def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
-def quat_from_axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+def quat_from_axis_angle(axis: np.ndarray, angle: np.ndarray | float) -> np.ndarray:
     """xyzw quaternions of rotations by ``angle`` [rad] about unit ``axis``."""
     half = 0.5 * np.asarray(angle, dtype=float)[..., None]
     return np.concatenate([np.asarray(axis) * np.sin(half), np.cos(half)], axis=-1)

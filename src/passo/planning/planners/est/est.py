@@ -63,6 +63,6 @@ class EST(Planner):
                 if d < best_d:
                     best_i, best_d = i, d
             ctx.graph_states = len(tree)
-            if best_d <= ctx.problem.goal_tolerance:
+            if best_d <= ctx.goal_tolerance:
                 return Outcome(path=tree.path(best_i))
         return Outcome(approximate=tree.path(best_i))

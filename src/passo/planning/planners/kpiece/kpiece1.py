@@ -71,7 +71,7 @@ class KPIECE1(Planner):
                 grid.add(i, x, d)
                 if d < best_d:
                     best_i, best_d = i, d
-                if d <= ctx.problem.goal_tolerance:
+                if d <= ctx.goal_tolerance:
                     ctx.graph_states = len(tree)
                     ctx.extra["cells"] = float(len(grid))
                     return Outcome(path=tree.path(i))

@@ -111,12 +111,12 @@ class pRRT(Planner):
                     p.terminate()
                     p.join()
         ctx.extra["workers"] = float(len(ctxs))
-        done = [(r[1], i, r) for i, r in enumerate(results) if r is not None]
-        for _, _, r in done:
-            ctx.iterations += r[1]
-            ctx.validator.state_checks += r[2]
-            ctx.graph_states += r[3]
-        solved = sorted((it, i, r) for it, i, r in done if r[0] is not None)
+        done = [(res[1], i, res) for i, res in enumerate(results) if res is not None]
+        for _, _, res in done:
+            ctx.iterations += res[1]
+            ctx.validator.state_checks += res[2]
+            ctx.graph_states += res[3]
+        solved = sorted((it, i, res) for it, i, res in done if res[0] is not None)
         if solved:
             return Outcome(path=solved[0][2][0])
         return Outcome(approximate=np.stack([ctx.start]))

@@ -63,7 +63,7 @@ def grow_rrt(
         if d[j] < best_d:
             best_i, best_d = int(idx[j]), float(d[j])
         ctx.graph_states = len(tree)
-        if best_d <= ctx.problem.goal_tolerance:
+        if best_d <= ctx.goal_tolerance:
             return Outcome(path=tree.path(best_i))
     ctx.graph_states = len(tree)
     return Outcome(approximate=tree.path(best_i))
