@@ -36,6 +36,7 @@ from passo.trajectory import JointTrajectory
 VALIDITY_MODES = ("spheres", "exact")
 
 
+
 @dataclass(frozen=True)
 class LimbOptions:
     """How a limb motion is planned.

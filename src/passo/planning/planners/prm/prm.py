@@ -2,7 +2,7 @@
 (Karaman & Frazzoli, IJRR 2011).
 
 Each round samples a batch of states (hundreds per validity call once the roadmap has grown:
-the batch doubles from 8 up to ``max_batch``); a third of a batch is drawn near milestones of
+the batch doubles from ``first_batch`` (8) up to ``max_batch`` (256)); a third of a batch is drawn near milestones of
 low degree (OMPL's roadmap expansion step, which favours poorly connected milestones). New
 milestones connect to their ``max_nearest_neighbors`` (OMPL: 10) nearest; PRM skips
 candidates already in the same component (each round checks, for every new milestone, its next
@@ -27,12 +27,13 @@ class PRMOptions(PlannerOptions):
     """OMPL's PRM default (max nearest neighbours 10) plus the sampling batch size."""
 
     max_nearest_neighbors: int = 10
+    first_batch: int = 8
     max_batch: int = 256
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.max_nearest_neighbors < 1 or self.max_batch < 1:
-            raise InvalidArgument("max_nearest_neighbors and max_batch must be >= 1")
+        if self.max_nearest_neighbors < 1 or self.max_batch < 1 or self.first_batch < 1:
+            raise InvalidArgument("max_nearest_neighbors, first_batch and max_batch must be >= 1")
 
 
 class _RoadmapPlanner(Planner):
@@ -94,7 +95,7 @@ class _RoadmapPlanner(Planner):
         s, g = (int(i) for i in rm.add(np.stack([ctx.start, ctx.goal])))
         if ctx.validator.motion_valid(ctx.start, ctx.goal):
             rm.connect(s, g)
-        batch = 8
+        batch = o.first_batch
         best: np.ndarray | None = None
         best_len = np.inf
         if rm.same_component(s, g):
