@@ -69,3 +69,72 @@ def test_page_loads_map_and_click_sets_goal(open_page, map_viewer, artifacts):
     hosts = {u.split("/")[2] for u in page.requests if u.startswith("http")}
     assert hosts <= {f"localhost:{v.port}", f"127.0.0.1:{v.port}"}, f"the page fetched from elsewhere: {hosts}"
     page.close()
+
+
+@pytest.fixture(scope="module")
+def room_robot():
+    from passo.robot import load_robot
+    from passo.world import builtin_world_route, load_world
+
+    world = load_world("room")
+    robot = load_robot("robovie-x")
+    return world, robot, builtin_world_route("room")
+
+
+def test_ghost_colour_matches_collision_check(open_page, room_robot, artifacts):
+    from passo.collision.pose import check_pose
+    from passo.viewer.app import GREEN, RED
+
+    world, robot, (start, goal) = room_robot
+    free_pose = start
+    # a pose inside the partition wall: the midpoint between start and goal is cut by it
+    wall_pose = ((start[0] + goal[0]) / 2, (start[1] + goal[1]) / 2, 0.0)
+    truth = {p: check_pose(robot, world, p).free for p in (free_pose, wall_pose)}
+    assert truth[free_pose] and not truth[wall_pose], "the test poses are not one free and one colliding"
+    v = Viewer(world=world, robot=robot, port=find_free_port())
+    v.start()
+    try:
+        page = open_page(v)
+        for name, pose in (("free", free_pose), ("collision", wall_pose)):
+            v.set_mode("goal")
+            v.look_at_point(pose[:2], 2.5)
+            time.sleep(1.5)
+            _click_canvas_centre(page)
+            assert _wait(lambda pose=pose: v.goal_pose is not None and np.hypot(v.goal_pose[0] - pose[0], v.goal_pose[1] - pose[1]) < 0.05, 15)
+            assert _wait(lambda: v.last_check is not None and v.ghost_color is not None, 15)
+            assert v.last_check.free == check_pose(robot, world, v.goal_pose).free
+            assert v.ghost_color == (GREEN if truth[pose] else RED)
+            if not truth[pose]:
+                assert v.last_check.links, "a colliding ghost names its links"
+            time.sleep(1.0)
+            page.screenshot(path=str(artifacts / f"ghost_{name}.png"))
+            v._click_stage = None
+        page.close()
+    finally:
+        v.stop()
+
+
+def test_playing_a_walk_moves_the_robot(open_page, artifacts):
+    from passo.footsteps import FootstepPlannerParams
+    from passo.robot import load_robot
+    from passo.world import load_world
+
+    v = Viewer(world=load_world("empty"), robot=load_robot("robovie-x"), start=(0.0, 0.0, 0.0),
+               goal=(0.25, 0.0, 0.0), port=find_free_port())
+    v.start()
+    try:
+        v.footstep_params = FootstepPlannerParams(time_limit=1.0)
+        assert v.plan().found
+        v.build_walk()
+        page = open_page(v)
+        handle = v.robot_view.handles[0][1]
+        before = np.array(handle.position, dtype=float)
+        page.get_by_role("button", name="Play").click()
+        assert _wait(lambda: v.time_now > 1.0, 20), "Play did not start the animation"
+        page.screenshot(path=str(artifacts / "walk_playing.png"))
+        assert _wait(lambda: not v._playing.is_set(), 30)
+        after = np.array(handle.position, dtype=float)
+        assert np.linalg.norm(after[:2] - before[:2]) > 0.1, "the robot did not move along the walk"
+        page.close()
+    finally:
+        v.stop()

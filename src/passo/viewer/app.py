@@ -38,6 +38,7 @@ class PoseCheck:
     pose: tuple[float, float, float]
     free: bool
     links: list[str] = field(default_factory=list)
+    q: np.ndarray | None = None
 
 
 def ray_floor_hit(origin: np.ndarray, direction: np.ndarray, z_floor: float = 0.0) -> np.ndarray | None:
@@ -108,6 +109,10 @@ class Viewer:
         warn_if_public(self.host)
         self.server = viser.ViserServer(host=self.host, port=self.port, label="passo", verbose=False)
         self.server.scene.set_up_direction("+z")
+        # shadows cost a lot under software WebGL (SSH sessions, headless tests) and add little here
+        self.server.scene.configure_default_lights(cast_shadow=False)
+        # the default environment washes colours out; a dimmer one keeps the height colours readable
+        self.server.scene.configure_environment_map(hdri="studio", environment_intensity=0.45)
         self._build_scene()
         self._build_gui()
         self.server.scene.on_click()(self._on_click)
@@ -140,10 +145,17 @@ class Viewer:
             self.handles["map"] = D.draw_map(scene, self.floor_map, cfg.map)
         if self.world is not None:
             centers, sizes = self._octree_cells()
-            self.handles["octree"] = D.draw_octree(scene, centers, sizes, cfg.octree)
+            self.handles["octree"] = D.draw_octree(scene, centers, sizes, cfg.octree, self._floor_z())
         if self.robot is not None:
             self._build_robot()
         self._draw_markers()
+
+    def _floor_z(self) -> float:
+        if self.floor_map is not None:
+            h = np.asarray(self.floor_map.height, dtype=float)
+            if np.any(np.isfinite(h)):
+                return float(np.nanmin(h))
+        return 0.0
 
     def _octree_cells(self) -> tuple[np.ndarray, np.ndarray | float]:
         cells = self.world.occupied_centers()
@@ -198,20 +210,11 @@ class Viewer:
 
     def standing_q(self, pose: tuple[float, float, float]) -> np.ndarray:
         """The standing configuration with the robot's stance centred at ``(x, y, yaw)``."""
-        import pinocchio as pin
-
         x, y, yaw = pose
-        q = np.array(self.robot.q_standing, dtype=float, copy=True)
-        Rz = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
-        R0 = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
-        p = Rz @ q[:3]
-        z0 = 0.0
+        q = np.array(self.robot.q_from((x, y, yaw)), dtype=float, copy=True)
         if self.floor_map is not None and bool(self.floor_map.in_bounds(np.array([x, y]))):
             h = float(self.floor_map.height_at(np.array([x, y])))
-            z0 = h if np.isfinite(h) else 0.0
-        q[:3] = p + np.array([x, y, z0])
-        quat = pin.Quaternion(Rz @ R0)
-        q[3:7] = (quat.x, quat.y, quat.z, quat.w)
+            q[2] += h if np.isfinite(h) else 0.0
         return q
 
     def _draw_tf(self) -> None:
@@ -246,8 +249,10 @@ class Viewer:
             self.handles["footsteps"] = D.draw_footsteps(
                 scene, self.plan_data["footsteps"], self.plan_data["feet"],
                 visible=m.enabled and m.footsteps)
-        if self.walk is not None and self.walk.com_zmp is not None:
+        cz = getattr(self, "com_zmp", None)
+        if cz is None and self.walk is not None:
             cz = self.walk.com_zmp
+        if cz is not None:
             self.handles["com"] = D.draw_trace(scene, "/markers/com", cz[:, 1:4], D.COM_COLOR, visible=m.enabled and m.com_trace)
             zmp = np.column_stack([cz[:, 4:6], np.full(len(cz), 0.004)])
             self.handles["zmp"] = D.draw_trace(scene, "/markers/zmp", zmp, D.ZMP_COLOR, visible=m.enabled and m.zmp_trace)
@@ -277,10 +282,11 @@ class Viewer:
         for cl in clients:
             cam = cl.camera
             if view == "top_down":
-                cam.position = (float(c[0]), float(c[1]) - 1e-3, 1.1 * extent + 1.0)
+                fov = 0.6
+                cam.fov = fov
+                cam.position = (float(c[0]), float(c[1]) - 1e-3, 0.62 * extent / np.tan(fov / 2))
                 cam.look_at = (float(c[0]), float(c[1]), 0.0)
                 cam.up_direction = (0.0, 1.0, 0.0)
-                cam.fov = 0.35
             elif view == "first_person" and self.robot is not None:
                 pose = self.start_pose or (0.0, 0.0, 0.0)
                 h = float(getattr(self.robot.humanoid, "height", 0.4))
@@ -377,7 +383,7 @@ class Viewer:
                                         "/ghost", color=color, opacity=0.6)
         elif self.ghost_view._color != color:
             self.ghost_view.set_style(color=color, opacity=0.6)
-        self.ghost_view.update(self.standing_q(check.pose))
+        self.ghost_view.update(check.q if check.q is not None else self.standing_q(check.pose))
         for h in self.handles.pop("ghost_label", []):
             h.remove()
         text = "free" if check.free else "collision: " + ", ".join(check.links[:6])
@@ -394,6 +400,81 @@ class Viewer:
         self.events.append(text)
         if self.status_text is not None:
             self.status_text.content = "\n\n".join(self.events[-4:])
+
+    def plan(self) -> Any:
+        """Plan footsteps from start to goal, drawing every anytime improvement as it comes."""
+        from passo.viewer.actions import plan_footsteps
+
+        self.plan_history = []
+
+        def on_solution(sol: Any) -> None:
+            self.plan_history.append({"epsilon": sol.epsilon, "cost": sol.cost, "time_s": sol.time_s})
+            self.log(f"ARA* solution: epsilon={sol.epsilon:.2f} cost={sol.cost:.3f} at {sol.time_s * 1000:.0f} ms")
+            path = getattr(sol, "footsteps", None)
+            if path:
+                self.plan_data = {"footsteps": path, "feet": self._feet()}
+                self._draw_markers()
+
+        self.log("planning footsteps …")
+        plan = plan_footsteps(self, on_solution)
+        self.plan_obj = plan
+        if not plan.found:
+            self.log(f"footstep plan: {plan.status}")
+            return plan
+        self.plan_data = plan.to_dict()
+        self._draw_markers()
+        self.log(f"footstep plan: {plan.status}, {len(plan.footsteps)} footsteps, cost {plan.cost:.3f}, "
+                 f"epsilon {plan.epsilon:.2f}, {plan.planning_time_s * 1000:.0f} ms")
+        return plan
+
+    def build_walk(self) -> Any:
+        """Walk the footstep plan: CoM/ZMP pattern, whole-body joint trajectory, checks."""
+        from passo.viewer.actions import build_walk
+
+        self.log("walking: pattern generator + whole-body IK …")
+        outcome = build_walk(self)
+        self.walk_outcome = outcome
+        self.trajectory = outcome.body.trajectory
+        plan = outcome.plan
+        self.com_zmp = np.column_stack([plan.time, plan.com, plan.zmp])
+        self.time_now = float(self.trajectory.time[0])
+        self._update_time_slider()
+        self._draw_markers()
+        self.show_time(self.time_now)
+        self.log(f"walk: {len(self.trajectory)} ticks, {self.trajectory.duration:.2f} s, ZMP margin "
+                 f"{outcome.zmp.min_margin * 1000:.1f} mm, collision-free: {outcome.collisions.free}")
+        return outcome
+
+    def simulate(self) -> Any:
+        """Run the physics on the walk and switch playback to what really happened."""
+        from passo.viewer.actions import simulate, simulated_trajectory
+
+        if getattr(self, "walk_outcome", None) is None:
+            self.build_walk()
+        self.log("simulating (MuJoCo) …")
+        result = simulate(self, self.walk_outcome)
+        self.sim_result = result
+        self.sim_trajectory = simulated_trajectory(result, self.trajectory)
+        self._show_sim = True
+        self.time_now = float(self.sim_trajectory.time[0])
+        self._update_time_slider()
+        self._draw_markers()
+        self.show_time(self.time_now)
+        self.log(f"simulation: {'FELL' if result.fell else 'stayed up'}, final error {result.goal_error_m * 100:.1f} cm, "
+                 f"max tilt {np.degrees(result.max_tilt_rad):.1f} deg, {result.realtime_factor:.1f}x real time")
+        return result
+
+    def _update_time_slider(self) -> None:
+        slider = getattr(self, "gui", {}).get("time")
+        traj = self._shown_trajectory()
+        if slider is not None and traj is not None:
+            slider.min = float(traj.time[0])
+            slider.max = float(traj.time[-1])
+            slider.value = float(self.time_now)
+
+    def _feet(self) -> dict[str, Any]:
+        legs = self.robot.humanoid.legs
+        return {side: {"frame": legs[side].foot_frame, "sole": np.asarray(legs[side].sole).tolist()} for side in legs}
 
     # --- playback ------------------------------------------------------------------------------
 

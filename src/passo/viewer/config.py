@@ -48,6 +48,7 @@ class OctreeDisplay:
     alpha: float = 1.0
     max_cells: int = 60000
     colormap: str = "viridis"
+    hide_floor: bool = True
 
 
 @dataclass

@@ -74,17 +74,23 @@ def draw_map(scene: Any, floor_map: FloorMap, props: MapDisplay) -> list[Any]:
     return [h]
 
 
-def draw_octree(scene: Any, centers: np.ndarray, sizes: np.ndarray | float, props: OctreeDisplay) -> list[Any]:
+def draw_octree(scene: Any, centers: np.ndarray, sizes: np.ndarray | float, props: OctreeDisplay,
+                floor_z: float = 0.0) -> list[Any]:
     """OctoMap's occupied cells as boxes coloured by height (like octomap_rviz_plugins).
 
     Args:
         centers: ``(N, 3)`` cell centres [m].
         sizes: cell edge length(s) [m], scalar or ``(N,)``.
+        floor_z: the floor's height [m]; with ``props.hide_floor`` the cells whose top is at
+            or below it are left out (they are the floor slab, drawn by the Map display).
     """
     centers = np.asarray(centers, dtype=np.float32).reshape(-1, 3)
+    sizes_arr = np.broadcast_to(np.asarray(sizes, dtype=np.float32), (len(centers),))
+    if props.hide_floor and len(centers):
+        keep = centers[:, 2] + 0.5 * sizes_arr > floor_z + 1e-3
+        centers, sizes_arr = centers[keep], sizes_arr[keep]
     if len(centers) == 0:
         return []
-    sizes_arr = np.broadcast_to(np.asarray(sizes, dtype=np.float32), (len(centers),))
     if len(centers) > props.max_cells:
         # keep the highest-z cells last drawn out; a deterministic subsample keeps the picture
         idx = np.linspace(0, len(centers) - 1, props.max_cells).astype(np.int64)
@@ -98,7 +104,7 @@ def draw_octree(scene: Any, centers: np.ndarray, sizes: np.ndarray | float, prop
         batched_wxyzs=np.tile(np.array([1.0, 0, 0, 0], dtype=np.float32), (len(centers), 1)),
         batched_positions=centers, batched_scales=sizes_arr.astype(np.float32) * 0.98,
         batched_colors=colors, visible=props.enabled,
-        opacity=None if props.alpha >= 1 else props.alpha,
+        opacity=None if props.alpha >= 1 else props.alpha, cast_shadow=False, receive_shadow=False,
     )
     return [h]
 

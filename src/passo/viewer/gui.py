@@ -158,15 +158,17 @@ def _display_octree(v: Any) -> None:
         _toggle(v, "octree", p, "Occupied cells")
         alpha = g.add_slider("alpha", 0.05, 1.0, 0.05, p.alpha)
         cmap = g.add_dropdown("colour by height", ("viridis", "turbo", "plasma", "gray"), initial_value=p.colormap)
+        floor = g.add_checkbox("hide floor cells", p.hide_floor)
 
         def _redraw(_: Any) -> None:
-            p.alpha, p.colormap = float(alpha.value), cmap.value
+            p.alpha, p.colormap, p.hide_floor = float(alpha.value), cmap.value, bool(floor.value)
             for h in v.handles.pop("octree", []):
                 h.remove()
             centers, sizes = v._octree_cells()
-            v.handles["octree"] = D.draw_octree(v.server.scene, centers, sizes, p)
+            v.handles["octree"] = D.draw_octree(v.server.scene, centers, sizes, p, v._floor_z())
         alpha.on_update(_redraw)
         cmap.on_update(_redraw)
+        floor.on_update(_redraw)
 
 
 def _display_robot(v: Any) -> None:

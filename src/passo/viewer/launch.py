@@ -54,14 +54,14 @@ def viewer_from_args(args: argparse.Namespace) -> Viewer:
             from passo.scenario import load_scenario
 
             scenario = load_scenario(src)
-            world_src = world_src or scenario.world_source_dict()
-            robot_src = robot_src or scenario.robot.source
-            pkg = pkg + list(scenario.robot.package_path)
+            world_src = world_src or {k: v for k, v in scenario.world.items() if k != "package_path"}
+            robot_src = robot_src or scenario.robot["source"]
+            pkg = pkg + list(scenario.robot.get("package_path", []))
             start = start or tuple(scenario.start)
             goal = goal or tuple(scenario.goal)
         else:
             walk = WalkData.load(src)
-            robot_src = robot_src or walk.robot_urdf
+            robot_src = robot_src or (walk.summary.get("robot") or {}).get("source") or walk.robot_urdf
             world_src = world_src or walk.summary.get("world")
             if walk.footsteps and not start:
                 start = walk.summary.get("start") and tuple(walk.summary["start"])

@@ -62,7 +62,7 @@ class RobotView:
                 f"{self.root}/{i}_{obj.name}", np.asarray(mesh.vertices, dtype=np.float32),
                 np.asarray(mesh.faces, dtype=np.uint32), color=rgb,
                 opacity=None if self._opacity >= 1.0 else float(self._opacity),
-                flat_shading=False, visible=self._visible,
+                flat_shading=False, visible=self._visible, cast_shadow=False, receive_shadow=False,
             )
             self.handles.append((i, h))
 
