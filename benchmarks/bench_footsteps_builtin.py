@@ -10,7 +10,9 @@ time at which ε = 1 is reached (if it is, within the 7 s budget), expansions pe
 Anchor in the same run: the anchor's *code* defaults (Euclidean heuristic, ε₀ = 3), emulated
 with passo's planner; the anchor's own figure is its 7 s default budget.
 
-The machine is shared: timings are noisy; the median of ``RUNS`` runs is printed.
+The machine is shared: wall-clock timings are noisy, so the process CPU time at each solution
+is printed too (the planner is single-threaded) and the targets are compared on it; the median
+of ``RUNS`` runs is printed. The time limit itself is wall-clock.
 
 Run: ``.venv/bin/python benchmarks/bench_footsteps_builtin.py``
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import os
 import statistics
+import time
 
 from passo.footsteps import FootSpec, FootstepPlanner, FootstepPlannerParams
 from passo.robot import load_robot
@@ -31,13 +34,17 @@ ANCHOR_BUDGET_S = 7.0
 
 
 def run(fm, spec, start, goal, params):
+    """One plan; solution times in wall-clock and in process CPU time [s] from the call."""
     planner = FootstepPlanner(fm, spec, params)
-    plan = planner.plan(start, goal)
+    cpu = []
+    c0 = time.process_time()
+    plan = planner.plan(start, goal, on_solution=lambda s: cpu.append(time.process_time() - c0))
+    c_total = time.process_time() - c0
     sols = plan.solutions
-    first = sols[0].time_s if sols else float("inf")
-    within_1s = [s.epsilon for s in sols if s.time_s <= 1.0]
-    eps1 = next((s.time_s for s in sols if s.epsilon <= 1.0), float("inf"))
-    rate = plan.expansions / max(plan.planning_time_s - planner.last_build_time_s, 1e-9)
+    first = (sols[0].time_s, cpu[0]) if sols else (float("inf"), float("inf"))
+    within_1s = [s.epsilon for s, c in zip(sols, cpu) if c <= 1.0]
+    eps1 = next((c for s, c in zip(sols, cpu) if s.epsilon <= 1.0), float("inf"))
+    rate = plan.expansions / max(c_total, 1e-9)
     return first, min(within_1s, default=float("inf")), eps1, rate, plan
 
 
@@ -56,17 +63,19 @@ def main() -> None:
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="euclidean", initial_epsilon=3.0)),
     ):
         res = [run(fm, spec, start, goal, params) for _ in range(RUNS)]
-        first = statistics.median(r[0] for r in res)
+        first = statistics.median(r[0][0] for r in res)
+        first_cpu = statistics.median(r[0][1] for r in res)
         eps_1s = statistics.median(r[1] for r in res)
         eps1 = statistics.median(r[2] for r in res)
         rate = statistics.median(r[3] for r in res)
         p = res[-1][4]
-        rows[label] = first
-        print(f"{label}: first solution {first * 1e3:.1f} ms, smallest ε within 1 s {eps_1s:g}, "
-              f"ε = 1 at {eps1:.2f} s, {rate:,.0f} expansions/s, final: {p.status} ε {p.epsilon:g} "
+        rows[label] = first_cpu
+        print(f"{label}: first solution {first * 1e3:.1f} ms wall / {first_cpu * 1e3:.1f} ms CPU, "
+              f"smallest ε within 1 s CPU {eps_1s:g}, ε = 1 at {eps1:.2f} s CPU, "
+              f"{rate:,.0f} expansions per CPU second, final: {p.status} ε {p.epsilon:g} "
               f"cost {p.cost:.3f} ({p.steps} steps, {p.expansions} expansions)")
     first = rows["passo (anchor config defaults)"]
-    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {first * 1e3:.1f} ms "
+    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {first * 1e3:.1f} ms CPU "
           f"(ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
     print(f"ratio first solution / anchor default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.4f}; "
           f"vs anchor code defaults (same run): "

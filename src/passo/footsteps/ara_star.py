@@ -18,12 +18,15 @@ successors in batches (``expand`` returns all successors of a state at once, com
 
 from __future__ import annotations
 
+import gc
 import heapq
 import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
+
+import numpy as np
 
 from passo.errors import InvalidArgument
 
@@ -101,6 +104,20 @@ class ARAStarOptions:
 
 def ara_star(graph: SearchGraph, options: ARAStarOptions,
              on_solution: Callable[[Solution], None] | None = None) -> SearchResult:
+    """Run ARA* on ``graph`` (see :func:`_ara_star`); the cyclic garbage collector is paused
+    meanwhile: the search allocates millions of small acyclic tuples, which would otherwise
+    trigger full collections over the growing heap again and again."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _ara_star(graph, options, on_solution)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _ara_star(graph: SearchGraph, options: ARAStarOptions,
+              on_solution: Callable[[Solution], None] | None = None) -> SearchResult:
     """Run ARA* on ``graph``; every improved solution goes to ``on_solution`` and the result.
 
     Returns:
@@ -116,6 +133,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
     bp: dict[int, int] = {}
     eps = float(options.initial_epsilon)
     open_heap: list[tuple[float, float, float, int]] = [(eps * h[root], h[root], 0.0, root)]
+    in_open: dict[int, float] = {root: 0.0}  # states in OPEN, with their g when pushed
     incons: set[int] = set()
     solutions: list[Solution] = []
     expansions = 0
@@ -139,6 +157,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
                 break
             heappop(open_heap)
             closed.add(s)
+            del in_open[s]
             expansions += 1
             if not expansions & 63 and perf() > deadline:
                 timed_out = True
@@ -154,6 +173,7 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
                         incons.add(n)
                     else:
                         heappush(open_heap, (ng + eps * hn, hn, ng, n))
+                        in_open[n] = ng
         found = g.get(target, INF) < INF
         if found and not timed_out and (not solutions or g[target] < solutions[-1].cost - 1e-12
                                          or eps < solutions[-1].epsilon):
@@ -169,10 +189,16 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
         if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
-        live = {s for _, _, gs, s in open_heap if gs <= g[s]} | incons
+        # OPEN ∪ INCONS re-keyed: a sorted list is a valid heap, and numpy sorts it fast.
+        for s in incons:
+            in_open[s] = g[s]
         incons = set()
-        open_heap = [(g[s] + eps * h[s], h[s], g[s], s) for s in live]
-        heapq.heapify(open_heap)
+        S = np.fromiter(in_open.keys(), dtype=np.int64, count=len(in_open))
+        G = np.fromiter(in_open.values(), dtype=float, count=len(in_open))
+        H = np.fromiter((h[s] for s in in_open), dtype=float, count=len(in_open))
+        F = G + eps * H
+        order = np.lexsort((S, G, H, F))
+        open_heap = list(zip(F[order].tolist(), H[order].tolist(), G[order].tolist(), S[order].tolist()))
 
     if g.get(target, INF) < INF:
         path = [target]
