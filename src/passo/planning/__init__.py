@@ -4,6 +4,7 @@ Planners by OMPL name (case-insensitive) through :func:`make_planner`; each retu
 :class:`PlanResult` with a :class:`PlannerStatus`.
 """
 
+from passo.planning.limb import LimbOptions, LimbPlan, LimbSetup, plan_limb_motion
 from passo.planning.path import (
     reduce_vertices,
     shortcut,
@@ -22,6 +23,7 @@ from passo.planning.planner import (
 )
 from passo.planning.problem import MotionProblem, Termination
 from passo.planning.result import PlannerStats, PlannerStatus, PlanResult
+from passo.planning.rigid_body import RigidBodySetup
 from passo.planning.samplers import (
     GaussianValidSampler,
     ObstacleBasedValidSampler,
@@ -44,6 +46,9 @@ __all__ = [
     "CompoundSpace",
     "GaussianValidSampler",
     "JointGroupSpace",
+    "LimbOptions",
+    "LimbPlan",
+    "LimbSetup",
     "MotionProblem",
     "MotionValidator",
     "ObstacleBasedValidSampler",
@@ -53,6 +58,7 @@ __all__ = [
     "PlannerStats",
     "PlannerStatus",
     "RealVectorSpace",
+    "RigidBodySetup",
     "SE2Space",
     "SE3Space",
     "SO2Space",
@@ -61,6 +67,7 @@ __all__ = [
     "Termination",
     "UniformValidSampler",
     "make_planner",
+    "plan_limb_motion",
     "planner_class",
     "planner_names",
     "reduce_vertices",
