@@ -80,7 +80,7 @@ class FloorMap:
             raise InvalidArgument(f"floor map occupancy must be a non-empty 2-D grid, got shape {occ.shape}")
         if occ.dtype == bool:
             occ = occ.astype(np.int8)
-        bad = ~np.isin(occ, (FREE, OCCUPIED, UNKNOWN))
+        bad = (occ < UNKNOWN) | (occ > OCCUPIED) | (occ != np.round(occ))
         if bad.any():
             raise InvalidArgument(
                 "floor map occupancy values must be 0 (free), 1 (occupied) or -1 (unknown); "

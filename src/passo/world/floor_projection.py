@@ -51,6 +51,17 @@ def _raster(shape: tuple[int, int], ix0: NDArray[np.int64], ix1: NDArray[np.int6
     keep = (ix1 > ix0) & (iy1 > iy0)
     wt = np.ones(int(keep.sum())) if weight is None else weight[keep]
     ix0, ix1, iy0, iy1 = ix0[keep], ix1[keep], iy0[keep], iy1[keep]
+    if ix0.size == 0:
+        return np.zeros(shape)
+    nx, ny = int((ix1 - ix0).max()), int((iy1 - iy0).max())
+    if weight is None and nx * ny * ix0.size < 2 * h * w:
+        # Small rectangles (voxels on a finer grid): set their cells directly.
+        hit = np.zeros(shape, dtype=bool)
+        for dy in range(ny):
+            for dx in range(nx):
+                ok = (ix0 + dx < ix1) & (iy0 + dy < iy1)
+                hit[iy0[ok] + dy, ix0[ok] + dx] = True
+        return hit.astype(float)
     d = np.zeros((h + 1) * (w + 1))
     stride = w + 1
     for yy, xx, sign in ((iy0, ix0, 1.0), (iy0, ix1, -1.0), (iy1, ix0, -1.0), (iy1, ix1, 1.0)):

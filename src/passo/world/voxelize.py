@@ -277,6 +277,17 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
             iu1 = np.floor(np.where(hit_row, u_max, 0.0) - _EPS).astype(np.int64)
             n_u = np.where(hit_row, iu1 - iu0 + 1, 0)
             n_u = np.maximum(n_u, 0)
+            # Axis-aligned triangles (most of a building) fill one voxel layer: no plane per column.
+            aligned = (slope_u[tri_r] == 0) & (slope_v[tri_r] == 0) & flat[tri_r]
+            if aligned.any():
+                na = n_u[aligned]
+                rep = np.repeat(np.flatnonzero(aligned), na)
+                found = np.empty((rep.size, 3), dtype=np.int64)
+                found[:, u] = iu0[rep] + (np.arange(rep.size) - np.repeat(np.cumsum(na) - na, na))
+                found[:, v] = iv_r[rep]
+                found[:, w] = np.floor(wmin[tri_r[rep]] + _EPS).astype(np.int64)
+                out.append(found)
+                n_u = np.where(aligned, 0, n_u)
             cum = np.cumsum(n_u)
             cuts = np.searchsorted(cum, np.arange(_CHUNK, int(cum[-1]) + _CHUNK, _CHUNK), side="right")
             start = 0
