@@ -40,7 +40,7 @@ class pRRTOptions(RRTOptions):
 
 def _worker(
     ctx: SolveContext, o: pRRTOptions, best_iter: Any, conn: Connection | None
-) -> tuple[np.ndarray | None, int, int, int]:
+) -> tuple[np.ndarray | None, int, int, int, int]:
     def stop() -> bool:
         return best_iter is not None and ctx.iterations > best_iter.value
 
@@ -48,7 +48,8 @@ def _worker(
     if out.path is not None and best_iter is not None:
         with best_iter.get_lock():
             best_iter.value = min(best_iter.value, ctx.iterations)
-    res = (out.path, ctx.iterations, ctx.validator.state_checks, ctx.graph_states)
+    res = (out.path, ctx.iterations, ctx.validator.state_checks, ctx.graph_states,
+           ctx.validator.calls)
     if conn is not None:
         conn.send(res)
         conn.close()
@@ -85,7 +86,7 @@ class pRRT(Planner):
             fork = mp.get_context("fork")
         except ValueError:
             fork = None
-        results: list[tuple[np.ndarray | None, int, int, int] | None]
+        results: list[tuple[np.ndarray | None, int, int, int, int] | None]
         if fork is None or o.thread_count == 1:
             results = [_worker(c, o, None, None) for c in ctxs]
         else:
@@ -116,6 +117,7 @@ class pRRT(Planner):
             ctx.iterations += res[1]
             ctx.validator.state_checks += res[2]
             ctx.graph_states += res[3]
+            ctx.validator.calls += res[4]
         solved = sorted((it, i, res) for it, i, res in done if res[0] is not None)
         if solved:
             return Outcome(path=solved[0][2][0])
