@@ -68,3 +68,24 @@ def test_time_parameterization_respects_limits() -> None:
 def test_time_parameterization_rejects_bad_limits() -> None:
     with pytest.raises(InvalidArgument):
         time_parameterize(np.zeros((2, 2)), [0.0, 1.0], [1.0, 1.0])
+
+
+def test_joint_limits_yaml(tmp_path) -> None:
+    from passo.errors import InputError
+    from passo.planning.path.joint_limits import load_joint_limits
+
+    f = tmp_path / "joint_limits.yaml"
+    f.write_text("joint_limits:\n  a:\n    has_velocity_limits: true\n    max_velocity: 0.5\n"
+                 "    has_acceleration_limits: true\n    max_acceleration: 2.0\n"
+                 "  b:\n    has_velocity_limits: false\n    max_velocity: 9.0\n")
+    lim = load_joint_limits(f)
+    v, a = lim.arrays(["a", "b"], np.array([1.0, 1.0]), 3.0)
+    assert v.tolist() == [0.5, 1.0] and a.tolist() == [2.0, 3.0]
+    t, q = time_parameterize(np.array([[0.0, 0.0], [1.0, 1.0]]), v, a, dt=0.001)
+    assert np.max(np.abs(np.diff(q[:, 0]) / np.diff(t))) <= 0.5 * 1.001
+    f.write_text("joint_limits:\n  a:\n    max_velocity: -1\n")
+    with pytest.raises(InputError, match="positive"):
+        load_joint_limits(f)
+    f.write_text("limits: 3\n")
+    with pytest.raises(InputError, match="joint_limits"):
+        load_joint_limits(f)

@@ -39,6 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--resolution", type=float, default=0.02, metavar="M",
                    help="voxel size of the world when W is a mesh or built-in [m] (default 0.02)")
     p.add_argument("--trajectory", metavar="CSV", help="also write the timed trajectory.csv")
+    p.add_argument("--joint-limits", metavar="YAML",
+                   help="joint_limits.yaml (arm_navigation/MoveIt) for the time parameterization")
     p.add_argument("--no-png", action="store_true", help="do not write the PNG beside path.json")
     p.add_argument("-o", "--output", required=True, metavar="path.json", help="output file")
     add_package_path(p)
@@ -64,7 +66,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     if not out.parent.exists() and str(out.parent) not in ("", "."):
         raise OutputError(f"output directory does not exist: {out.parent}; create it first")
-    options = LimbOptions(planner=args.planner, time_limit=args.time_limit, validity=args.validity)
+    options = LimbOptions(planner=args.planner, time_limit=args.time_limit, validity=args.validity,
+                          joint_limits=args.joint_limits)
+    if args.joint_limits:
+        from passo.planning.path.joint_limits import load_joint_limits
+
+        load_joint_limits(args.joint_limits)  # a bad file fails before any planning
     pose = parse_pose2d(args.pose, "--pose")
     start = parse_floats(args.start, None, "--start")
     goal = parse_floats(args.goal, None, "--goal")

@@ -26,6 +26,7 @@ from passo.errors import (
     UnknownName,
 )
 from passo.planning.path import simplify, time_parameterize, to_joint_trajectory
+from passo.planning.path.joint_limits import load_joint_limits
 from passo.planning.planner import make_planner, planner_class
 from passo.planning.problem import MotionProblem, Termination
 from passo.planning.result import PlannerStatus, PlanResult
@@ -51,6 +52,8 @@ class LimbOptions:
         velocity_scale: fraction of the URDF velocity limits used.
         default_velocity: velocity limit [rad/s] for joints whose URDF gives none.
         dt: trajectory sampling period [s].
+        joint_limits: a ``joint_limits.yaml`` (arm_navigation/MoveIt) whose velocity and
+            acceleration limits replace the URDF's and ``acceleration_limit`` per joint.
     """
 
     planner: str = "RRTConnect"
@@ -61,6 +64,7 @@ class LimbOptions:
     velocity_scale: float = 1.0
     default_velocity: float = 1.0
     dt: float = 0.01
+    joint_limits: str | None = None
 
     def __post_init__(self) -> None:
         planner_class(self.planner)
@@ -355,7 +359,11 @@ def plan_limb_motion(
     traj = None
     if path is not None and ok:
         vel = np.where(np.isnan(setup.velocity_limit), o.default_velocity, setup.velocity_limit)
-        t, q = time_parameterize(path, vel * o.velocity_scale, o.acceleration_limit, dt=o.dt,
+        acc: np.ndarray | float = o.acceleration_limit
+        if o.joint_limits is not None:
+            vel, acc = load_joint_limits(o.joint_limits).arrays(
+                setup.joint_names, vel, o.acceleration_limit)
+        t, q = time_parameterize(path, vel * o.velocity_scale, acc, dt=o.dt,
                                  difference=setup.space.difference)
         traj = to_joint_trajectory(t, setup.space.enforce_bounds(q), setup.joint_names,
                                    base=setup.q_fixed[:7], fixed=setup.fixed_joints())
