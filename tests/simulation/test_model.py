@@ -74,11 +74,15 @@ def test_mesh_world_as_convex_pieces(testbot: SimpleNamespace) -> None:
     step.apply_translation([0.6, 0.0, 0.025])
     wall = trimesh.creation.box(extents=[0.05, 2.0, 0.5])
     wall.apply_translation([-0.7, 0.0, 0.25])
-    world = SimpleNamespace(resolution=0.02, mesh=trimesh.util.concatenate([step, wall]))
+    corner = np.array([[0, 0], [0.6, 0], [0.6, 0.2], [0.2, 0.2], [0.2, 0.6], [0, 0.6]], dtype=float)
+    ell = trimesh.creation.extrude_triangulation(corner, np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]]), 0.1)
+    ell.apply_translation([0.0, 0.3, 0.0])  # an L-shaped block: one non-convex component
+    assert ell.is_watertight and ell.volume < 0.9 * ell.convex_hull.volume
+    world = SimpleNamespace(resolution=0.02, mesh=trimesh.util.concatenate([step, wall, ell]))
     sim = build_sim_model(testbot, world, SimulationParams(obstacles="mesh"),
                           region=np.array([[-1.0, -1.0], [1.0, 1.0]]))
     m = sim.model
-    assert sim.world_info["count"] >= 2
+    assert sim.world_info["count"] >= 3
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
     pts = []
@@ -89,6 +93,16 @@ def test_mesh_world_as_convex_pieces(testbot: SimpleNamespace) -> None:
             pts.append(d.geom_xpos[g] + v @ d.geom_xmat[g].reshape(3, 3).T)
     lo, hi = np.vstack(pts).min(axis=0), np.vstack(pts).max(axis=0)
     assert np.allclose(lo, [-0.725, -1.0, 0.0], atol=1e-6) and np.allclose(hi, [0.75, 1.0, 0.5], atol=1e-6)
+    # the L is cut into cell hulls that cover it and leave its inner corner empty
+    in_ell = np.vstack([p for p in pts if p[:, 2].max() <= 0.1 + 1e-6 and p[:, 1].min() >= 0.3 - 1e-6])
+    assert np.allclose(in_ell.min(axis=0), [0.0, 0.3, 0.0], atol=1e-6)
+    assert np.allclose(in_ell.max(axis=0), [0.6, 0.9, 0.1], atol=1e-6)
+    from scipy.spatial import Delaunay
+
+    notch = np.array([0.45, 0.75, 0.05])  # inside the L's inner corner: free space
+    assert not any(Delaunay(p).find_simplex(notch) >= 0 for p in pts)
+    assert any(Delaunay(p).find_simplex([0.1, 0.4, 0.05]) >= 0 for p in pts)  # inside the L
+
 
 
 def test_package_uri_meshes_are_resolved_and_converted(tmp_path: Path) -> None:

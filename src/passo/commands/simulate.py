@@ -29,7 +29,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--timestep", type=float, help="physics step [s] (default 0.001)")
     p.add_argument("--kp", type=float, help="pgain of every joint [N m/rad]")
     p.add_argument("--kd", type=float, help="dgain of every joint [N m s/rad]")
-    p.add_argument("--obstacles", choices=("boxes", "mesh", "none"), help="how the world's obstacles enter")
+    p.add_argument("--obstacles", choices=("auto", "boxes", "mesh", "none"),
+                   help="world obstacles: octree boxes, mesh pieces, auto (mesh if any) or none")
     p.add_argument("--no-render", action="store_true", help="skip the keyframe pictures")
     add_package_path(p)
     add_seed(p)

@@ -19,7 +19,7 @@ from passo.errors import ScenarioError
 
 FEEDFORWARD_MODES = ("none", "velocity", "torque")
 STABILIZERS = ("off", "zmp", "dcm")
-OBSTACLE_SOURCES = ("boxes", "mesh", "none")
+OBSTACLE_SOURCES = ("auto", "boxes", "mesh", "none")
 
 
 @dataclass(frozen=True)
@@ -72,8 +72,9 @@ class SimulationParams:
         fall_height_fraction: a fall when the base is lower than this fraction of its planned
             height above the floor.
         fall_tilt_rad: a fall when the base tilts further than this from its planned attitude.
-        obstacles: world obstacles as merged octree ``"boxes"``, convex pieces of the
-            ``"mesh"``, or ``"none"``.
+        obstacles: world obstacles as merged octree ``"boxes"`` (conservative: voxels inflate
+            obstacles by up to one cell), convex pieces of the ``"mesh"`` (the true surfaces),
+            ``"auto"`` (the mesh when the world has one, else the boxes) or ``"none"``.
         sample_dt: interval of the recorded measurements [s].
         render: render keyframes (offscreen, OSMesa).
         keyframes: how many keyframes.
@@ -100,7 +101,7 @@ class SimulationParams:
     hold_time: float = 1.0
     fall_height_fraction: float = 0.6
     fall_tilt_rad: float = 0.7
-    obstacles: str = "boxes"
+    obstacles: str = "auto"
     sample_dt: float = 0.01
     render: bool = True
     keyframes: int = 6

@@ -3,8 +3,8 @@
 Obstacles come from the octree as merged axis-aligned boxes (``World.occupied_boxes()``), or
 from the world mesh cut into convex pieces, because MuJoCo collides every mesh as its convex
 hull. No Python library shipped with passo does approximate convex decomposition (CoACD and
-V-HACD are not dependencies), so :func:`convex_pieces` does a simple one: connected
-components, each cut into grid cells by triangle centroid, each piece replaced by its hull.
+V-HACD are not dependencies), so :func:`convex_pieces` does a simple one: convex connected
+components as they are, the others clipped into grid cells, each piece replaced by its hull.
 Only obstacles within ``margin`` of the walk are added, and the floor slab itself is left to
 the plane (its voxels would otherwise raise the ground by half a voxel).
 """
@@ -70,18 +70,37 @@ def add_boxes(spec: mujoco.MjSpec, boxes: np.ndarray, params: SimulationParams, 
     return int(keep.sum())
 
 
-def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.5) -> list[np.ndarray]:
-    """Vertex sets whose convex hulls approximate ``mesh`` (components cut into ``cell`` cells)."""
+def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.3) -> list[np.ndarray]:
+    """Vertex sets whose convex hulls approximate ``mesh``.
+
+    Each connected component that is (nearly) convex — watertight with a volume within 2 % of
+    its hull's — is one piece. Any other component is cut into the cells of a ``cell`` [m]
+    grid: the triangles overlapping a cell, their vertices clamped into it, give one hull per
+    cell (exact for faces along the axes; concavities narrower than a cell get filled).
+    """
     pieces: list[np.ndarray] = []
     for comp in mesh.split(only_watertight=False):
-        tri = comp.vertices[comp.faces]  # (F, 3, 3)
-        key = np.floor(tri.mean(axis=1) / cell).astype(np.int64)
-        _, group = np.unique(key, axis=0, return_inverse=True)
-        group = group.reshape(-1)
-        order = np.argsort(group, kind="stable")
-        splits = np.flatnonzero(np.diff(group[order])) + 1
-        for idx in np.split(order, splits):
-            pts = np.unique(tri[idx].reshape(-1, 3), axis=0)
+        if len(comp.faces) == 0:
+            continue
+        with np.errstate(invalid="ignore", divide="ignore"):  # flat parts have no volume
+            hull = comp.convex_hull
+            convex = comp.is_watertight and hull.volume > 0 and abs(comp.volume) >= 0.98 * hull.volume
+        if convex:
+            pieces.append(np.asarray(hull.vertices))
+            continue
+        tri = comp.triangles
+        tmin, tmax = tri.min(axis=1), tri.max(axis=1)
+        lo, hi = comp.bounds
+        counts = np.maximum(np.ceil((hi - lo) / cell).astype(int), 1)
+        for ijk in np.ndindex(*counts):
+            clo = lo + np.array(ijk) * cell
+            chi = np.minimum(clo + cell, hi)
+            near = np.flatnonzero(np.all(tmax >= clo - 1e-9, axis=1) & np.all(tmin <= chi + 1e-9, axis=1))
+            if len(near) == 0:
+                continue
+            # clamp the patch's vertices into the cell: exact for faces along the grid axes,
+            # a slight overfill of the cell for oblique ones
+            pts = np.unique(np.clip(tri[near].reshape(-1, 3), clo, chi).round(9), axis=0)
             if len(pts) >= 4 and np.linalg.matrix_rank(pts - pts[0], tol=1e-6) == 3:
                 pieces.append(pts)
     return pieces
@@ -127,7 +146,9 @@ def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
         return info
     res = float(getattr(world, "resolution", 0.05))
     floor_top = 1.01 * res
-    if params.obstacles == "mesh" and getattr(world, "mesh", None) is not None:
+    use_mesh = params.obstacles in ("mesh", "auto") and getattr(world, "mesh", None) is not None
+    if use_mesh:
+        info["obstacles"] = "mesh"
         info["count"] = add_mesh_pieces(spec, world.mesh, params, floor_top=floor_top, region=region)
     else:
         info["obstacles"] = "boxes"
