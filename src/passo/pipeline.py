@@ -136,31 +136,7 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     """Generator + whole body + checks on a footstep plan (no files)."""
     tm = timer or _Timer()
     spec = robot.humanoid
-    best: tuple[Any, ...] | None = None
-    scale: dict[int, float] = {}
-    for attempt in range(4):
-        try:
-            with tm("walking pattern"):
-                wb = WholeBodyIK(robot, params)
-                z_c = params.com_height or wb.default_com_height()
-                plan = generate(footsteps, spec, params, floor_map=floor_map, com_height=z_c, step_scale=scale)
-            with tm("whole-body IK"):
-                body = wb.solve(plan)
-        except WalkingError:
-            if best is None:
-                raise
-            break  # the slower walk is out of reach: keep the faster one (its limits are reported)
-        traj = body.trajectory
-        limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
-        best = (plan, body, limits)
-        if limits.velocity_ratio <= 1.0 or attempt == 3:
-            break
-        # Stretch only the steps whose swing is too fast for the joints' velocity limits.
-        for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
-            if ratio > 1.0:
-                scale[step] = scale.get(step, 1.0) * 1.15 * ratio
-    assert best is not None
-    plan, body, limits = best
+    plan, body, limits, params = _fit_walk(robot, footsteps, params, floor_map, tm)
     with tm("check: multibody ZMP"):
         zmp = check_zmp(robot, plan, body.q, required=params.check_margin)
     with tm("check: collisions"):
@@ -180,6 +156,55 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
                                       world=wg is not None)
     timings = dict(getattr(tm, "timings", {}))
     return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
+
+
+def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
+              tm: Callable[[str], Any]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
+    """Plan + whole body, adapted until the legs can do it.
+
+    A step the legs cannot reach (usually a long step combined with a wide one and a turn, at
+    the corners of the step limits) is retried with the CoM lowered (``com_drop`` + 0.05, +0.1:
+    a lower pelvis reaches further); steps whose swing is too fast for the joints' velocity
+    limits get a longer single support (only those steps, up to three times).
+    """
+    spec = robot.humanoid
+    first_error: WalkingError | None = None
+    overall: tuple[Any, ...] | None = None
+    for extra_drop in (0.0, 0.05, 0.1):
+        p = params if extra_drop == 0.0 else params.with_(com_drop=params.com_drop + extra_drop)
+        best: tuple[Any, ...] | None = None
+        scale: dict[int, float] = {}
+        for _attempt in range(4):
+            try:
+                with tm("walking pattern"):
+                    wb = WholeBodyIK(robot, p)
+                    z_c = p.com_height or wb.default_com_height()
+                    plan = generate(footsteps, spec, p, floor_map=floor_map, com_height=z_c, step_scale=scale)
+                with tm("whole-body IK"):
+                    body = wb.solve(plan)
+            except WalkingError as e:
+                first_error = first_error or e
+                break
+            traj = body.trajectory
+            limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
+            if best is None or limits.velocity_ratio < best[2].velocity_ratio:
+                best = (plan, body, limits, p)
+            if limits.velocity_ratio <= 1.0:
+                break
+            # Stretch only the steps whose swing is too fast for the joints' velocity limits.
+            for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
+                if ratio > 1.0:
+                    scale[step] = scale.get(step, 1.0) * 1.15 * ratio
+        if best is not None and best[2].ok:
+            return best  # type: ignore[return-value]
+        if best is not None and (overall is None or best[2].velocity_ratio < overall[2].velocity_ratio):
+            overall = best
+        if params.com_height:
+            break  # a CoM height the user fixed is not changed
+    if overall is not None:
+        return overall  # type: ignore[return-value]  # the limits check will say what is wrong
+    assert first_error is not None
+    raise first_error
 
 
 def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, Any]:

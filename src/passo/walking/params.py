@@ -45,6 +45,9 @@ class WalkingParams:
         preview_qe: weight of the ZMP tracking error (Kajita 2003).
         preview_r: weight of the CoM jerk (Kajita 2003).
         com_iterations: fixed-point iterations that make the full model's CoM follow the plan.
+        swing_tolerance: how far a swinging foot may leave its path where the joint limits
+            do not let it follow exactly [m] (×10 in rad for its orientation); feet in contact
+            are always exact.
         check_margin: margin the multibody ZMP must keep inside the support polygon [m].
         collision_stride: check collisions at every n-th tick (1: every tick).
     """
@@ -66,6 +69,7 @@ class WalkingParams:
     preview_qe: float = 1.0
     preview_r: float = 1e-6
     com_iterations: int = 4
+    swing_tolerance: float = 0.005
     check_margin: float = 0.005
     collision_stride: int = 1
 
@@ -78,7 +82,7 @@ class WalkingParams:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InvalidArgument(f"walking.{name} must be a positive number, got {value!r}")
-        nonneg = ("double_support", "com_drop", "swing_clearance", "zmp_margin")
+        nonneg = ("double_support", "com_drop", "swing_clearance", "zmp_margin", "swing_tolerance")
         for name in nonneg:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):

@@ -146,11 +146,23 @@ class WholeBodyIK:
         q[:, 3:7] = _yaw_then(yaw, self.q_base0)
         ok = np.ones(n, dtype=bool)
         err: dict[str, np.ndarray] = {}
+        self._last_ok, self._last_rot = {}, {}
         for s in SIDES:
-            sol = self.legs[s].solve_detailed(T_pw @ T_world_foot[s])
-            q[:, self.leg_q_index[s]] = sol.q
+            target = T_pw @ T_world_foot[s]
+            sol = self.legs[s].solve_detailed(target)
+            iq = self.leg_q_index[s]
+            q_leg = np.clip(sol.q, self.model.lowerPositionLimit[iq], self.model.upperPositionLimit[iq])
+            q[:, iq] = q_leg
+            pos, rot = sol.position_error.copy(), np.zeros(n)
+            bad = np.flatnonzero(~sol.ok)
+            if len(bad):  # what the best attempt, inside the limits, really reaches
+                T = self.legs[s].fk(q_leg[bad])
+                pos[bad] = np.linalg.norm(T[:, :3, 3] - target[bad, :3, 3], axis=1)
+                rel = np.einsum("nji,njk->nik", T[:, :3, :3], target[bad, :3, :3])
+                rot[bad] = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
             ok &= sol.ok
-            err[s] = sol.position_error
+            err[s] = pos
+            self._last_ok[s], self._last_rot[s] = sol.ok, rot
         return q, ok, err
 
     def _com_jacobian_inv(self, T_world_foot0: dict[str, np.ndarray]) -> np.ndarray:
@@ -201,7 +213,9 @@ class WholeBodyIK:
         q, ok, err = self.configurations(p, yaw, feet)
         c = self.com_of(q)
         if not np.all(ok):
-            self._raise_unreachable(plan, ok, q, feet)
+            ok = self._bridge(plan, q, err, p, yaw, feet)
+            if not np.all(ok):
+                self._raise_unreachable(plan, ok, q, feet)
         joints = q[:, [self.robot.joint_q_index(j) for j in self.robot.joint_names]]
         traj = JointTrajectory(time=plan.time, base=q[:, :7], joint_names=list(self.robot.joint_names),
                                positions=joints)
@@ -212,19 +226,52 @@ class WholeBodyIK:
         pin.framesForwardKinematics(self.model, data, self.q_nominal)
         return data.oMf[self.model.getFrameId(self.spec.legs[side].foot_frame)].homogeneous[None]
 
+    def _bridge(self, plan: CentroidalPlan, q: np.ndarray, err: dict[str, np.ndarray], p: np.ndarray,
+                yaw: np.ndarray, feet: dict[str, np.ndarray]) -> np.ndarray:
+        """Bridge brief stretches where a swinging foot's exact IK fails; the ticks now fine.
+
+        Inside such a stretch the leg's angles are interpolated between the last and the next
+        exact solution (inside the limits, continuous); the stretch is accepted when the foot
+        stays within ``swing_tolerance`` of its path (×10 in rad) — e.g. a foot far behind
+        lifting off, where the ankle's limit wins for a few ticks. A foot in contact is never
+        bridged. ``q`` and ``err`` are updated in place.
+        """
+        from passo.walking.timeline import LEFT, RIGHT
+
+        ok = np.ones(len(plan), dtype=bool)
+        tol = self.params.swing_tolerance
+        T_wp = np.zeros((len(p), 4, 4))
+        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
+        T_wp[:, :3, 3] = p
+        T_wp[:, 3, 3] = 1.0
+        T_pw = _rigid_inverse(T_wp)
+        for s, bit in zip(SIDES, (LEFT, RIGHT), strict=True):
+            good = self._last_ok[s]
+            if good.all():
+                continue
+            iq = self.leg_q_index[s]
+            bad = ~good
+            edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(np.int8), 0]))
+            for a, b in zip(edges[::2], edges[1::2], strict=True):  # bad run [a, b)
+                if a == 0 or b == len(plan) or np.any(plan.support[a:b] & bit):
+                    ok[a:b] = False
+                    continue
+                u = (np.arange(a, b) - (a - 1)) / (b - (a - 1))
+                q[a:b, iq] = q[a - 1, iq] + u[:, None] * (q[b, iq] - q[a - 1, iq])
+                T = self.legs[s].fk(q[a:b, iq])
+                target = T_pw[a:b] @ feet[s][a:b]
+                pos = np.linalg.norm(T[:, :3, 3] - target[:, :3, 3], axis=1)
+                rel = np.einsum("nji,njk->nik", T[:, :3, :3], target[:, :3, :3])
+                rot = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
+                err[s][a:b] = pos
+                ok[a:b] &= (pos <= tol) & (rot <= 10.0 * tol)
+        return ok
+
     def _raise_unreachable(self, plan: CentroidalPlan, ok: np.ndarray, q: np.ndarray,
                            feet: dict[str, np.ndarray]) -> None:
         i = int(np.flatnonzero(~ok)[0])
         step = int(plan.step[i])
-        bad_sides = []
-        for s in SIDES:
-            qi = q[i, self.leg_q_index[s]]
-            lo = self.model.lowerPositionLimit[self.leg_q_index[s]]
-            hi = self.model.upperPositionLimit[self.leg_q_index[s]]
-            if np.any(qi < lo - 1e-9) or np.any(qi > hi + 1e-9):
-                bad_sides.append(s)
-        if not bad_sides:
-            bad_sides = list(SIDES)
+        bad_sides = [s for s in SIDES if not self._last_ok[s][i]] or list(SIDES)
         where = "the start stance" if step < 0 else f"step {step}"
         if step >= 0:
             side = plan.sides[step]
