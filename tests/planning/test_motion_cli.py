@@ -49,3 +49,12 @@ def test_unknown_group(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     args = [a if a != "left_arm" else "tail" for a in BASE]
     assert main([*args, "--start", "0", "--goal", "0", "-o", str(tmp_path / "p.json")]) == 2
     assert "left_arm" in capsys.readouterr().err
+
+
+def test_start_in_collision_names_the_links(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = [a if a != "1.45,0.72,1.5708" else "0.8,1.85,0" for a in BASE]  # under the table
+    out = tmp_path / "p.json"
+    assert main([*args, "--start", "0,0.25,-0.2", "--goal", "0,0.25,-0.6", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "start is in collision" in err and "world" in err
+    assert not out.exists()

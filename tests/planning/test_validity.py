@@ -72,3 +72,11 @@ def test_samplers_return_valid_states_near_obstacles(narrow: problems.Case) -> N
     # obstacle-aware samplers concentrate near the wall
     assert np.median(wall_gap(g)) < np.median(wall_gap(u))
     assert np.median(wall_gap(o)) < np.median(wall_gap(u))
+
+
+def test_prm_with_obstacle_aware_samplers(narrow: problems.Case) -> None:
+    from passo.planning import PlannerStatus, make_planner
+
+    for sampler in ("gaussian", "obstacle_based"):
+        r = make_planner("PRM", rng=0, sampler=sampler).solve(narrow.problem, 10.0)
+        assert r.status is PlannerStatus.EXACT and problems.exactly_valid(narrow, r.path)

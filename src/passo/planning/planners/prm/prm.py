@@ -5,7 +5,9 @@ Each round samples a batch of states (hundreds per validity call once the roadma
 the batch doubles from ``first_batch`` (8) up to ``max_batch`` (256)); a third of a batch is drawn near milestones of
 low degree (OMPL's roadmap expansion step, which favours poorly connected milestones). New
 milestones connect to their ``max_nearest_neighbors`` (OMPL: 10) nearest; PRM skips
-candidates already in the same component (each round checks, for every new milestone, its next
+candidates already in the same component. ``sampler`` picks OMPL's valid-state sampler
+(``uniform``, or ``gaussian`` / ``obstacle_based`` for narrow passages; these replace the
+expansion step) (each round checks, for every new milestone, its next
 candidate in another component, all in one batched motion check). PRM* connects to
 ``k = ceil(e (1 + 1/d) ln n)`` neighbours, all of them, and keeps improving the shortest path
 until termination or the problem's cost threshold.
@@ -29,9 +31,16 @@ class PRMOptions(PlannerOptions):
     max_nearest_neighbors: int = 10
     first_batch: int = 8
     max_batch: int = 256
+    sampler: str = "uniform"
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        from passo.planning.samplers import SAMPLERS
+
+        if self.sampler not in SAMPLERS:
+            from passo.errors import UnknownName
+
+            raise UnknownName("valid-state sampler", self.sampler, SAMPLERS)
         if self.max_nearest_neighbors < 1 or self.max_batch < 1 or self.first_batch < 1:
             raise InvalidArgument("max_nearest_neighbors, first_batch and max_batch must be >= 1")
 
@@ -47,6 +56,12 @@ class _RoadmapPlanner(Planner):
         return o.max_nearest_neighbors
 
     def _samples(self, ctx: SolveContext, rm: Roadmap, n: int) -> np.ndarray:
+        o = self.options
+        assert isinstance(o, PRMOptions)
+        if o.sampler != "uniform":
+            from passo.planning.samplers import SAMPLERS
+
+            return SAMPLERS[o.sampler](ctx.validator, ctx.rng).sample(n)
         sp = ctx.space
         n_near = n // 3 if len(rm) > 2 else 0
         x = sp.sample_uniform(ctx.rng, n - n_near)
