@@ -142,7 +142,9 @@ def boxes_to_mesh(boxes: Sequence[Box]) -> trimesh.Trimesh:
         lo, hi = np.array(b[:3]), np.array(b[3:])
         T = trimesh.transformations.translation_matrix((lo + hi) / 2)
         parts.append(trimesh.creation.box(extents=hi - lo, transform=T))
-    return trimesh.util.concatenate(parts)
+    mesh = trimesh.util.concatenate(parts)
+    assert isinstance(mesh, trimesh.Trimesh)
+    return mesh
 
 
 def builtin_world_mesh(name: str) -> trimesh.Trimesh:

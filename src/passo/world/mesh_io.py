@@ -41,10 +41,10 @@ def check_bbox(bbox: Sequence[float] | NDArray[np.float64] | None) -> NDArray[np
     """``bbox`` ``(xmin, ymin, zmin, xmax, ymax, zmax)`` as a ``(2, 3)`` array, validated."""
     if bbox is None:
         return None
-    b = np.asarray(bbox, dtype=float).reshape(-1)
-    if b.size != 6 or not np.all(np.isfinite(b)):
-        raise InvalidArgument(f"bbox needs six finite numbers xmin ymin zmin xmax ymax zmax, got {list(b)}")
-    b = b.reshape(2, 3)
+    flat = np.asarray(bbox, dtype=float).reshape(-1)
+    if flat.size != 6 or not np.all(np.isfinite(flat)):
+        raise InvalidArgument(f"bbox needs six finite numbers xmin ymin zmin xmax ymax zmax, got {list(flat)}")
+    b = flat.reshape(2, 3)
     if np.any(b[0] > b[1]):
         bad = [a for a, lo, hi in zip("xyz", b[0], b[1], strict=True) if lo > hi]
         raise InvalidArgument(f"bbox min exceeds max on {', '.join(bad)}: {b[0].tolist()} > {b[1].tolist()}; "

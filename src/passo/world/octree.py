@@ -238,7 +238,8 @@ class OccupancyOctree:
         """Centres ``(N, 3)`` [m] of the occupied cells at ``depth`` and the cell size [m]."""
         d = TREE_DEPTH if depth is None else int(depth)
         size = self.resolution * (1 << (TREE_DEPTH - d))
-        return (self.occupied_voxels(depth=d) + 0.5) * size, size
+        centres = ((self.occupied_voxels(depth=d) + 0.5) * size).astype(np.float64)
+        return centres, size
 
     # --- summary ---------------------------------------------------------------------------
 

@@ -271,7 +271,8 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         planes = (flat, d0, slope_u, slope_v, spread_uv, wmin, wmax)
         for tri_r, iv_r in _rows(v_lo, np.maximum(v_hi - v_lo + 1, 0)):
             # Columns of each row: the u-extent of the triangle clipped to the row's strip.
-            u_min, u_max = _strip_extent(tw[tri_r, :, :2], iv_r + _EPS, iv_r + (1 - _EPS))
+            strip_lo = iv_r.astype(np.float64) + _EPS
+            u_min, u_max = _strip_extent(tw[tri_r, :, :2], strip_lo, strip_lo + (1 - 2 * _EPS))
             hit_row = np.isfinite(u_min)  # a row the triangle only touches is empty
             iu0 = np.floor(np.where(hit_row, u_min, 0.0) + _EPS).astype(np.int64)
             iu1 = np.floor(np.where(hit_row, u_max, 0.0) - _EPS).astype(np.int64)

@@ -141,7 +141,7 @@ def _exposed_tops(octree: OccupancyOctree) -> tuple[NDArray[np.float64], NDArray
         return (a[:, 0] << 34) | (a[:, 1] << 17) | a[:, 2]
 
     table = np.sort(pack(k[fine]))
-    above = pack(k + np.array([0, 0, 1]) * np.round(s / r).astype(np.int64)[:, None])
+    above = pack(k + np.array([0, 0, 1], dtype=np.int64) * np.round(s / r).astype(np.int64)[:, None])
     i = np.minimum(np.searchsorted(table, above), max(table.size - 1, 0))
     covered = (table[i] == above) if table.size else np.zeros(len(c), dtype=bool)
     # Leaves the fine voxels do not cover: ask the tree (a coarse leaf may sit on top).
