@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from passo.errors import InvalidArgument, ResourceLimit
+from passo.progress import progress
 
 _EPS = 1e-9  # [voxel units] shrinks each box on every side: touching a face is not overlapping
 _INSET = 1e-6  # [voxel units] triangles move this far against their normal (into the solid)
@@ -269,7 +270,11 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         spread_uv = half * (np.abs(slope_u) + np.abs(slope_v))
         d0 = np.einsum("kj,kj->k", nw, tw[:, 0]) * inv
         planes = (flat, d0, slope_u, slope_v, spread_uv, wmin, wmax)
-        for tri_r, iv_r in _rows(v_lo, np.maximum(v_hi - v_lo + 1, 0)):
+        n_v = np.maximum(v_hi - v_lo + 1, 0)
+        chunks = _rows(v_lo, n_v)
+        est = int(n_v.sum()) // _CHUNK + 1
+        for tri_r, iv_r in progress(chunks, desc=f"voxelizing {'xyz'[w]}-facing triangles", total=est,
+                                    unit="chunk"):
             # Columns of each row: the u-extent of the triangle clipped to the row's strip.
             strip_lo = iv_r.astype(np.float64) + _EPS
             u_min, u_max = _strip_extent(tw[tri_r, :, :2], strip_lo, strip_lo + (1 - 2 * _EPS))
