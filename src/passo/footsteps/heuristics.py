@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
@@ -55,7 +56,7 @@ class Heuristic:
         floor_map: Needed by ``"path_cost"``.
         inradius: Sole inscribed radius [m] (``"path_cost"``).
         cell: Grid cell of the 2D Dijkstra [m] (``"path_cost"``); rounded to a multiple of the
-            map resolution. ``None``: the finest multiple ≥ 0.05 m with at most 250 000 cells.
+            map resolution. ``None``: the finest multiple with at most 250 000 cells.
         root: Where the search starts (``"path_cost"``): the Dijkstra stops at a cost bound
             that covers it with a margin (``limit`` of scipy's Dijkstra, doubled until the
             root is reached), so distant parts of a large map cost nothing.
@@ -91,8 +92,8 @@ class Heuristic:
         res = float(fm.resolution)
         h, w = fm.shape
         if cell is None:
-            k = max(1, math.ceil(0.05 / res - 1e-9))
-            while (h / k) * (w / k) > 250_000:
+            k = 1
+            while (h / k) * (w / k) > 250_000 or (k == 1 and h * w > 250_000):
                 k += 1
         else:
             k = max(1, round(cell / res))
@@ -163,18 +164,33 @@ class Heuristic:
             else self.turn_bound(bin_yaws)
         self._rho = float(np.hypot(*(self.targets - self._m).T).max())
         if self.grid is not None:
+            # Bilinear interpolation between cell centres (separable weights per lattice row and
+            # column): a piecewise-constant h would leave plateaus of equal f that weighted A*
+            # floods breadth first. Unreached cells take their neighbours' largest value.
             H, W = self.grid.shape
-            self._hx = np.clip(np.floor((self._lx - self.origin[0]) / self.cell).astype(np.int64), 0, W - 1)
-            self._hy = np.clip(np.floor((self._ly - self.origin[1]) / self.cell).astype(np.int64), 0, H - 1)
-            g = self.grid - self.cell * math.sqrt(2)
-            self._g = np.where(np.isfinite(g), g, -np.inf)
+            g = np.where(np.isfinite(self.grid), self.grid, -1e9)
+            g = np.where(g > -1e9, g, ndimage.grey_dilation(g, size=3)) - 0.5 * self.cell * math.sqrt(2)
+            self._gflat = g.ravel()
+            fx = (self._lx - self.origin[0]) / self.cell - 0.5
+            fy = (self._ly - self.origin[1]) / self.cell - 0.5
+            i0 = np.clip(np.floor(fx), 0, W - 1).astype(np.int64)
+            j0 = np.clip(np.floor(fy), 0, H - 1).astype(np.int64)
+            self._i0, self._i1 = i0, np.minimum(i0 + 1, W - 1)
+            self._j0, self._j1 = j0 * W, np.minimum(j0 + 1, H - 1) * W
+            self._wx = np.clip(fx - i0, 0.0, 1.0)
+            self._wy = np.clip(fy - j0, 0.0, 1.0)
 
     def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64],
                  b: NDArray[np.int64] | None = None) -> NDArray[np.float64]:
         """``h`` at lattice cells and heading bins (after :meth:`bind`)."""
         e = np.hypot(self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]) - self._rho
         if self.grid is not None:
-            e = np.maximum(e, self._g[self._hy[iy], self._hx[ix]])
+            G = self._gflat
+            i0, i1, j0, j1 = self._i0[ix], self._i1[ix], self._j0[iy], self._j1[iy]
+            wx, wy = self._wx[ix], self._wy[iy]
+            top = G[j1 + i0] + wx * (G[j1 + i1] - G[j1 + i0])
+            bot = G[j0 + i0] + wx * (G[j0 + i1] - G[j0 + i0])
+            e = np.maximum(e, bot + wy * (top - bot))
         e = np.maximum(e, 0.0) * self.factor
         if self._turn is not None and b is not None:
             e = np.maximum(e, self._turn[b])

@@ -49,7 +49,7 @@ class FootstepPlannerParams:
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
         heuristic: ``"euclidean"``, ``"euclidean_step"`` or ``"path_cost"``.
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
-            of the map resolution ≥ 0.05 m with at most 250 000 cells.
+            of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
         turn_cost: Cost per radian of swing-foot turn.
         initial_epsilon, epsilon_decrease, final_epsilon: ARA* inflation schedule.
