@@ -172,3 +172,18 @@ def test_robot_without_hip_yaw(box_map, small_params, exact_sole_free):
 def test_graph_is_inspectable(box_map, nao, nao_set, small_params):
     g = FootstepPlanner(box_map, nao, small_params, footstep_set=nao_set).build(START, GOAL)
     assert isinstance(g, FootstepGraph) and g.start_edges and g.goal_edges
+
+
+@pytest.mark.parametrize("name", ["robovie-x", "passo-mini"])
+def test_builtin_robots(name, map_factory, small_params, exact_sole_free):
+    from passo.robot import load_robot
+
+    robot = load_robot(name)
+    spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
+    fm = map_factory(1.3, 0.9, 0.02, ((0.55, 0.0, 0.62, 0.35),))
+    params = replace(small_params, heuristic="path_cost", until_first_solution=True, initial_epsilon=3.0)
+    planner = FootstepPlanner(fm, spec, params)
+    assert planner.footstep_set.steps[:, 2].any() == spec.has_yaw
+    plan = planner.plan((0.3, 0.45, 0.0), (0.9, 0.5, 0.0))
+    check_plan(plan, fm, spec, exact_sole_free, start=(0.3, 0.45, 0.0), goal=(0.9, 0.5, 0.0))
+    assert plan.feet["left"]["frame"] == robot.humanoid.legs["left"].foot_frame
