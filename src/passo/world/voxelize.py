@@ -177,6 +177,37 @@ def triangle_box_overlap(tri: NDArray[np.float64], centre: NDArray[np.float64],
     return ok
 
 
+def _aligned_runs(iu0: NDArray[np.int64], n_u: NDArray[np.int64], iv: NDArray[np.int64],
+                  k: NDArray[np.int64], axes: tuple[int, int, int]) -> list[NDArray[np.int64]]:
+    """Voxels ``(3, n)`` of runs ``iu0 … iu0 + n_u − 1`` in rows ``iv`` at layers ``k`` (all ``n_u > 0``).
+
+    The run indices come from one cumulative sum of steps (1 inside a run, the jump to the
+    next run's start at its first voxel), in blocks that stay in the cache.
+    """
+    u, v, w = axes
+    res = []
+    cum = np.cumsum(n_u)
+    cuts = np.searchsorted(cum, np.arange(4 * _CHUNK, int(cum[-1]) + 4 * _CHUNK, 4 * _CHUNK), side="right")
+    start = 0
+    for stop in np.unique(np.append(cuts, n_u.size)):
+        s = slice(start, max(int(stop), start + 1))
+        start = s.stop
+        if s.start >= n_u.size:
+            break
+        nb, first = n_u[s], iu0[s]
+        tot = int(nb.sum())
+        step = np.ones(tot, dtype=np.int64)
+        heads = np.cumsum(nb) - nb
+        step[0] = first[0]
+        step[heads[1:]] = first[1:] - (first[:-1] + nb[:-1] - 1)
+        block = np.empty((3, tot), dtype=np.int64)
+        np.cumsum(step, out=block[u])
+        block[v] = np.repeat(iv[s], nb)
+        block[w] = np.repeat(k[s], nb)
+        res.append(block)
+    return res
+
+
 def _column_voxels(tw: NDArray[np.float64], planes: tuple[NDArray[np.float64], ...],
                    tri_i: NDArray[np.int64], iu: NDArray[np.int64], iv: NDArray[np.int64],
                    axes: tuple[int, int, int], half: float) -> list[NDArray[np.int64]]:
@@ -196,8 +227,8 @@ def _column_voxels(tw: NDArray[np.float64], planes: tuple[NDArray[np.float64], .
     nk = np.maximum(np.floor(w_hi - _EPS).astype(np.int64) - k0 + 1, 0)
     # One candidate in a column the triangle's projection touches: it is touched.
     one = (nk == 1) & f
-    found = np.empty((int(one.sum()), 3), dtype=np.int64)
-    found[:, u], found[:, v], found[:, w] = iu[one], iv[one], k0[one]
+    found = np.empty((3, int(one.sum())), dtype=np.int64)
+    found[u], found[v], found[w] = iu[one], iv[one], k0[one]
     res = [found]
     many = np.flatnonzero(~one & (nk > 0))
     if many.size:
@@ -206,8 +237,8 @@ def _column_voxels(tw: NDArray[np.float64], planes: tuple[NDArray[np.float64], .
         kk = k0[rep] + (np.arange(rep.size) - np.repeat(np.cumsum(nkm) - nkm, nkm))
         cand = np.stack([iu[rep], iv[rep], kk], axis=1)
         hit = triangle_box_overlap(tw[tri_i[rep]], cand + 0.5, half)
-        found = np.empty((int(hit.sum()), 3), dtype=np.int64)
-        found[:, [u, v, w]] = cand[hit]
+        found = np.empty((3, int(hit.sum())), dtype=np.int64)
+        found[[u, v, w]] = cand[hit].T
         res.append(found)
     return res
 
@@ -273,8 +304,9 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         n_v = np.maximum(v_hi - v_lo + 1, 0)
         chunks = _rows(v_lo, n_v)
         est = int(n_v.sum()) // _CHUNK + 1
-        for tri_r, iv_r in progress(chunks, desc=f"voxelizing {'xyz'[w]}-facing triangles", total=est,
-                                    unit="chunk"):
+        if est >= 4:  # a bar only for work that takes a while
+            chunks = progress(chunks, desc=f"voxelizing {'xyz'[w]}-facing triangles", total=est, unit="chunk")
+        for tri_r, iv_r in chunks:
             # Columns of each row: the u-extent of the triangle clipped to the row's strip.
             strip_lo = iv_r.astype(np.float64) + _EPS
             u_min, u_max = _strip_extent(tw[tri_r, :, :2], strip_lo, strip_lo + (1 - 2 * _EPS))
@@ -284,15 +316,11 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
             n_u = np.where(hit_row, iu1 - iu0 + 1, 0)
             n_u = np.maximum(n_u, 0)
             # Axis-aligned triangles (most of a building) fill one voxel layer: no plane per column.
-            aligned = (slope_u[tri_r] == 0) & (slope_v[tri_r] == 0) & flat[tri_r]
+            aligned = (slope_u[tri_r] == 0) & (slope_v[tri_r] == 0) & flat[tri_r] & (n_u > 0)
             if aligned.any():
-                na = n_u[aligned]
-                rep = np.repeat(np.flatnonzero(aligned), na)
-                found = np.empty((rep.size, 3), dtype=np.int64)
-                found[:, u] = iu0[rep] + (np.arange(rep.size) - np.repeat(np.cumsum(na) - na, na))
-                found[:, v] = iv_r[rep]
-                found[:, w] = np.floor(wmin[tri_r[rep]] + _EPS).astype(np.int64)
-                out.append(found)
+                ia = np.flatnonzero(aligned)
+                k_row = np.floor(wmin[tri_r[ia]] + _EPS).astype(np.int64)
+                out.extend(_aligned_runs(iu0[ia], n_u[ia], iv_r[ia], k_row, (u, v, w)))
                 n_u = np.where(aligned, 0, n_u)
             cum = np.cumsum(n_u)
             cuts = np.searchsorted(cum, np.arange(_CHUNK, int(cum[-1]) + _CHUNK, _CHUNK), side="right")
@@ -308,7 +336,7 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
                 out.extend(_column_voxels(tw, planes, tri_r[s][rep], iu, iv_r[s][rep], (u, v, w), half))
     if not out:
         return np.zeros((0, 3), dtype=np.int64)
-    keys = np.concatenate(out)
+    keys = np.concatenate(out, axis=1).T  # (N, 3), each coordinate contiguous
     return unique_voxels(keys) if unique else keys
 
 
