@@ -10,9 +10,8 @@ the planned CoM, not the pelvis: a Newton fixed point
 .. math:: p_{pelvis}^{k+1} = p_{pelvis}^{k} + J^{-1} (c^{plan} - c(q^k)),
 
 with ``J = ∂c/∂p_pelvis`` (feet held) measured once by finite differences at the standing
-pose; every iteration is vectorized across all ticks (leg IK and the CoM by batched forward
-kinematics, :class:`passo.collision.BatchKinematics`). A few iterations bring the CoM error
-under a micrometre.
+pose; every iteration runs over all ticks at once (the analytic leg IK batched in numpy, the
+CoM by pinocchio per tick). Four iterations bring the CoM error to a few micrometres.
 """
 
 from __future__ import annotations
@@ -23,7 +22,6 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.collision import BatchKinematics
 from passo.errors import WalkingError
 from passo.kinematics import LegIK
 from passo.trajectory import JointTrajectory
@@ -100,10 +98,7 @@ class WholeBodyIK:
         self.leg_q_index = {s: np.array([robot.joint_q_index(j) for j in self.legs[s].joints]) for s in SIDES}
         self.T_sole_foot = {s: self.spec.legs[s].T_foot_sole.inverse().homogeneous for s in SIDES}
         self.q_nominal = np.asarray(robot.q_standing, dtype=float).copy()
-        self.fk = BatchKinematics(self.model)
-        self.masses = np.array([self.model.inertias[i].mass for i in range(self.model.njoints)])
-        self.levers = np.array([self.model.inertias[i].lever for i in range(self.model.njoints)])
-        self.total_mass = float(self.masses.sum())
+        self._data = self.model.createData()
         data = self.model.createData()
         pin.framesForwardKinematics(self.model, data, self.q_nominal)
         T_w_base = pin.XYZQUATToSE3(self.q_nominal[:7])
@@ -124,10 +119,10 @@ class WholeBodyIK:
         return float(self.com_standing[2] - self.sole_z - self.params.com_drop * self.spec.leg_length)
 
     def com_of(self, Q: np.ndarray) -> np.ndarray:
-        """``(N, 3)`` CoM of configurations ``(N, nq)`` (batched forward kinematics)."""
-        R, p = self.fk.joint_placements(Q)
-        world = np.einsum("jabn,jb->jan", R, self.levers) + p  # (njoints, 3, N)
-        return (np.einsum("j,jan->an", self.masses, world) / self.total_mass).T
+        """``(N, 3)`` CoM of configurations ``(N, nq)`` (pinocchio's ``centerOfMass`` per tick:
+        a few µs each in C++, faster here than numpy-batched forward kinematics)."""
+        model, data = self.model, self._data
+        return np.array([pin.centerOfMass(model, data, q, False) for q in Q])
 
     def configurations(self, p_pelvis: np.ndarray, yaw: np.ndarray,
                        T_world_foot: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
