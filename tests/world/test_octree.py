@@ -139,3 +139,22 @@ def test_corrupt_bt(tmp_path: Path) -> None:
     q.write_bytes(b"\x89PNG not an octree at all")
     with pytest.raises(OctreeError, match="not an OctoMap"):
         OccupancyOctree.read(q)
+
+
+def test_octomaps_own_tool_reads_our_bt(tmp_path: Path, room) -> None:
+    """OctoMap's bt2vrml (shipped with octomap) reads the file and finds every occupied leaf."""
+    import re
+    import shutil
+    import subprocess
+    import sys
+
+    tool = Path(sys.executable).parent / "bt2vrml"
+    if not tool.exists() and shutil.which("bt2vrml") is None:
+        pytest.skip("octomap's bt2vrml is not installed")
+    path = tmp_path / "room.bt"
+    room.save(path)
+    run = subprocess.run([str(tool if tool.exists() else "bt2vrml"), str(path)], capture_output=True,
+                         text=True, timeout=60, cwd=tmp_path)
+    m = re.search(r"Finished writing (\d+) voxels", run.stdout + run.stderr)
+    assert m is not None, run.stdout + run.stderr
+    assert int(m.group(1)) == room.octree.stats()["occupied_leaves"]
