@@ -169,3 +169,26 @@ def test_bad_sources(tmp_path: Path) -> None:
         load_world("room", resolution=1e-4)
     with pytest.raises(InvalidArgument, match="z_min < z_max"):
         load_world("empty").floor_map(0.05, z_band=(0.5, 0.1))
+
+
+def test_fill_closed_objects_not_open_rooms(tmp_path: Path) -> None:
+    box = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    box.apply_translation((0.5, 0.5, 0.5))
+    box.export(tmp_path / "cube.ply")
+    centre = np.array([[0.5, 0.5, 0.5]])
+    hollow = load_world(tmp_path / "cube.ply", resolution=0.1)
+    solid = load_world(tmp_path / "cube.ply", resolution=0.1, fill=True)
+    assert hollow.octree.occupancy(centre)[0] == UNKNOWN
+    assert solid.octree.occupancy(centre)[0] == OCCUPIED
+    assert solid.octree.stats()["occupied_volume_m3"] == pytest.approx(1.0)
+    assert solid.octree.stats()["leaves"] < 100  # pruned into big cubes
+    room = load_world("room", resolution=0.1)  # filled by default, but open at the top
+    assert room.octree.occupancy([[1.0, 1.0, 0.5]])[0] != OCCUPIED
+    assert room.octree.occupancy([[1.45, 0.95, 0.1]])[0] == OCCUPIED  # inside a box
+
+
+def test_scale_and_up_options(tmp_path: Path) -> None:
+    box = trimesh.creation.box(extents=(10.0, 30.0, 5.0))  # decimetres, y up
+    box.export(tmp_path / "dm.obj")
+    w = load_world(tmp_path / "dm.obj", resolution=0.1, scale=0.1, up="y")
+    np.testing.assert_allclose(w.bounds[1] - w.bounds[0], [1.0, 0.5, 3.0], atol=1e-9)
