@@ -53,11 +53,12 @@ def main() -> None:
     set_quiet(True)
     print("machine shared with other jobs: timings are noisy")
     world = load_world(MESH, resolution=0.05)
-    times = []
+    times, cpu = [], []
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fm = world.floor_map(0.02)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     t = min(times)
     t0 = time.perf_counter()
     grid, dist = direct_grid(world, fm)
@@ -66,7 +67,7 @@ def main() -> None:
     h, w = fm.shape
     print(f"floor map of Willow Garage at 0.02 m: {w} × {h} cells, {(fm.occupancy == 1).sum():,} occupied")
     print(f"  passo floor_map: best of 3 {t:.3f} s (runs {', '.join(f'{x:.3f}' for x in times)})"
-          f"  target ≤ {TARGET_S:g} s  ratio target/measured {TARGET_S / t:.2f}")
+          f"  target ≤ {TARGET_S:g} s  ratio target/measured {TARGET_S / t:.2f}; CPU best {min(cpu):.3f} s")
     print(f"  anchor (direct voxel expansion + EDT with sampling): {t_anchor:.3f} s → "
           f"{t_anchor / t:.2f}× ; same occupancy: {same}; max distance difference "
           f"{np.abs(dist - fm.distance).max():.2e} m")
