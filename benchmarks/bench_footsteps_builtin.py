@@ -79,7 +79,8 @@ def main() -> None:
           f"(ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
     print(f"ratio first solution / anchor default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.4f}; "
           f"vs anchor code defaults (same run): "
-          f"{first / rows['anchor code defaults (euclidean, ε₀=3)']:.2f}")
+          + (f"{first / rows['anchor code defaults (euclidean, ε₀=3)']:.2f}"
+             if rows["anchor code defaults (euclidean, ε₀=3)"] < float("inf") else "those find no solution in 7 s"))
 
 
 if __name__ == "__main__":

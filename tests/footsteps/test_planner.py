@@ -187,3 +187,29 @@ def test_builtin_robots(name, map_factory, small_params, exact_sole_free):
     plan = planner.plan((0.3, 0.45, 0.0), (0.9, 0.5, 0.0))
     check_plan(plan, fm, spec, exact_sole_free, start=(0.3, 0.45, 0.0), goal=(0.9, 0.5, 0.0))
     assert plan.feet["left"]["frame"] == robot.humanoid.legs["left"].foot_frame
+
+
+@pytest.mark.parametrize("forward", [True, False])
+def test_stance_connections_are_complete(forward, box_map, nao, nao_set, small_params):
+    """Every free lattice pose a start foot can step to (or a goal foot be stepped onto from) is linked."""
+    from passo.footsteps.lattice import relative_step as rel
+
+    goal = (1.0, 0.42, 0.7)
+    graph = FootstepPlanner(box_map, nao, replace(small_params, forward_search=forward),
+                            footstep_set=nao_set).build(START, goal)
+    lat = graph.lattice
+    ix, iy, b = (a.ravel() for a in np.meshgrid(np.arange(lat.nx), np.arange(lat.ny), np.arange(lat.bins),
+                                                 indexing="ij"))
+    x, y, t = lat.pose(ix, iy, b)
+    free = graph.checker.free(x, y, t)
+    for feet, edges, first in ((graph.start, graph.start_edges, True), (graph.goal, graph.goal_edges, False)):
+        want = set()
+        for side in (0, 1):
+            foot = feet[side]
+            if first:
+                dx, dy, dt = rel(foot[:3], (x, y, t), 1 - side)
+            else:
+                dx, dy, dt = rel((x, y, t), foot[:3], side)
+            ok = nao_set.reachable(nao, dx, dy, dt) & free
+            want |= set(np.asarray(lat.encode(ix[ok], iy[ok], b[ok], 1 - side)).tolist())
+        assert want == set(edges) and len(want) > 20

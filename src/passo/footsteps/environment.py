@@ -103,19 +103,32 @@ class FootstepGraph:
     def _connect(self, feet: list[Pose], *, first: bool) -> dict[int, float]:
         """Lattice states joined to a stance: first steps from it, or last steps onto it."""
         lat = self.lattice
-        R = self.spec.max_step_length + lat.cell_size
-        n = math.ceil(R / lat.cell_size)
+        sp = self.spec
         edges: dict[int, float] = {}
+        turn = max(sp.max_turn_in, sp.max_turn_out) if sp.has_yaw else 0.0
+        nb = min(lat.bins // 2, math.ceil(turn / lat.angle_step) + 1)
+        box = np.array([[u, v] for u in (-sp.max_backward, sp.max_forward)
+                        for v in (sp.max_inward, sp.max_outward)])  # step box corners, left swing
         for side in (LEFT, RIGHT):
             foot = feet[side]
             other = feet[1 - side]
-            fix, fiy, fb = lat.discretize(foot[0], foot[1], foot[2])
-            g = np.arange(-n, n + 1)
-            turn = max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0
-            nb = min(lat.bins // 2, math.ceil(turn / lat.angle_step) + 1)
+            fb = lat.discretize(foot[0], foot[1], foot[2])[2]
+            # Candidate cells: the world-axis bounding box of the step box placed at the foot
+            # (first steps) or inverted around it for every turn (last steps), plus a cell.
+            sgn = 1.0 if (1 - side if first else side) == LEFT else -1.0
+            corners = box * [1.0, sgn]
+            yaws = foot[2] + (np.zeros(1) if first else np.linspace(-turn, turn, 7))
+            c, s_ = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
+            px = c * corners[:, 0] - s_ * corners[:, 1]
+            py = s_ * corners[:, 0] + c * corners[:, 1]
+            if not first:
+                px, py = -px, -py
+            lo_x, hi_x = (math.floor((foot[0] + v - lat.origin[0]) / lat.cell_size) for v in (px.min(), px.max()))
+            lo_y, hi_y = (math.floor((foot[1] + v - lat.origin[1]) / lat.cell_size) for v in (py.min(), py.max()))
             bins = np.unique((int(fb) + np.arange(-nb, nb + 1)) % lat.bins)
-            ix, iy, b = (a.ravel() for a in np.meshgrid(fix + g, fiy + g, bins, indexing="ij"))
-            keep = lat.inside(ix, iy) & ((ix - fix) ** 2 + (iy - fiy) ** 2 <= n * n)
+            ix, iy, b = (a.ravel() for a in np.meshgrid(np.arange(lo_x - 1, hi_x + 2), np.arange(lo_y - 1, hi_y + 2),
+                                                        bins, indexing="ij"))
+            keep = lat.inside(ix, iy)
             ix, iy, b = ix[keep], iy[keep], b[keep]
             x, y, t = lat.pose(ix, iy, b)
             cand_side = 1 - side
