@@ -37,6 +37,7 @@ from passo.walking import (
     check_collisions,
     check_limits,
     check_zmp,
+    correct_multibody_zmp,
     generate,
     step_velocity_ratios,
 )
@@ -137,6 +138,15 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     tm = timer or _Timer()
     spec = robot.humanoid
     plan, body, limits, params = _fit_walk(robot, footsteps, params, floor_map, tm)
+    if params.zmp_correction:
+        with tm("multibody ZMP correction"):
+            wb = WholeBodyIK(robot, params)
+            plan2, body2, _zmp2 = correct_multibody_zmp(robot, wb, plan, body, required=params.check_margin)
+            if body2 is not body:
+                traj = body2.trajectory
+                limits2 = check_limits(robot, traj.positions, traj.joint_names, plan2.dt)
+                if limits2.ok or not limits.ok:
+                    plan, body, limits = plan2, body2, limits2
     with tm("check: multibody ZMP"):
         zmp = check_zmp(robot, plan, body.q, required=params.check_margin)
     with tm("check: collisions"):
@@ -170,6 +180,7 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
     spec = robot.humanoid
     first_error: WalkingError | None = None
     overall: tuple[Any, ...] | None = None
+    log: list[dict[str, Any]] = []
     for extra_drop in (0.0, 0.05, 0.1):
         p = params if extra_drop == 0.0 else params.with_(com_drop=params.com_drop + extra_drop)
         best: tuple[Any, ...] | None = None
@@ -184,9 +195,13 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
                     body = wb.solve(plan)
             except WalkingError as e:
                 first_error = first_error or e
+                log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "error": str(e)})
                 break
             traj = body.trajectory
             limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
+            log.append({"com_drop": p.com_drop, "stretched_steps": len(scale),
+                        "velocity_ratio": round(limits.velocity_ratio, 4)})
+            plan.meta["fit"] = log
             if best is None or limits.velocity_ratio < best[2].velocity_ratio:
                 best = (plan, body, limits, p)
             if limits.velocity_ratio <= 1.0:
@@ -194,7 +209,7 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
             # Stretch only the steps whose swing is too fast for the joints' velocity limits.
             for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
                 if ratio > 1.0:
-                    scale[step] = scale.get(step, 1.0) * 1.15 * ratio
+                    scale[step] = scale.get(step, 1.0) * 1.25 * ratio
         if best is not None and best[2].ok:
             return best  # type: ignore[return-value]
         if best is not None and (overall is None or best[2].velocity_ratio < overall[2].velocity_ratio):
@@ -235,6 +250,8 @@ def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, 
         "checks": {**outcome.zmp.to_json(), **outcome.collisions.to_json(), **outcome.limits.to_json()},
         "walking": outcome.params.to_dict(),
         "timings_s": {k: round(v, 4) for k, v in outcome.timings.items()},
+        "fit": plan.meta.get("fit", []),
+        "stretched_steps": {str(k): round(v, 4) for k, v in plan.meta.get("step_scale", {}).items()},
     }
     if scenario is not None:
         summary["scenario"] = scenario.to_dict()
@@ -321,3 +338,44 @@ def _simulate(directory: Path, robot: Any, world: Any, scenario: Scenario) -> No
     params = SimulationParams.from_dict(scenario.simulation or {})
     simulate_walk_dir(directory, params, robot=robot, world=world,
                       package_paths=scenario.robot.get("package_path", ()))
+
+
+DEMO_WORLD = "room"
+DEMO_ROBOT = "passo-mini"
+"""The demo's world and robot: the furnished room, whose route turns through a 0.45 m doorway,
+walked by the 6-DoF-leg humanoid (the 5-DoF Robovie-X cannot turn its feet)."""
+
+
+def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate: bool = True,
+                  out_dir: str = "passo-demo", generator: str = "lipm") -> Scenario:
+    """The scenario ``passo demo`` runs: a built-in world's demo route with a built-in robot.
+
+    The footstep search stops at ARA*'s first solution (ε = 8), so the demo is the same on
+    every machine, however loaded (an anytime search cut by a time limit is not).
+    """
+    from passo.scenario import OutputOptions
+    from passo.world import BUILTIN_WORLDS, builtin_world_route
+
+    if world not in BUILTIN_WORLDS:
+        from passo.errors import UnknownName
+
+        raise UnknownName("built-in world", world, BUILTIN_WORLDS)
+    start, goal = builtin_world_route(world)
+    return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
+                    {"until_first_solution": True, "time_limit": 20.0}, WalkingParams(generator=generator),
+                    {} if simulate else None, OutputOptions(out_dir), 0, f"demo-{world}-{robot}")
+
+
+def run_demo(out_dir: str | Path = "passo-demo", *, world: str = DEMO_WORLD, robot: str = DEMO_ROBOT,
+             simulate: bool = True, generator: str = "lipm", world_resolution: float = 0.02,
+             echo: Callable[[str], object] = print) -> WalkOutcome:
+    """``passo demo``: the whole pipeline on a built-in world and robot, plus the world's own
+    pictures and files (:func:`passo.world.report.build_world_demo`)."""
+    from passo.world.report import build_world_demo
+
+    scenario = demo_scenario(world, robot, simulate=simulate, out_dir=str(out_dir), generator=generator)
+
+    def add_world(outcome: WalkOutcome, directory: Path) -> None:
+        build_world_demo(world, directory, resolution=world_resolution, echo=echo)
+
+    return run_scenario(scenario, out_dir, extra=add_world)

@@ -35,6 +35,7 @@ from passo.walking.params import GENERATOR_NAMES, WalkingParams
 from passo.walking.swing import apex_height, swing_trajectory
 from passo.walking.timeline import LEFT, RIGHT, Phase, build_timeline, footstep_arrays
 from passo.walking.whole_body import WholeBodyIK, WholeBodyResult
+from passo.walking.zmp_correction import correct_multibody_zmp
 
 __all__ = [
     "GENERATOR_NAMES",
@@ -54,6 +55,7 @@ __all__ = [
     "check_collisions",
     "check_limits",
     "check_zmp",
+    "correct_multibody_zmp",
     "finite_differences",
     "foot_placement",
     "footstep_arrays",

@@ -48,6 +48,8 @@ class WalkingParams:
         swing_tolerance: how far a swinging foot may leave its path where the joint limits
             do not let it follow exactly [m] (×10 in rad for its orientation); feet in contact
             are always exact.
+        zmp_correction: the second stage of Kajita 2003 — correct the CoM so the multibody
+            ZMP of the joint trajectory follows the planned one (kept only when it helps).
         check_margin: margin the multibody ZMP must keep inside the support polygon [m].
         collision_stride: check collisions at every n-th tick (1: every tick).
     """
@@ -70,6 +72,7 @@ class WalkingParams:
     preview_r: float = 1e-6
     com_iterations: int = 4
     swing_tolerance: float = 0.005
+    zmp_correction: bool = True
     check_margin: float = 0.005
     collision_stride: int = 1
 

@@ -84,14 +84,18 @@ def zmp_reference(phases: list[Phase], time: np.ndarray, inward: float = 0.0) ->
     return ref
 
 
-def preview_pattern(phases: list[Phase], time: np.ndarray, dt: float, com_height: float, *,
-                    horizon_s: float = 1.6, q_e: float = 1.0, r: float = 1e-6,
-                    inward: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """CoM position, velocity, acceleration, ZMP and ZMP reference (each ``(N, 2)``) at ``time``."""
+def preview_track(ref: np.ndarray, dt: float, com_height: float, *, horizon_s: float = 1.6, q_e: float = 1.0,
+                  r: float = 1e-6, x0: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The cart-table CoM that tracks a ZMP reference ``ref (N, 2)`` sampled at ``dt``.
+
+    Returns CoM position, velocity, acceleration and the cart-table ZMP, each ``(N, 2)``; the
+    state starts at ``x0`` (``(3, 2)``: position, velocity, acceleration per axis; default at
+    rest on ``ref[0]``) and the reference is held at its last value beyond the end.
+    """
     n_prev = max(1, round(horizon_s / dt))
     g_i, g_x, g_p = preview_gains(float(dt), float(com_height), int(n_prev), float(q_e), float(r))
-    ref = zmp_reference(phases, time, inward)
-    n = len(time)
+    n = len(ref)
     padded = np.vstack([ref, np.repeat(ref[-1:], n_prev + 1, axis=0)])
     # Preview term for every tick at once: f_k = Σ_j G_p(j) ref_{k+j}, j = 1..N.
     windows = np.lib.stride_tricks.sliding_window_view(padded[1:], n_prev, axis=0)[:n]  # (n, 2, N)
@@ -100,7 +104,10 @@ def preview_pattern(phases: list[Phase], time: np.ndarray, dt: float, com_height
     b = np.array([dt**3 / 6.0, dt * dt / 2.0, dt])
     c = np.array([1.0, 0.0, -com_height / G])
     x = np.zeros((3, 2))
-    x[0] = ref[0]
+    if x0 is None:
+        x[0] = ref[0]
+    else:
+        x[:] = x0
     states = np.empty((n, 3, 2))
     err_sum = np.zeros(2)
     for k in range(n):
@@ -109,4 +116,13 @@ def preview_pattern(phases: list[Phase], time: np.ndarray, dt: float, com_height
         u = -g_i * err_sum - g_x @ x - f[k]
         x = a @ x + np.outer(b, u)
     zmp = np.einsum("j,njk->nk", c, states)
-    return states[:, 0], states[:, 1], states[:, 2], zmp, ref
+    return states[:, 0], states[:, 1], states[:, 2], zmp
+
+
+def preview_pattern(phases: list[Phase], time: np.ndarray, dt: float, com_height: float, *,
+                    horizon_s: float = 1.6, q_e: float = 1.0, r: float = 1e-6,
+                    inward: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """CoM position, velocity, acceleration, ZMP and ZMP reference (each ``(N, 2)``) at ``time``."""
+    ref = zmp_reference(phases, time, inward)
+    com, vel, acc, zmp = preview_track(ref, dt, com_height, horizon_s=horizon_s, q_e=q_e, r=r)
+    return com, vel, acc, zmp, ref
