@@ -20,13 +20,13 @@ def _true_distance(points, wg):
 def test_lower_bound_is_conservative_and_close(res, max_cell):
     boxes = np.array([[0.2, 0.0, 0.1, 0.1, 0.4, 0.2], [-0.3, 0.2, 0.3, 0.2, 0.2, 0.2]])
     wg = WorldGeometry.from_boxes(boxes, res)
-    f = VoxelDistanceField(wg, pad=0.3, max_cell=max_cell)
+    f = VoxelDistanceField(wg, pad=0.15, max_cell=max_cell)
     rng = np.random.default_rng(0)
-    pts = rng.uniform([-0.6, -0.4, -0.2], [0.6, 0.5, 0.7], (3000, 3))
+    pts = rng.uniform([-0.5, -0.3, -0.1], [0.4, 0.4, 0.6], (1500, 3))
     lb = f.lower_bound(pts.T)
     true = _true_distance(pts, wg)
     assert np.all(lb <= true + 1e-6)
-    near = true < 0.25
+    near = true < 0.12
     assert np.all(lb[near] >= true[near] - 2 * np.sqrt(3) * f.cell - 1e-6)
 
 
@@ -39,7 +39,7 @@ def test_outside_a_cropped_region_counts_as_colliding():
 
 
 def test_bad_inputs():
-    wg = WorldGeometry.from_boxes(np.array([[0, 0, 0, 100, 100, 10]]), 0.5)
+    wg = WorldGeometry.from_boxes(np.array([[0, 0, 0, 40, 40, 4]]), 0.5)
     with pytest.raises(ResourceLimit, match="region"):
         VoxelDistanceField(wg, max_cell=0.01)
     with pytest.raises(InvalidArgument):

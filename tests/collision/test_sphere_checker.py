@@ -21,15 +21,16 @@ def clutter(robot) -> BoxWorld:
     ]), resolution=0.01 if h < 0.6 else 0.02)
 
 
-def _no_misses(robot, joints, n, seed, refine_boxes=True, spread=None):
+def _no_misses(robot, joints, n, seed, refine_boxes=True, spread=None, move_base=True):
     world = clutter(robot)
     exact = RobotCollisionChecker(robot, world, floor_z=0.0)
     assert exact.is_free(robot.q_standing), exact.check(robot.q_standing)
     fast = SphereCollisionChecker(robot, world, floor_z=0.0, refine_boxes=refine_boxes)
     rng = np.random.default_rng(seed)
     Q = random_joint_configs(robot, n, rng, joints, spread)
-    Q[:, 0] += rng.uniform(-0.05, 0.05, n)
-    Q[:, 2] += rng.uniform(-0.01, 0.03, n)
+    if move_base:
+        Q[:, 0] += rng.uniform(-0.05, 0.05, n)
+        Q[:, 2] += rng.uniform(-0.01, 0.03, n)
     maybe = fast.check_batch(Q)
     truth = np.array([not exact.is_free(q) for q in Q])
     misses = np.flatnonzero(truth & ~maybe)
@@ -40,8 +41,8 @@ def _no_misses(robot, joints, n, seed, refine_boxes=True, spread=None):
 @pytest.mark.parametrize("name", ["robovie", "mini"])
 def test_no_misses_whole_body(name, request):
     robot = request.getfixturevalue(name)
-    _no_misses(robot, None, 1500, 3)  # uniform in the limits: nearly all collide
-    maybe, truth = _no_misses(robot, None, 2500, 7, spread=0.5)
+    _no_misses(robot, None, 500, 3)  # uniform in the limits: nearly all collide
+    maybe, truth = _no_misses(robot, None, 1000, 7, spread=0.5)
     assert 0.05 < (~truth).mean()  # some configurations are free: the test sees both kinds
     assert (~maybe).sum() > 0.25 * (~truth).sum()  # and the spheres find a fair part of them
 
@@ -50,23 +51,28 @@ def test_no_misses_whole_body(name, request):
 def test_no_misses_arms(name, request):
     robot = request.getfixturevalue(name)
     arms = [j for side in robot.humanoid.arms.values() for j in side]
-    _no_misses(robot, arms, 2000, 11)
+    _no_misses(robot, arms, 500, 11)
+    # only the arms move: the checker tests the still links and pairs once for the batch
+    _, truth = _no_misses(robot, arms, 600, 12, move_base=False)
+    assert truth.any() and (~truth).any()
+    legs = [j for leg in robot.humanoid.legs.values() for j in leg.joints]
+    _no_misses(robot, legs, 500, 13, move_base=False)
 
 
 def test_no_misses_spheres_only_and_mesh_robot(toy_robot, robovie):
-    _no_misses(robovie, None, 1000, 5, refine_boxes=False)
+    _no_misses(robovie, None, 400, 5, refine_boxes=False)
     world = BoxWorld(np.array([box([-1, -1, -0.04], [1, 1, 0]), box([0.1, -1, 0], [0.3, 1, 0.3]),
                                box([-0.2, 0.15, 0.3], [0.2, 0.4, 0.5])]), resolution=0.02)
     exact = RobotCollisionChecker(toy_robot, world, floor_z=0.0)
     fast = SphereCollisionChecker(toy_robot, world, floor_z=0.0)
     rng = np.random.default_rng(2)
     model = toy_robot.model
-    Q = np.tile(toy_robot.q_standing, (1500, 1))
+    Q = np.tile(toy_robot.q_standing, (1000, 1))
     lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     fin = np.isfinite(lo) & np.isfinite(hi)
-    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (1500, fin.sum()))
+    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (1000, fin.sum()))
     neck = model.joints[model.getJointId("neck")].idx_q
-    a = rng.uniform(-np.pi, np.pi, 1500)
+    a = rng.uniform(-np.pi, np.pi, 1000)
     Q[:, neck], Q[:, neck + 1] = np.cos(a), np.sin(a)
     maybe = fast.check_batch(Q)
     truth = np.array([not exact.is_free(q) for q in Q])

@@ -153,10 +153,20 @@ class BatchKinematics:
                 else:
                     n = np.sqrt(Qt[iq] ** 2 + Qt[iq + 1] ** 2)
                     c, s = Qt[iq] / n, Qt[iq + 1] / n
-                A, B, K = (Rj.astype(float) @ t for t in _rodrigues_terms(axis))
-                R[i] = mul_const(Rp, A)
-                R[i] += mul_const(Rp, B) * c
-                R[i] += mul_const(Rp, K) * s
+                R0 = Rp if np.allclose(Rj, np.eye(3)) else mul_const(Rp, Rj)
+                ax = np.flatnonzero(np.abs(axis) > 1 - 1e-12)
+                if len(ax) == 1:  # axis-aligned: R0·Rq(θ) mixes two columns of R0
+                    k = int(ax[0])
+                    u, v = (k + 1) % 3, (k + 2) % 3
+                    sg = np.sign(axis[k])
+                    R[i, :, k] = R0[:, k]
+                    R[i, :, u] = R0[:, u] * c + R0[:, v] * (sg * s)
+                    R[i, :, v] = R0[:, v] * c - R0[:, u] * (sg * s)
+                else:
+                    A, B, K = _rodrigues_terms(axis)
+                    R[i] = mul_const(R0, A)
+                    R[i] += mul_const(R0, B) * c
+                    R[i] += mul_const(R0, K) * s
                 p[i] = p0
                 continue
             R0 = mul_const(Rp, Rj)

@@ -97,6 +97,10 @@ class SphereCollisionChecker:
         self._link_spheres = [np.flatnonzero(sm.link == li) for li in range(len(names))]
         self._lc = [sm.center_joint[s].astype(np.float32) for s in self._link_spheres]
         self._lr = [(sm.radius[s] + EPS).astype(np.float32) for s in self._link_spheres]
+        m = self.model
+        self._q_ranges = [(0, 0)] + [(int(m.joints[j].idx_q), int(m.joints[j].idx_q + m.joints[j].nq))
+                                     for j in range(1, m.njoints)]
+        self._supports = [set(int(k) for k in m.supports[j]) for j in range(m.njoints)]
         self._geoms = [self._link_geometries(robot.collision_model, li, refine_boxes)
                        for li in range(len(names))]
         self.field: VoxelDistanceField | None = None
@@ -152,8 +156,8 @@ class SphereCollisionChecker:
         return ~self.check_batch(Q)
 
     @staticmethod
-    def _geometry_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[np.ndarray, ...],
-                       B: tuple[np.ndarray, ...]) -> np.ndarray:
+    def _geometry_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
+                       B: tuple[Any, ...]) -> np.ndarray:
         """``(n,)`` overlap of one geometry of link a with one of link b (see module doc)."""
         if ga[0] == "box" and gb[0] == "box":
             Rwa, cwa = mul_const(A[0], ga[1]), A[1] + apply_const(A[0], ga[2])
@@ -171,16 +175,30 @@ class SphereCollisionChecker:
         lim = (A[3][ia][:, None] + B[3][ib][None, :]) ** 2
         return np.any(d2 < lim[:, :, None], axis=(0, 1))
 
+    def _joint_moves(self, Q: np.ndarray) -> np.ndarray:
+        """``(njoints,)`` True for the joints whose value differs within the batch."""
+        varies = np.any(Q != Q[:1], axis=0)
+        return np.array([bool(varies[a:b].any()) for a, b in self._q_ranges])
+
+    def _pair_moves(self, a: int, b: int, joint_moves: np.ndarray) -> bool:
+        """Does the relative pose of links a and b change within the batch?"""
+        only = self._supports[self._bj[a]] ^ self._supports[self._bj[b]]
+        return bool(joint_moves[list(only)].any()) if only else False
+
     def _chunk(self, Q: np.ndarray) -> np.ndarray:
         R, p = self.fk.joint_placements(Q)
         N = len(Q)
+        # limb planning moves a few joints: links and pairs that do not move are checked once
+        joint_moves = self._joint_moves(Q)
+        link_moves = [bool(joint_moves[list(self._supports[j])].any()) for j in self._bj]
         hit = np.zeros(N, dtype=bool)
         L = len(self._bj)
         # link bounding spheres: (3, L, N)
         bc = np.empty((3, L, N), dtype=np.float32)
         for li in range(L):
             j = self._bj[li]
-            bc[:, li] = BatchKinematics.transform(R[j], p[j], self._bc[li:li + 1])[:, 0]
+            c = self._bc[li]
+            bc[:, li] = R[j][:, 0] * c[0] + R[j][:, 1] * c[1] + R[j][:, 2] * c[2] + p[j]
 
         def link_centres(li: int, rows: np.ndarray) -> np.ndarray:
             j = self._bj[li]
@@ -190,25 +208,43 @@ class SphereCollisionChecker:
             lb = self.field.lower_bound(bc)  # (L, N)
             near = lb <= self._br[:, None]
             for li in np.flatnonzero(near.any(axis=1)):
-                rows = np.flatnonzero(near[li] & ~hit)
+                static = not link_moves[li]
+                rows = np.array([0]) if static else np.flatnonzero(near[li] & ~hit)
                 if len(rows) == 0:
                     continue
                 X = link_centres(li, rows)  # (3, S, n)
                 d = self.field.lower_bound(X)
-                hit[rows[np.any(d <= self._lr[li][:, None], axis=0)]] = True
+                bad = np.any(d <= self._lr[li][:, None], axis=0)
+                if static:  # the link is in the same place in every configuration
+                    hit |= bool(bad[0])
+                else:
+                    hit[rows[bad]] = True
         for a, b in self.link_pairs:
-            gap = np.sqrt(((bc[:, a] - bc[:, b]) ** 2).sum(axis=0))
-            rows = np.flatnonzero((gap < self._br[a] + self._br[b]) & ~hit)
+            static = not self._pair_moves(a, b, joint_moves)
+            if static:
+                rows = np.array([0])
+                gap = np.sqrt(((bc[:, a, :1] - bc[:, b, :1]) ** 2).sum(axis=0))
+                if gap[0] >= self._br[a] + self._br[b]:
+                    continue
+            else:
+                gap = np.sqrt(((bc[:, a] - bc[:, b]) ** 2).sum(axis=0))
+                rows = np.flatnonzero((gap < self._br[a] + self._br[b]) & ~hit)
             if len(rows) == 0:
                 continue
             Ra, pa = R[self._bj[a]][:, :, rows], p[self._bj[a]][:, rows]
             Rb, pb = R[self._bj[b]][:, :, rows], p[self._bj[b]][:, rows]
-            Xa = BatchKinematics.transform(Ra, pa, self._lc[a])  # (3, Sa, n)
-            Xb = BatchKinematics.transform(Rb, pb, self._lc[b])
+            # sphere centres only when a geometry of the pair is covered by spheres
+            Xa = Xb = None
+            if any(g[0] == "spheres" for g in self._geoms[a] + self._geoms[b]):
+                Xa = BatchKinematics.transform(Ra, pa, self._lc[a])  # (3, Sa, n)
+                Xb = BatchKinematics.transform(Rb, pb, self._lc[b])
             pair_hit = np.zeros(len(rows), dtype=bool)
             for ga in self._geoms[a]:
                 for gb in self._geoms[b]:
                     pair_hit |= self._geometry_pair(ga, gb, (Ra, pa, Xa, self._lr[a]),
                                                     (Rb, pb, Xb, self._lr[b]))
-            hit[rows[pair_hit]] = True
+            if static:  # same relative pose in every configuration
+                hit |= bool(pair_hit[0])
+            else:
+                hit[rows[pair_hit]] = True
         return hit

@@ -1,0 +1,125 @@
+"""I-COLLIDE's headline case: 1,000 moving convex polytopes, all colliding pairs every frame.
+
+Cohen, Lin, Manocha & Ponamgi (1995) ran 1,000 polytopes moving in a box that they fill to
+5 %, and found every colliding pair at about 20 frames/s on an HP-9000. Here: 1,000 polytopes
+of 56 faces (convex hulls of 30 random points on a sphere), scaled so their volumes fill 5 % of
+a unit box, moving and tumbling with bounces off the walls. The scene's pairs are compared with
+a brute-force all-pairs coal check on every frame of a verification run (bounding-sphere
+culled: exact) and on a few frames without culling (all 499,500 pairs), then timed.
+
+Figures printed: frames/s of ``MovingObjectsScene`` (method "coherent") against the target
+(1,000 frames/s), the 1995 figure (20 frames/s) and coal's broad-phase managers measured in the
+same run (the anchor: coal does broad and narrow phase in C++, objects moved from Python).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from passo.collision import MovingObjectsScene, brute_force_pairs
+
+TARGET_FPS = 1000.0
+ICOLLIDE_1995_FPS = 20.0
+
+
+def make_scene(n: int, density: float, rng: np.random.Generator) -> tuple[list, float]:
+    shapes, volumes = [], []
+    for _ in range(n):
+        v = rng.normal(size=(30, 3))
+        v /= np.linalg.norm(v, axis=1, keepdims=True)
+        pts = coal.StdVec_Vec3s()
+        for p in v:
+            pts.append(p)
+        c = coal.Convex.convexHull(pts, True, "")
+        shapes.append(v)
+        volumes.append(c.computeVolume())
+    scale = (density / np.sum(volumes)) ** (1 / 3)  # unit box: Σ s³·V_i = density
+    out = []
+    for v in shapes:
+        pts = coal.StdVec_Vec3s()
+        for p in v * scale:
+            pts.append(p)
+        out.append(coal.Convex.convexHull(pts, True, ""))
+    return out, scale
+
+
+def motion(n: int, rng: np.random.Generator, speed: float, spin: float):
+    p = rng.uniform(0, 1, (n, 3))
+    v = rng.normal(size=(n, 3)) * speed
+    R = np.array([pin.exp3(rng.normal(size=3)) for _ in range(n)])
+    W = np.array([pin.exp3(rng.normal(size=3) * spin) for _ in range(n)])
+    while True:
+        p = p + v
+        out = (p < 0) | (p > 1)
+        v[out] *= -1
+        p = np.clip(p, 0, 1)
+        R = R @ W
+        yield R, p
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=1000)
+    ap.add_argument("--frames", type=int, default=500)
+    ap.add_argument("--verify-frames", type=int, default=40)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    shapes, scale = make_scene(args.n, 0.05, rng)
+    faces = int(np.mean([s.num_normals_and_offsets for s in shapes]))
+    fill = sum(s.computeVolume() for s in shapes)
+    speed, spin = 0.08 * scale, 0.03
+    print(f"{args.n} polytopes, {faces} faces each on average, filling {100 * fill:.2f} % of the box "
+          f"(bounding radius {scale:.4f} m); per frame each moves ~{speed * np.sqrt(3):.4f} m and "
+          f"turns ~{spin * np.sqrt(3):.3f} rad")
+
+    # verification: every frame against the brute-force all-pairs answer
+    scene = MovingObjectsScene(shapes)
+    frames = motion(args.n, np.random.default_rng(args.seed + 1), speed, spin)
+    total = 0
+    for f in range(args.verify_frames):
+        R, p = next(frames)
+        scene.update(R, p)
+        want = brute_force_pairs(shapes, R, p, cull=f >= 2)  # frames 0, 1: all 499,500 pairs
+        assert np.array_equal(scene.colliding_pairs(), want), f"frame {f}: pairs differ"
+        total += len(want)
+    print(f"verified {args.verify_frames} frames against brute force (2 of them on all "
+          f"{args.n * (args.n - 1) // 2} pairs): equal; {total / args.verify_frames:.0f} colliding "
+          "pairs per frame")
+
+    # timing: the coherent scene
+    t0 = time.perf_counter()
+    calls = 0
+    for _ in range(args.frames):
+        R, p = next(frames)
+        scene.update(R, p)
+        calls += scene.stats["coal_calls"]
+    fps = args.frames / (time.perf_counter() - t0)
+    print(f"coherent: {fps:.0f} frames/s ({calls / args.frames:.0f} pairs per frame left to coal)")
+
+    # anchor: coal's managers, same motion, a shorter run each, checked against the scene
+    best = 0.0
+    for method in ("DynamicAABBTree", "DynamicAABBTreeArray", "SaP"):
+        mgr = MovingObjectsScene(shapes, method=method)
+        nf = 20
+        seq = [next(frames) for _ in range(nf)]
+        t0 = time.perf_counter()
+        for R, p in seq:
+            mgr.update(R, p)
+        mfps = nf / (time.perf_counter() - t0)
+        scene.update(*seq[-1])
+        assert np.array_equal(mgr.colliding_pairs(), scene.colliding_pairs())
+        best = max(best, mfps)
+        print(f"coal {method}: {mfps:.0f} frames/s")
+    print(f"RESULT frames/s {fps:.0f}; target {TARGET_FPS:.0f} (ratio {fps / TARGET_FPS:.2f}); "
+          f"I-COLLIDE 1995 {ICOLLIDE_1995_FPS:.0f} (x{fps / ICOLLIDE_1995_FPS:.1f}); "
+          f"best coal manager {best:.0f} (x{fps / best:.2f})")
+
+
+if __name__ == "__main__":
+    main()
