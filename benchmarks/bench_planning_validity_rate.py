@@ -19,7 +19,7 @@ from passo.planning.benchmark import load_problem
 from passo.planning.limb import LimbSetup
 
 
-def rate(fn, x: np.ndarray, batched: bool) -> float:  # noqa: ANN001
+def rate(fn, x: np.ndarray, batched: bool) -> float:
     t0 = time.perf_counter()
     if batched:
         fn(x)
