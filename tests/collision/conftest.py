@@ -41,3 +41,11 @@ def mini():
     from passo.robot import load_robot
 
     return load_robot("passo-mini")
+
+
+@pytest.fixture(scope="session")
+def real_room():
+    """The built-in room through passo.world.load_world (octree, 0.05 m)."""
+    from passo.world import load_world
+
+    return load_world("room")

@@ -85,9 +85,18 @@ class WorldGeometry:
 
     @classmethod
     def from_world(cls, world: Any) -> WorldGeometry:
-        """The occupied voxels of a :class:`passo.world.World` (from ``occupied_boxes()``)."""
+        """The occupied voxels of a :class:`passo.world.World`.
+
+        Its leaf voxels (``occupied_centers()``) when it has them, else its merged boxes
+        (``occupied_boxes()``) cut back into voxels.
+        """
         if isinstance(world, WorldGeometry):
             return world
+        name = getattr(world, "name", "world")
+        if callable(getattr(world, "occupied_centers", None)):
+            centers, size = world.occupied_centers()
+            if abs(float(size) - float(world.resolution)) < 1e-9:
+                return cls(np.asarray(centers, dtype=float), float(size), name)
         try:
             boxes = world.occupied_boxes()
             resolution = float(world.resolution)
@@ -95,7 +104,7 @@ class WorldGeometry:
             raise InvalidArgument(
                 f"expected a passo World (with occupied_boxes() and resolution), got {type(world).__name__}"
             ) from e
-        return cls.from_boxes(boxes, resolution, getattr(world, "name", "world"))
+        return cls.from_boxes(boxes, resolution, name)
 
     def above(self, z: float) -> WorldGeometry:
         """The voxels whose centre is at or above height ``z`` [m] (drops the floor below it)."""

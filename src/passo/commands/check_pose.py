@@ -43,8 +43,8 @@ def run(args: argparse.Namespace) -> int:
     if args.png is not None and not str(args.png).lower().endswith(".png"):
         raise InvalidArgument(f"--png must name a .png file, got {args.png!r}")
     kw = {} if args.resolution is None else {"resolution": args.resolution}
+    robot = load_robot(args.robot, package_paths=args.package_path)  # cheap checks first
     world = load_world(args.world, **kw)
-    robot = load_robot(args.robot, package_paths=args.package_path)
     result = check_pose(robot, world, pose)
     if args.png is not None:
         from passo.collision.pose_plot import render_pose_check
