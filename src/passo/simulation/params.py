@@ -49,6 +49,8 @@ class SimulationParams:
 
     Attributes:
         timestep: physics step [s] (1-2 ms).
+        control_dt: how often the servo set-points are updated [s] (200 Hz, the walk's own
+            control rate; the PD law itself runs inside MuJoCo at every step).
         kp, kd: default pgain [N m/rad] and dgain [N m s/rad] of every joint servo.
         torque_limit: default torque limit [N m]; ``None`` uses each joint's URDF effort limit.
         joints: per-joint overrides ``{joint: JointGains | {"kp", "kd", "effort"}}``.
@@ -82,6 +84,7 @@ class SimulationParams:
     """
 
     timestep: float = 0.001
+    control_dt: float = 0.005
     kp: float = 12.0
     kd: float = 0.15
     torque_limit: float | None = None
@@ -113,7 +116,7 @@ class SimulationParams:
             if not (isinstance(v, (int, float)) and math.isfinite(v) and (v >= 0 if lo_ok else v > 0)):
                 raise ScenarioError(f"simulation.{name} must be a finite number {'>=' if lo_ok else '>'} 0, got {v!r}")
 
-        for n in ("timestep", "sample_dt", "stabilizer_dt", "fall_tilt_rad", "fall_height_fraction"):
+        for n in ("timestep", "control_dt", "sample_dt", "stabilizer_dt", "fall_tilt_rad", "fall_height_fraction"):
             positive(n)
         for n in ("kp", "kd", "armature", "joint_damping", "stabilizer_gain", "dcm_gain",
                   "stabilizer_max_rad", "settle_time", "hold_time"):

@@ -1,7 +1,8 @@
 """Play a planned trajectory on the simulated robot and measure what happens.
 
 The run starts from the trajectory's first tick (base and joints), holds it for
-``settle_time``, plays the ticks (set-points linearly interpolated at every physics step),
+``settle_time``, plays the ticks (set-points linearly interpolated, updated every
+``control_dt`` as a servo bus would, with MuJoCo stepping in between),
 holds the last tick for ``hold_time``, and records every ``sample_dt``: the base pose, its
 tilt against the plan, the centre of pressure against the planned ZMP, the soles and their
 loads. A fall is the base dropping below ``fall_height_fraction`` of its planned height above
@@ -133,8 +134,9 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     t0, t_end = float(ref.time[0]), float(ref.time[-1])
     total = params.settle_time + (t_end - t0) + params.hold_time
     n_steps = int(np.ceil(total / dt))
-    sample_every = max(1, round(params.sample_dt / dt))
-    stab_every = max(1, round(params.stabilizer_dt / dt))
+    k = max(1, round(params.control_dt / dt))  # physics steps per servo set-point update
+    sample_every = max(1, round(params.sample_dt / dt / k)) * k
+    stab_every = max(1, round(params.stabilizer_dt / dt / k)) * k
     stab = None if params.stabilizer == "off" else AnkleStabilizer(
         sim, params.stabilizer, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
         max_rad=params.stabilizer_max_rad)
@@ -143,8 +145,10 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     d.qpos[:] = ref.qpos[0]
     d.ctrl[:] = ref.ctrl[0]
     mujoco.mj_forward(m, d)
-    key_times = set(np.linspace(0, n_steps - 1, params.keyframes).round().astype(int).tolist()) \
-        if params.keyframes > 0 else set()
+    def on_ticks(steps: np.ndarray) -> set[int]:
+        return set((np.round(steps / k) * k).astype(int).tolist())
+
+    key_times = on_ticks(np.linspace(0, n_steps - 1, params.keyframes)) if params.keyframes > 0 else set()
     rec: dict[str, list] = {k: [] for k in ("t_sim", "time", "base", "tilt", "cop", "zmp_ref", "sole",
                                             "foot_fz", "com", "base_ref", "h_ratio")}
     keyframes: list[tuple[float, np.ndarray]] = []
@@ -158,8 +162,11 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     bumped: set[int] = set()
     start = wallclock.perf_counter()
     step = 0
+    def plan_time(step: float) -> float:
+        return min(max(step * dt - params.settle_time, 0.0), t_end - t0) + t0
+
     while step < stop_step:
-        tau = min(max(step * dt - params.settle_time, 0.0), t_end - t0) + t0
+        tau = plan_time(step)
         i, a = ref.index(tau)
         j = min(i + 1, len(ref.time) - 1)
         contact = None
@@ -171,7 +178,10 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
                 com_vel = d.subtree_linvel[sim.root_body]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
             dq = stab.update(d, contact, p_des, stab_every * dt, weight)
-        d.ctrl[:] = ref.ctrl[i] + a * (ref.ctrl[j] - ref.ctrl[i]) + dq
+        # the set-point is held for k steps (a servo updated at 1 / control_dt): take it mid-hold
+        ci, ca = ref.index(plan_time(step + 0.5 * k))
+        cj = min(ci + 1, len(ref.time) - 1)
+        d.ctrl[:] = ref.ctrl[ci] + ca * (ref.ctrl[cj] - ref.ctrl[ci]) + dq
         if step % sample_every == 0 or step in key_times:
             if step in key_times:
                 keyframes.append((step * dt, d.qpos.copy()))
@@ -198,10 +208,10 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
                                     or h < params.fall_height_fraction * plan_h[i]):
                 fell_at = tau
                 stop_step = min(n_steps, step + int(AFTER_FALL_S / dt))
-                key_times = {s for s in key_times if s < step} | set(
-                    np.linspace(step, stop_step - 1, 2).round().astype(int).tolist())
-        mujoco.mj_step(m, d)
-        step += 1
+                key_times = {s for s in key_times if s < step} | on_ticks(np.linspace(step, stop_step - 1, 2))
+        n = min(k, stop_step - step)
+        mujoco.mj_step(m, d, n)
+        step += n
     wall = wallclock.perf_counter() - start
     samples = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
     R_end = d.xmat[sim.root_body].reshape(3, 3)
