@@ -50,7 +50,7 @@ def open_page(browser: Any) -> Any:
 
 
 def _open_page(browser: Any, viewer: Any, timeout_s: float = 30.0) -> Any:
-    page = browser.new_page(viewport={"width": 1100, "height": 750})
+    page = browser.new_page(viewport={"width": 960, "height": 640})
     requests: list[str] = []
     page.on("request", lambda r: requests.append(r.url))
     page.requests = requests  # type: ignore[attr-defined]
@@ -61,5 +61,5 @@ def _open_page(browser: Any, viewer: Any, timeout_s: float = 30.0) -> Any:
             raise AssertionError("the browser never connected to the viewer")
         time.sleep(0.1)
     page.wait_for_selector("canvas", timeout=timeout_s * 1000)
-    time.sleep(2.0)
+    time.sleep(1.0)
     return page

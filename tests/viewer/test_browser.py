@@ -91,17 +91,23 @@ def test_ghost_colour_matches_collision_check(open_page, room_robot, artifacts):
     wall_pose = ((start[0] + goal[0]) / 2, (start[1] + goal[1]) / 2, 0.0)
     truth = {p: check_pose(robot, world, p).free for p in (free_pose, wall_pose)}
     assert truth[free_pose] and not truth[wall_pose], "the test poses are not one free and one colliding"
-    v = Viewer(world=world, robot=robot, port=find_free_port())
+    from passo.viewer.config import DisplayConfig
+
+    config = DisplayConfig()
+    config.octree.enabled = False  # thousands of cubes under software WebGL make each frame take seconds
+    v = Viewer(world=world, robot=robot, port=find_free_port(), config=config)
     v.start()
     try:
         page = open_page(v)
+        assert v.handles["map"] and v.handles["octree"] and v.robot_view.handles
         for name, pose in (("free", free_pose), ("collision", wall_pose)):
             v.set_mode("goal")
             v.look_at_point(pose[:2], 2.5)
             time.sleep(1.5)
             _click_canvas_centre(page)
             assert _wait(lambda pose=pose: v.goal_pose is not None and np.hypot(v.goal_pose[0] - pose[0], v.goal_pose[1] - pose[1]) < 0.05, 15)
-            assert _wait(lambda: v.last_check is not None and v.ghost_color is not None, 15)
+            assert _wait(lambda: v.last_check is not None and v.last_check.pose == v.goal_pose
+                         and v.ghost_color is not None, 20)
             assert v.last_check.free == check_pose(robot, world, v.goal_pose).free
             assert v.ghost_color == (GREEN if truth[pose] else RED)
             if not truth[pose]:
@@ -129,7 +135,8 @@ def test_playing_a_walk_moves_the_robot(open_page, artifacts):
         page = open_page(v)
         handle = v.robot_view.handles[0][1]
         before = np.array(handle.position, dtype=float)
-        page.get_by_role("button", name="Play").click()
+        # dispatch the click (no wait for the page to be idle: software WebGL keeps it busy)
+        page.get_by_role("button", name="Play").dispatch_event("click")
         assert _wait(lambda: v.time_now > 1.0, 20), "Play did not start the animation"
         page.screenshot(path=str(artifacts / "walk_playing.png"))
         assert _wait(lambda: not v._playing.is_set(), 30)

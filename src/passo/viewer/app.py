@@ -315,7 +315,7 @@ class Viewer:
         self._click_stage = None
 
     def _on_click(self, event: Any) -> None:
-        if self._mode not in ("start", "goal"):
+        if self._mode not in ("start", "goal") or self.server is None:
             return
         z0 = 0.0
         hit = ray_floor_hit(np.asarray(event.ray_origin), np.asarray(event.ray_direction), z0)
@@ -346,6 +346,8 @@ class Viewer:
             self.start_pose = pose
         else:
             self.goal_pose = pose
+        if self.server is None:  # stopped while a click was on its way
+            return None
         self._draw_pose_arrow(kind, pose)
         if self.robot is None:
             return None

@@ -105,6 +105,7 @@ def draw_octree(scene: Any, centers: np.ndarray, sizes: np.ndarray | float, prop
         batched_positions=centers, batched_scales=sizes_arr.astype(np.float32) * 0.98,
         batched_colors=colors, visible=props.enabled,
         opacity=None if props.alpha >= 1 else props.alpha, cast_shadow=False, receive_shadow=False,
+        lod="off",  # level-of-detail meshes are built on the client: costly, and cubes need none
     )
     return [h]
 
