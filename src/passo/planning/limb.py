@@ -116,6 +116,21 @@ def check_group_values(space: JointGroupSpace, values: Sequence[float] | np.ndar
     return x
 
 
+def reduced_robot(robot: Any, joints: Sequence[str], q_fixed: np.ndarray) -> Any:
+    """The robot with every joint but ``joints`` (and the floating base) locked at
+    ``q_fixed``: pinocchio's ``buildReducedModel``; its configuration is the group state."""
+    from types import SimpleNamespace
+
+    import pinocchio as pin
+
+    model = robot.model
+    keep = {model.getJointId(j) for j in joints}
+    lock = [j for j in range(1, model.njoints) if j not in keep]
+    rm, rg = pin.buildReducedModel(model, robot.collision_model, lock, q_fixed)
+    return SimpleNamespace(model=rm, collision_model=rg, self_collision_matrix=None,
+                           name=getattr(robot, "name", "robot"))
+
+
 def moving_links(robot: Any, joints: Sequence[str]) -> set[str]:
     """The links that move when any of ``joints`` moves (those below them in the tree)."""
     model = robot.model
@@ -156,9 +171,9 @@ class LimbSetup:
             motions between checked states are collision-free too (the final path is
             re-checked exactly with no margin at a 2× finer resolution).
         sphere_min_batch: calls with fewer states than this go to the exact check directly:
-            the sphere check costs a fixed few milliseconds per call, the exact one a fixed
-            cost per state, so small batches are cheaper exactly (a constant, not a timing,
-            so that the same seed gives the same path).
+            the sphere check has a fixed cost per call (about a millisecond), the exact one a
+            cost per state, so very small batches are cheaper exactly (a constant, not a
+            timing, so that the same seed gives the same path).
     """
 
     def __init__(
@@ -172,7 +187,7 @@ class LimbSetup:
         acm: Any = None,
         floor_z: float | None = 0.0,
         margin: float = 0.005,
-        sphere_min_batch: int = 64,
+        sphere_min_batch: int = 8,
     ) -> None:
         from passo.collision import RobotCollisionChecker, SphereCollisionChecker
 
@@ -199,12 +214,14 @@ class LimbSetup:
                                   security_margin=margin)
             if margin > 0 else self.exact
         )
-        # the distance field only needs to cover what the robot can reach from its stance
+        # the batched check works on the robot reduced to the group: every other joint (and
+        # the floating base) locked at its stance value, so its forward kinematics and the
+        # per-call cost shrink to the group's; the distance field covers what it can reach
         reach = float(getattr(robot.humanoid, "height", 2.0) or 2.0) * 1.2
         p = self.q_fixed[:3]
-        region = (p - reach, p + reach)
-        self.spheres = SphereCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z,
-                                              region=region)
+        self.reduced = reduced_robot(robot, self.joint_names, self.q_fixed)
+        self.spheres = SphereCollisionChecker(self.reduced, world, self.plan_acm, floor_z=floor_z,
+                                              region=(p - reach, p + reach))
 
     # --- configurations ----------------------------------------------------------------------
 
@@ -233,10 +250,11 @@ class LimbSetup:
         """passo's planning check: the batched sphere check, and the exact check (with the
         margin) only for the states the spheres flag. Spheres cover the links, so a state they
         call free is free; the flagged ones may be false alarms, which the exact check settles."""
-        q = self.to_q(states)
+        x = np.atleast_2d(states)
+        q = self.to_q(x)
         if len(q) < self.sphere_min_batch:
-            return np.fromiter((self.exact_margin.is_free(x) for x in q), dtype=bool, count=len(q))
-        free = ~self.spheres.check_batch(q)
+            return np.fromiter((self.exact_margin.is_free(c) for c in q), dtype=bool, count=len(q))
+        free = ~self.spheres.check_batch(x)
         for i in np.nonzero(~free)[0]:
             free[i] = self.exact_margin.is_free(q[i])
         return free
