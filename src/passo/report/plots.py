@@ -122,7 +122,7 @@ def plot_com_zmp_time(plan: CentroidalPlan, path: str | os.PathLike[str], *, zmp
         ax.legend(loc="upper left", fontsize=8, ncol=3)
     axes[-1].set_xlabel("time [s] (shaded: single support, blue left / red right)")
     fig.suptitle(f"CoM and ZMP over time ({plan.generator})", fontsize=10)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.07, top=0.94, hspace=0.12)
     _save(fig, path)
 
 
@@ -152,7 +152,9 @@ def plot_joints(time: np.ndarray, names: list[str], positions: np.ndarray, path:
     for c in range(cols):
         axes[-1, c].set_xlabel("time [s]", fontsize=8)
     fig.suptitle(title + " [rad] (dashed: joint limits)", fontsize=10)
-    fig.tight_layout()
+    # fixed margins: tight_layout on a dozen panels costs seconds
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.5 / fig.get_figheight(), top=1 - 0.45 / fig.get_figheight(),
+                        hspace=0.55, wspace=0.18)
     _save(fig, path)
 
 
