@@ -128,3 +128,11 @@ def test_optimizing_planners_improve_with_time(narrow: problems.Case) -> None:
     longer = make_planner("RRTstar", rng=2).solve(p2, more)  # same seed: same tree, then more
     assert longer.solved and quick.solved
     assert longer.length <= quick.length + 1e-9
+
+
+def test_prrt_runs_worker_processes(narrow: problems.Case) -> None:
+    r = make_planner("pRRT", rng=3, thread_count=2).solve(narrow.problem, 10.0)
+    assert r.solved and r.stats.extra["workers"] == 2
+    assert r.stats.validity_calls > 1  # the workers' calls are counted
+    one = make_planner("pRRT", rng=3, thread_count=1).solve(narrow.problem, 10.0)
+    assert one.solved and problems.exactly_valid(narrow, one.path)
