@@ -225,8 +225,13 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
 def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, Any]:
     """The ``summary.json`` record (DESIGN.md keys first)."""
     robot, plan, body = outcome.robot, outcome.plan, outcome.body
-    feet = {s: {"frame": leg.foot_frame, "sole": np.asarray(leg.sole).round(6).tolist()}
-            for s, leg in robot.humanoid.legs.items()}
+    feet = {}
+    for side, leg in robot.humanoid.legs.items():  # DESIGN.md: the sole polygon in the foot frame
+        T = leg.T_foot_sole
+        corners = np.column_stack([np.asarray(leg.sole, dtype=float), np.zeros(len(leg.sole))])
+        feet[side] = {"frame": leg.foot_frame,
+                      "sole": (corners @ T.rotation.T + T.translation)[:, :2].round(6).tolist(),
+                      "sole_z": round(float(T.translation[2]), 6)}
     fp = outcome.footsteps
     foot_err = max(float(np.max(e)) for e in body.foot_error.values())
     summary: dict[str, Any] = {
