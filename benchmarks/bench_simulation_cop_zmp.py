@@ -1,7 +1,8 @@
-"""Centre of pressure in MuJoCo vs the planned ZMP: RMS and max error [m] over a walk.
+"""Centre of pressure in MuJoCo vs the planned ZMP: RMS and max error [m] over the demo walk.
 
 Figure: RMS and max distance between the simulated centre of pressure (contact forces) and
-the planned ZMP, while the trajectory plays, for each built-in robot and stabilizer mode.
+the planned ZMP while the demo walk (``passo demo``'s route, bare floor) plays, for each
+built-in robot and stabilizer mode.
 Anchor (same run): the multibody ZMP of the planned joint trajectory itself
 (``passo.balance.zmp_multibody_trajectory``, Kajita eq. 3.x) against the planned ZMP — the
 part of the error that is already in the kinematic trajectory before any physics; the ratio
@@ -17,7 +18,7 @@ import pinocchio as pin
 from passo.balance import zmp_multibody_trajectory
 from passo.robot import BUILTIN_ROBOTS, load_robot
 from passo.simulation import SimulationParams, simulate_trajectory
-from passo.simulation.scenarios import straight_walk
+from passo.simulation.scenarios import demo_walk
 
 TARGET_RMS_M = 0.015
 
@@ -42,7 +43,7 @@ def main() -> None:
           f"{'RMS/target':>10s} {'plan mbZMP RMS':>14s} {'plan max':>8s} {'RMS/plan':>8s}")
     for name in sorted(BUILTIN_ROBOTS):
         robot = load_robot(name)
-        walk = straight_walk(robot, n_steps=8, step_length=0.05)
+        walk, _ = demo_walk(robot, "room", first_solution=True)
         a_rms, a_max = planned_multibody_zmp_error(robot, walk)
         for stab in ("off", "zmp", "dcm"):
             res, _ = simulate_trajectory(robot, walk.trajectory, SimulationParams(stabilizer=stab, keyframes=0),

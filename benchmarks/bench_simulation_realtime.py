@@ -1,15 +1,13 @@
-"""Realtime factor of the walk simulation (target >= 10x on this machine).
+"""Realtime factor of the demo simulation (target >= 10x on this machine).
 
-Figure: simulated seconds per wall-clock second of ``passo.simulation.simulate`` playing a
-planned walk of each built-in robot (PD servos with feed-forward, contact sensing, fall checks),
-once with the stabilizer off and once with the DCM stabilizer.
-Anchor (same run): a bare Python loop of ``mujoco.mj_step`` on the same compiled model with
-constant controls, i.e. MuJoCo's own speed with no passo work per step; the ratio says what the
-control and measurement cost.
-
-The demo route comes from the walk pipeline when it exists (``passo demo``); until then the
-walk is ``passo.simulation.scenarios.straight_walk`` (8 steps of 5 cm). Timings are noisy on a
-shared machine.
+Figure: simulated seconds per wall-clock second of the physics loop while each built-in robot
+plays the demo walk (``passo demo``'s route through the room, from the pipeline's own stages)
+with the default settings (1 ms step, PD servos with feed-forward, contact sensing, fall
+checks), with the stabilizer off and with the DCM stabilizer, on the bare floor (the whole
+walk; with the furniture the current plans touch it and the run stops at the fall).
+Anchor (same run): a bare loop of ``mujoco.mj_step`` on the same compiled model with constant
+controls: MuJoCo's own speed with no passo work; the ratio says what control and measurement
+cost. Timings are noisy on a machine shared with other jobs.
 """
 
 from __future__ import annotations
@@ -20,7 +18,7 @@ import mujoco
 
 from passo.robot import BUILTIN_ROBOTS, load_robot
 from passo.simulation import SimulationParams, simulate_trajectory
-from passo.simulation.scenarios import straight_walk
+from passo.simulation.scenarios import demo_walk
 
 TARGET = 10.0
 
@@ -42,7 +40,7 @@ def main() -> None:
     worst = float("inf")
     for name in sorted(BUILTIN_ROBOTS):
         robot = load_robot(name)
-        walk = straight_walk(robot, n_steps=8, step_length=0.05)
+        walk, _ = demo_walk(robot, "room", first_solution=True)
         for stab in ("off", "dcm"):
             params = SimulationParams(stabilizer=stab, keyframes=0)
             res, sim = simulate_trajectory(robot, walk.trajectory, params, com_zmp=walk.com_zmp,

@@ -94,3 +94,28 @@ def straight_walk(robot: Any, *, n_steps: int = 6, step_length: float = 0.04,
     traj = wb.solve(plan).trajectory
     return PlannedWalk(trajectory=traj, com_zmp={"time": plan.time, "com": plan.com, "zmp": plan.zmp},
                        phases=list(plan.phases), final_stance=np.array([x, 0.0]))
+
+
+def demo_walk(robot: Any, world_name: str = "room", *, first_solution: bool = False) -> tuple[PlannedWalk, Any]:
+    """The walk ``passo demo`` makes on a built-in world's demo route, and the world.
+
+    Goes through the pipeline's own stages (``plan_footsteps``, ``walk_footsteps``: footsteps,
+    pattern, whole body, retiming). ``first_solution`` stops the anytime footstep search at its
+    first solution, which makes the walk independent of the machine's speed.
+    """
+    from passo.pipeline import plan_footsteps, walk_footsteps
+    from passo.walking import WalkingParams
+    from passo.world import builtin_world_route, load_world
+
+    world = load_world(world_name)
+    floor_map = world.floor_map(resolution=0.02)
+    start, goal = builtin_world_route(world_name)
+    table = {"until_first_solution": True} if first_solution else {}
+    footsteps = plan_footsteps(floor_map, robot, start, goal, table)
+    outcome = walk_footsteps(robot, footsteps, WalkingParams(), floor_map=floor_map)
+    plan = outcome.plan
+    last = {side: np.asarray(f[:2], dtype=float) for side, f in zip(plan.sides, plan.footsteps, strict=True)}
+    walk = PlannedWalk(trajectory=outcome.body.trajectory,
+                       com_zmp={"time": plan.time, "com": plan.com, "zmp": plan.zmp},
+                       phases=list(plan.phases), final_stance=0.5 * (last["left"] + last["right"]))
+    return walk, world
