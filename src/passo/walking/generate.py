@@ -104,7 +104,7 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         time = _time_grid(phases[-1].t1, dt)
         com, vel, acc, zmp, zmp_ref = preview_pattern(phases, time, dt, z_c, horizon_s=params.preview_horizon,
                                                       q_e=params.preview_qe, r=params.preview_r,
-                                                      inward=params.zmp_inward)
+                                                      inward=float(params.zmp_inward or 0.0))
 
     n = len(time)
     slices = _slices(time, [p.t0 for p in phases])

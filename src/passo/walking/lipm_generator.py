@@ -65,8 +65,9 @@ def _target(support: np.ndarray, next_point: np.ndarray, t_sup: float, t_dbl: fl
 def _point(ph: Phase, inward: float, *, landing: bool = False) -> np.ndarray:
     """``(x, y, yaw)`` support point of a single support's stance foot (or its landing foot)."""
     side = ph.swing if landing else ph.support[0]
+    assert side is not None
     pose = ph.target if landing else ph.poses[side]
-    assert side is not None and pose is not None
+    assert pose is not None
     return np.r_[support_point(pose, side, inward), pose[3]]
 
 
@@ -302,7 +303,7 @@ def lipm_pattern(phases: list[Phase], soles: dict[str, np.ndarray], params: Walk
     lengths: list[float] = []
 
     # Start: rest → the initial state of the first primitive on the first support foot.
-    inward = params.zmp_inward
+    inward = float(params.zmp_inward or 0.0)
     xi_d = _dcm_targets(phases, t_c, inward)
     first = phases[singles[0]]
     p1 = _point(first, inward)

@@ -17,7 +17,7 @@ from passo.balance import sole_polygon_from_pose, support_polygon
 
 def place_sole(pose: np.ndarray, sole: np.ndarray) -> np.ndarray:
     """The sole polygon ``(K, 2)`` (around the sole centre) placed at ``pose = (x, y, z, yaw)``."""
-    return sole_polygon_from_pose(sole, pose)
+    return sole_polygon_from_pose(np.asarray(sole, dtype=float).tolist(), np.asarray(pose, dtype=float).tolist())
 
 
 def support_hull(poses: Sequence[np.ndarray], soles: Sequence[np.ndarray]) -> np.ndarray:

@@ -76,7 +76,7 @@ def footstep_arrays(plan: Any) -> tuple[list[str], np.ndarray]:
         if vals[2] is None:
             vals[2] = 0.0
         try:
-            pose = [float(v) for v in vals]
+            pose = [float(v) for v in vals]  # type: ignore[arg-type]  # None raises TypeError
         except (TypeError, ValueError) as e:
             raise WalkingError(f"footstep {i} needs numbers x, y, z, yaw; got {vals!r}") from e
         if not np.all(np.isfinite(pose)):
