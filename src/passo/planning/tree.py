@@ -144,6 +144,23 @@ class Tree:
         return [i for i in ids if self.parent[i] >= 0 and not self.checked[i]]
 
 
+def check_chain(validator: object, tree: Tree, todo: list[int]) -> list[int]:
+    """Check the parent edges of ``todo`` (ordered from the root outwards) in rounds of 1, 2,
+    4, … edges per batched call, stopping after the first round that finds an invalid edge
+    (as OMPL's lazy planners stop at the first invalid edge from the root). Valid edges are
+    marked checked; returns the invalid ones found (empty: the whole chain is valid)."""
+    k, width = 0, 1
+    while k < len(todo):
+        part = todo[k : k + width]
+        ok = validator.motions_valid(tree.x[tree.parent[part]], tree.x[part])  # type: ignore[attr-defined]
+        tree.checked[np.asarray(part)[ok]] = True
+        bad = [i for i, good in zip(part, ok) if not good]
+        if bad:
+            return bad
+        k, width = k + len(part), width * 2
+    return []
+
+
 def join_paths(a: np.ndarray, b_reversed: np.ndarray) -> np.ndarray:
     """Concatenate a start-tree path and a goal-tree path given goal-root first (reversed)."""
     return np.concatenate([a, b_reversed[::-1]])

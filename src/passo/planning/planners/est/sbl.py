@@ -3,8 +3,9 @@
 Two trees on a projection grid; a tree picks a cell with probability ``1 / |cell|`` (sparsely
 covered cells first) and a random motion in it, samples a state within ``range``, and adds it
 after checking only the state. When the new state's cell is occupied by the other tree, the
-bridge to a random motion there is added and both root paths are checked lazily — every
-unchecked edge in one batched call; an invalid edge is removed with its subtree.
+bridge to a random motion there is added and both root paths are checked lazily — from the
+roots outwards, 1, 2, 4, … unchecked edges per batched call; an invalid edge is removed with
+its subtree.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ import numpy as np
 from passo.planning.planner import Outcome, Planner, SolveContext, register_planner
 from passo.planning.planners.kpiece.grid import ProjectionGrid
 from passo.planning.planners.kpiece.kpiece1 import KPIECEOptions
-from passo.planning.tree import Tree, join_paths
+from passo.planning.tree import Tree, check_chain, join_paths
 
 
 @dataclass(frozen=True)
@@ -108,19 +108,12 @@ class BidirectionalKPIECE(Planner):
     def _validate(
         ctx: SolveContext, tree: Tree, grid: ProjectionGrid, cells: list[int], node: int
     ) -> bool:
-        ids = tree.path_ids(node)
-        todo = tree.unchecked_edges(ids)
-        if not todo:
-            return True
-        ok = ctx.validator.motions_valid(tree.x[tree.parent[todo]], tree.x[todo])
-        tree.checked[np.asarray(todo)[ok]] = True
-        good = True
-        for k, fine in zip(todo, ok):
-            if not fine and tree.alive[k]:
-                good = False
+        bad = check_chain(ctx.validator, tree, tree.unchecked_edges(tree.path_ids(node)))
+        for k in bad:
+            if tree.alive[k]:
                 for r in tree.remove_subtree(k):
                     grid.remove(r, cells[r])
-        return good
+        return not bad
 
 
 @register_planner

@@ -1,8 +1,9 @@
 """LBKPIECE1: lazy bidirectional KPIECE (OMPL; Şucan & Kavraki, WAFR 2008).
 
 As BKPIECE1, but a tree grows after checking only the new state; when the trees meet, the
-unchecked edges of both root paths are checked in one batched call and every invalid edge is
-removed with its subtree (and its cells' motions), as in Bohlin & Kavraki's lazy PRM.
+unchecked edges of both root paths are checked from the roots outwards, 1, 2, 4, … edges per
+batched call, and an invalid edge is removed with its subtree (and its cells' motions), as in
+Bohlin & Kavraki's lazy PRM.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """LazyRRT (OMPL's; after Bohlin & Kavraki's lazy evaluation, ICRA 2000).
 
 The tree grows without any validity check. When a node reaches the goal, the unchecked edges
-of its root path are validated — all in one batched call here (OMPL checks them one by one
-from the root) — and every invalid edge is removed with the subtree below it; the search goes
+of its root path are validated from the root outwards, 1, 2, 4, … edges per batched call
+(OMPL checks them one by one), and an invalid edge is removed with the subtree below it; the search goes
 on until a root-to-goal chain is valid.
 """
 
@@ -14,7 +14,7 @@ import numpy as np
 
 from passo.planning.planner import Outcome, Planner, SolveContext, register_planner
 from passo.planning.planners.rrt.rrt import RRTOptions
-from passo.planning.tree import Tree
+from passo.planning.tree import Tree, check_chain
 
 
 @dataclass(frozen=True)
@@ -24,14 +24,7 @@ class LazyRRTOptions(RRTOptions):
 
 def validate_chain(ctx: SolveContext, tree: Tree, ids: list[int]) -> bool:
     """Check the unchecked edges along ``ids``; remove the invalid ones' subtrees."""
-    todo = tree.unchecked_edges(ids)
-    if not todo:
-        return True
-    a = tree.x[tree.parent[todo]]
-    b = tree.x[todo]
-    ok = ctx.validator.motions_valid(a, b)
-    tree.checked[np.asarray(todo)[ok]] = True
-    bad = [i for i, good in zip(todo, ok) if not good]
+    bad = check_chain(ctx.validator, tree, tree.unchecked_edges(ids))
     for i in bad:
         if tree.alive[i]:
             tree.remove_subtree(i)
