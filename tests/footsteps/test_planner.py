@@ -213,3 +213,22 @@ def test_stance_connections_are_complete(forward, box_map, nao, nao_set, small_p
             ok = nao_set.reachable(nao, dx, dy, dt) & free
             want |= set(np.asarray(lat.encode(ix[ok], iy[ok], b[ok], 1 - side)).tolist())
         assert want == set(edges) and len(want) > 20
+
+
+def test_start_move_resumes_the_backward_search(small_box_map, nao, nao_set, small_params,
+                                                reference_dijkstra, exact_sole_free):
+    params = replace(small_params, forward_search=False, initial_epsilon=1.0)
+    planner = FootstepPlanner(small_box_map, nao, params, footstep_set=nao_set)
+    planner.plan(S_START, S_GOAL)
+    moved = (S_START[0] + 0.06, S_START[1] - 0.03, 0.2)
+    again = planner.replan(start_pose=moved)
+    assert planner.last_resumed
+    check_plan(again, small_box_map, nao, exact_sole_free, start=moved, goal=S_GOAL)
+    fresh = FootstepPlanner(small_box_map, nao, params, footstep_set=nao_set)
+    ref = fresh.plan(moved, S_GOAL)
+    assert again.cost == pytest.approx(ref.cost, rel=1e-9)
+    assert again.cost == pytest.approx(reference_dijkstra(fresh.build(moved, S_GOAL)), rel=1e-9)
+    assert again.expansions < ref.expansions
+    # A map change starts afresh.
+    planner.replan(floor_map=small_box_map)
+    assert not planner.last_resumed

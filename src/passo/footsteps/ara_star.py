@@ -45,6 +45,14 @@ class SearchGraph(Protocol):
         """``h`` of the root."""
         ...
 
+    def heuristic_of(self, ids: list[int]) -> list[float]:
+        """``h`` of states (needed to resume a search after the target moved)."""
+        ...
+
+    def target_links(self) -> dict[int, float]:
+        """States with an edge to the target, and its cost (needed to resume)."""
+        ...
+
 
 @dataclass(frozen=True)
 class Solution:
@@ -54,6 +62,22 @@ class Solution:
     cost: float
     time_s: float
     expansions: int
+
+
+@dataclass
+class SearchTree:
+    """What a search leaves behind: ``g``, ``h``, back pointers, OPEN and INCONS.
+
+    Rooted at the graph's root, it stays valid while the graph does; when only the *target*
+    moves (the start under a backward search, the goal under a forward one) the search can
+    resume from it (see :func:`ara_star`'s ``resume``), as AD* does after a start move.
+    """
+
+    g: dict[int, float]
+    h: dict[int, float]
+    bp: dict[int, int]
+    in_open: dict[int, float]
+    incons: set[int]
 
 
 @dataclass
@@ -67,6 +91,7 @@ class SearchResult:
     expansions: int
     time_s: float
     solutions: list[Solution] = field(default_factory=list)
+    tree: SearchTree | None = None
 
 
 @dataclass(frozen=True)
@@ -103,21 +128,39 @@ class ARAStarOptions:
 
 
 def ara_star(graph: SearchGraph, options: ARAStarOptions,
-             on_solution: Callable[[Solution], None] | None = None) -> SearchResult:
+             on_solution: Callable[[Solution], None] | None = None, *,
+             resume: SearchTree | None = None) -> SearchResult:
     """Run ARA* on ``graph`` (see :func:`_ara_star`); the cyclic garbage collector is paused
     meanwhile: the search allocates millions of small acyclic tuples, which would otherwise
-    trigger full collections over the growing heap again and again."""
+    trigger full collections over the growing heap again and again.
+
+    ``resume``: the tree of an earlier search on the same graph whose target has moved. Its
+    ``g`` values (costs from the root) still hold; the target is re-linked to every state
+    already reached, OPEN ∪ INCONS is re-keyed with the new heuristic and the search goes on
+    from there with ε reset to ``initial_epsilon``. It is consumed (mutated).
+    """
     enabled = gc.isenabled()
     gc.disable()
     try:
-        return _ara_star(graph, options, on_solution)
+        return _ara_star(graph, options, on_solution, resume)
     finally:
         if enabled:
             gc.enable()
 
 
+def _rekey(in_open: dict[int, float], h: dict[int, float], eps: float) -> list[tuple[float, float, float, int]]:
+    """OPEN as a heap keyed ``g + ε·h``: a sorted list is a valid heap, and numpy sorts fast."""
+    S = np.fromiter(in_open.keys(), dtype=np.int64, count=len(in_open))
+    G = np.fromiter(in_open.values(), dtype=float, count=len(in_open))
+    H = np.fromiter((h[s] for s in in_open), dtype=float, count=len(in_open))
+    F = G + eps * H
+    order = np.lexsort((S, G, H, F))
+    return list(zip(F[order].tolist(), H[order].tolist(), G[order].tolist(), S[order].tolist()))
+
+
 def _ara_star(graph: SearchGraph, options: ARAStarOptions,
-              on_solution: Callable[[Solution], None] | None = None) -> SearchResult:
+              on_solution: Callable[[Solution], None] | None = None,
+              resume: SearchTree | None = None) -> SearchResult:
     """Run ARA* on ``graph``; every improved solution goes to ``on_solution`` and the result.
 
     Returns:
@@ -128,12 +171,27 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
     deadline = t0 + options.time_limit
     root, target = graph.root, graph.target
     INF = math.inf
-    g: dict[int, float] = {root: 0.0}
-    h: dict[int, float] = {root: graph.heuristic_of_root(), target: 0.0}
-    bp: dict[int, int] = {}
     eps = float(options.initial_epsilon)
-    open_heap: list[tuple[float, float, float, int]] = [(eps * h[root], h[root], 0.0, root)]
-    in_open: dict[int, float] = {root: 0.0}  # states in OPEN, with their g when pushed
+    if resume is None:
+        g: dict[int, float] = {root: 0.0}
+        h: dict[int, float] = {root: graph.heuristic_of_root(), target: 0.0}
+        bp: dict[int, int] = {}
+        open_heap: list[tuple[float, float, float, int]] = [(eps * h[root], h[root], 0.0, root)]
+        in_open: dict[int, float] = {root: 0.0}  # states in OPEN, with their g when pushed
+    else:
+        g, h, bp = resume.g, resume.h, resume.bp
+        g.pop(target, None)
+        bp.pop(target, None)
+        for s, c in graph.target_links().items():
+            gs = g.get(s)
+            if gs is not None and gs + c < g.get(target, INF):
+                g[target] = gs + c
+                bp[target] = s
+        in_open = {s: g[s] for s in (set(resume.in_open) | resume.incons) if s != target}
+        ids = list(in_open)
+        h.update(zip(ids, graph.heuristic_of(ids)))
+        h[target] = 0.0
+        open_heap = _rekey(in_open, h, eps)
     incons: set[int] = set()
     solutions: list[Solution] = []
     expansions = 0
@@ -161,6 +219,9 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
             expansions += 1
             if not expansions & 63 and perf() > deadline:
                 timed_out = True
+                in_open[s] = gs  # not expanded after all: it stays in OPEN for a resumption
+                closed.discard(s)
+                heappush(open_heap, (f, h[s], gs, s))
                 break
             ids, costs, hs = expand(s)
             for n, c, hn in zip(ids, costs, hs):
@@ -189,16 +250,10 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
-        # OPEN ∪ INCONS re-keyed: a sorted list is a valid heap, and numpy sorts it fast.
         for s in incons:
             in_open[s] = g[s]
         incons = set()
-        S = np.fromiter(in_open.keys(), dtype=np.int64, count=len(in_open))
-        G = np.fromiter(in_open.values(), dtype=float, count=len(in_open))
-        H = np.fromiter((h[s] for s in in_open), dtype=float, count=len(in_open))
-        F = G + eps * H
-        order = np.lexsort((S, G, H, F))
-        open_heap = list(zip(F[order].tolist(), H[order].tolist(), G[order].tolist(), S[order].tolist()))
+        open_heap = _rekey(in_open, h, eps)
 
     if g.get(target, INF) < INF:
         path = [target]
@@ -206,5 +261,7 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
             path.append(bp[path[-1]])
         path.reverse()
         last = solutions[-1] if solutions else Solution(eps, g[target], perf() - t0, expansions)
-        return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions)
-    return SearchResult(status, [], INF, eps, expansions, perf() - t0, solutions)
+        tree = SearchTree(g, h, bp, in_open, incons)
+        return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions, tree)
+    return SearchResult(status, [], INF, eps, expansions, perf() - t0, solutions,
+                        SearchTree(g, h, bp, in_open, incons))

@@ -241,6 +241,24 @@ class FootstepGraph:
             ok[t] = res
             cache.update(zip(keys[t].tolist(), res.tolist()))
 
+    def heuristic_of(self, ids: list[int]) -> list[float]:
+        """``h`` of states (lattice ids; the virtual root and target too)."""
+        a = np.asarray(ids, dtype=np.int64)
+        out = np.zeros(len(a))
+        lat = a >= 0
+        if lat.any():
+            ix, iy, b, _ = self.lattice.decode_array(a[lat])
+            out[lat] = self.heuristic.at_cells(ix, iy, b)
+        out[a == self.root] = self.heuristic_of_root()
+        return out.tolist()
+
+    def target_links(self) -> dict[int, float]:
+        """States with an edge into the target (search direction), with the edge cost."""
+        links = dict(self.goal_edges if self.forward else self.start_edges)
+        if self.direct is not None:
+            links[self.root] = self.direct[0]
+        return links
+
     def _expand_virtual(self, s: int) -> tuple[list[int], list[float], list[float]]:
         edges = self.start_edges if s == START else self.goal_edges
         if s != self.root:

@@ -7,10 +7,11 @@ distance or a 2D path. Defaults are the anchor's (``footstep_planner``'s plannin
 backward search, ε₀ = 8, 7 s, path-cost heuristic, recursive check, 0.01 m cells, 64 angle
 bins, step cost 0.05).
 
-Replanning (:meth:`FootstepPlanner.replan`) keeps the lattice and step tables, and the
-heuristic whenever its target stance and the map are unchanged (the start moved under a
-forward search, or the goal under a backward one); after a map change it recomputes the sole
-distances and the heuristic, so the new plan avoids what appeared.
+Replanning (:meth:`FootstepPlanner.replan`) keeps the lattice, the step tables and the
+sole-check cache; when only the search's target stance moved (the start under the default
+backward search) it resumes the previous search tree, AD*-style; the heuristic is kept whenever
+its own target and the map are unchanged; after a map change it recomputes the sole distances,
+the cache and the heuristic and searches afresh, so the new plan avoids what appeared.
 """
 
 from __future__ import annotations
@@ -143,6 +144,9 @@ class FootstepPlanner:
         self.last_result: SearchResult | None = None
         self._last_poses: tuple[Any, Any] | None = None
         self.last_build_time_s = 0.0
+        self.last_resumed = False
+        self._tree: Any = None
+        self._tree_root: Any = None
 
     # --- inputs ------------------------------------------------------------------------------
 
@@ -232,13 +236,20 @@ class FootstepPlanner:
         Raises:
             InvalidArgument, OutOfBounds, StartInCollision, GoalInCollision, Unreachable.
         """
+        return self._plan(start_pose, goal_pose, on_solution, resume=False)
+
+    def _plan(self, start_pose: Any, goal_pose: Any, on_solution: Any, *, resume: bool) -> FootstepPlan:
         t0 = time.perf_counter()
         graph = self.build(start_pose, goal_pose)
+        root_feet = graph.start if self.params.forward_search else graph.goal
+        tree = self._tree if resume and self._tree is not None and self._tree_root == root_feet else None
+        self.last_resumed = tree is not None
         self._last_poses = (start_pose, goal_pose)
         t_build = time.perf_counter() - t0
         opts = self.params.search_options()
         opts = replace(opts, time_limit=max(1e-3, opts.time_limit - t_build))
-        result = ara_star(graph, opts, on_solution)
+        result = ara_star(graph, opts, on_solution, resume=tree)
+        self._tree, self._tree_root = result.tree, root_feet
         # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.
         result.time_s += t_build
         result.solutions = [replace(s, time_s=s.time_s + t_build) for s in result.solutions]
@@ -250,11 +261,19 @@ class FootstepPlanner:
                on_solution: Any = None) -> FootstepPlan:
         """Plan again after the start/goal moved or the map changed (same extent and cells).
 
+        When the map is unchanged and only the search's target stance moved (the start under
+        the default backward search, the goal under a forward one), the previous search tree
+        is resumed (AD*-style): every cost-to-root found so far stays, the new target is linked
+        to the states already reached, and the search continues from OPEN with the new
+        heuristic. ``last_resumed`` says whether that happened. After a map change the sole
+        distances, cache and heuristic are rebuilt and the search starts afresh.
+
         Raises:
             InvalidArgument: Without a previous plan, or with a map of another shape.
         """
         if self._last_poses is None:
             raise InvalidArgument("replan needs a previous plan; call plan(start, goal) first")
+        resume = floor_map is None
         if floor_map is not None:
             same = (tuple(floor_map.shape) == tuple(self.floor_map.shape)
                     and float(floor_map.resolution) == float(self.floor_map.resolution)
@@ -266,9 +285,10 @@ class FootstepPlanner:
             self.checker.set_distance(np.asarray(floor_map.distance, dtype=float))
             self.checker.height = np.asarray(floor_map.height, dtype=float)
             self._heuristic_cache = {}
+            self._tree = None
         s, g = self._last_poses
-        return self.plan(start_pose if start_pose is not None else s,
-                         goal_pose if goal_pose is not None else g, on_solution=on_solution)
+        return self._plan(start_pose if start_pose is not None else s,
+                          goal_pose if goal_pose is not None else g, on_solution, resume=resume)
 
     def _to_plan(self, graph: FootstepGraph, result: SearchResult) -> FootstepPlan:
         feet = {side: {"frame": self.spec.frames[side], "sole": self.spec.sole_polygon.tolist()}
