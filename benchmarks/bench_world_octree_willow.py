@@ -8,6 +8,9 @@ very same voxel centres (one C++ call, lazy inner-node updates, then ``updateInn
 — against passo's octree construction (the ``.bt`` stream built in numpy, read by
 ``readBinary``). Both trees are compared: they must serialize to identical bytes.
 
+The CPU time of the process is printed beside the wall time: on a machine shared with other
+jobs it is the better estimate of the wall time on an idle one (the work is single-threaded).
+
 Run: ``.venv/bin/python benchmarks/bench_world_octree_willow.py [--resolutions 0.05,0.02]``.
 """
 
@@ -34,27 +37,28 @@ from passo.world.octree import OccupancyOctree
 from passo.world.voxelize import voxelize_surface
 set_quiet(True)
 r = float(sys.argv[1]); mesh_path = sys.argv[2]; anchor = sys.argv[3] == "1"
-t0 = time.perf_counter()
+t0 = time.perf_counter(); c0 = time.process_time()
 mesh = load_mesh(mesh_path)
 t1 = time.perf_counter()
 keys = voxelize_surface(mesh.triangles, r, unique=False)
-t2 = time.perf_counter()
+t2 = time.perf_counter(); c2 = time.process_time()
 octree = OccupancyOctree.from_voxels(keys, r)
-t3 = time.perf_counter()
+t3 = time.perf_counter(); c3 = time.process_time()
 out = Path(tempfile.mkdtemp()) / "willow.bt"
 octree.write(out)
-t4 = time.perf_counter()
+t4 = time.perf_counter(); c4 = time.process_time()
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 res = {"r": r, "load_s": t1 - t0, "voxelize_s": t2 - t1, "octree_s": t3 - t2, "write_s": t4 - t3,
-       "total_s": t4 - t0, "peak_rss_bytes": rss, "raw_voxels": int(len(keys)),
+       "total_s": t4 - t0, "cpu_s": c4 - c0, "octree_cpu_s": c3 - c2, "peak_rss_bytes": rss, "raw_voxels": int(len(keys)),
        "leaves": int(octree.tree.getNumLeafNodes()), "bt_bytes": out.stat().st_size}
 if anchor:
     uniq = np.unique(keys, axis=0)
     ref = octomap.OcTree(r)
-    ta = time.perf_counter()
+    ta = time.perf_counter(); ca = time.process_time()
     ref.updateNodes((uniq + 0.5) * r, 1000.0, lazy_eval=True)
     ref.updateInnerOccupancy()
     res["anchor_updateNodes_s"] = time.perf_counter() - ta
+    res["anchor_cpu_s"] = time.process_time() - ca
     res["identical_bytes"] = bytes(ref.writeBinary()) == octree.to_bytes()
 print(json.dumps(res))
 """
@@ -77,7 +81,7 @@ def main() -> None:
         print(f"  load {m['load_s']:.2f} s, voxelize {m['voxelize_s']:.2f} s ({m['raw_voxels']:,} raw voxels), "
               f"octree {m['octree_s']:.2f} s ({m['leaves']:,} leaves), write {m['write_s']:.2f} s "
               f"({m['bt_bytes'] / 2**20:.1f} MiB)")
-        line = f"  total {m['total_s']:.2f} s"
+        line = f"  total {m['total_s']:.2f} s wall ({m['cpu_s']:.2f} s CPU of this process)"
         if target:
             line += f"  target ≤ {target:g} s  ratio target/measured {target / m['total_s']:.2f}"
         print(line)
@@ -87,9 +91,10 @@ def main() -> None:
             line += f"  target ≤ {TARGET_RSS_GB:g} GB  ratio {TARGET_RSS_GB / gb:.2f}"
         print(line)
         if "anchor_updateNodes_s" in m:
-            print(f"  anchor: octomap updateNodes of the same voxels {m['anchor_updateNodes_s']:.2f} s vs "
-                  f"passo's octree build {m['octree_s']:.2f} s → {m['anchor_updateNodes_s'] / m['octree_s']:.1f}× "
-                  f"faster; identical .bt bytes: {m['identical_bytes']}")
+            print(f"  anchor: octomap updateNodes of the same voxels (deduplicated and sorted first, not "
+                  f"timed) {m['anchor_updateNodes_s']:.2f} s wall / {m['anchor_cpu_s']:.2f} s CPU vs passo's "
+                  f"octree build {m['octree_s']:.2f} s / {m['octree_cpu_s']:.2f} s CPU → "
+                  f"{m['anchor_cpu_s'] / m['octree_cpu_s']:.2f}× (CPU); identical .bt bytes: {m['identical_bytes']}")
 
 
 if __name__ == "__main__":
