@@ -21,7 +21,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from passo.collision import MovingObjectsScene, brute_force_pairs
+from passo.collision import METHODS, MovingObjectsScene, brute_force_pairs
 
 TARGET_FPS = 1000.0
 ICOLLIDE_1995_FPS = 20.0
@@ -60,6 +60,34 @@ def motion(n: int, rng: np.random.Generator, speed: float, spin: float):
         p = np.clip(p, 0, 1)
         R = R @ W
         yield R, p
+
+
+class _ManagerScene:
+    """A coal manager driven like ``MovingObjectsScene(method=…)``, for managers it leaves out."""
+
+    def __init__(self, shapes: list, mgr) -> None:
+        self.mgr, self.shapes = mgr, shapes
+        self.objs = [coal.CollisionObject(s, coal.Transform3s()) for s in shapes]
+        for o in self.objs:
+            mgr.registerObject(o)
+        mgr.setup()
+        self.index = {s.id(): k for k, s in enumerate(shapes)}
+        self.pairs = np.zeros((0, 2), dtype=np.int64)
+
+    def update(self, R: np.ndarray, p: np.ndarray) -> None:
+        for o, Ri, pi in zip(self.objs, R, p, strict=True):
+            o.setTransform(coal.Transform3s(Ri, pi))
+            o.computeAABB()
+        self.mgr.update()
+        cb = coal.CollisionCallBackDefault()
+        cb.data.request.num_max_contacts = 1 << 20
+        self.mgr.collide(cb)
+        got = {tuple(sorted((self.index[c.o1.id()], self.index[c.o2.id()])))
+               for c in cb.data.result.getContacts()}
+        self.pairs = np.array(sorted(got), dtype=np.int64).reshape(-1, 2)
+
+    def colliding_pairs(self) -> np.ndarray:
+        return self.pairs
 
 
 def main() -> None:
@@ -104,18 +132,27 @@ def main() -> None:
 
     # anchor: coal's managers, same motion, a shorter run each, checked against the scene
     best = 0.0
-    for method in ("DynamicAABBTree", "DynamicAABBTreeArray", "SaP"):
-        mgr = MovingObjectsScene(shapes, method=method)
+    import coal as _coal
+
+    for method in ("DynamicAABBTree", "SaP", "DynamicAABBTreeArray"):
+        if method in METHODS:
+            mgr = MovingObjectsScene(shapes, method=method)
+        else:  # not offered by the scene (it misses pairs): measured here for the record
+            mgr = _ManagerScene(shapes, getattr(_coal, method + "CollisionManager")())
         nf = 20
         seq = [next(frames) for _ in range(nf)]
         t0 = time.perf_counter()
         for R, p in seq:
             mgr.update(R, p)
         mfps = nf / (time.perf_counter() - t0)
-        scene.update(*seq[-1])
-        assert np.array_equal(mgr.colliding_pairs(), scene.colliding_pairs())
-        best = max(best, mfps)
-        print(f"coal {method}: {mfps:.0f} frames/s")
+        want = brute_force_pairs(shapes, *seq[-1])
+        got = {tuple(x) for x in mgr.colliding_pairs().tolist()}
+        truth = {tuple(x) for x in want.tolist()}
+        note = "pairs equal brute force" if got == truth else (
+            f"WRONG: {len(truth - got)} pairs missed, {len(got - truth)} extra vs brute force")
+        if got == truth:
+            best = max(best, mfps)
+        print(f"coal {method}: {mfps:.0f} frames/s ({note} on its last frame)")
     print(f"RESULT frames/s {fps:.0f}; target {TARGET_FPS:.0f} (ratio {fps / TARGET_FPS:.2f}); "
           f"I-COLLIDE 1995 {ICOLLIDE_1995_FPS:.0f} (x{fps / ICOLLIDE_1995_FPS:.1f}); "
           f"best coal manager {best:.0f} (x{fps / best:.2f})")

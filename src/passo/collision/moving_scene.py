@@ -16,7 +16,7 @@ frames. :class:`MovingObjectsScene` does both:
   go to coal (``coal.collide``, GJK/EPA), which also hands back the new witness: the
   direction between the closest points, or the contact point. Every answer is therefore exact.
 * ``method`` = the name of a coal broad-phase manager (``"DynamicAABBTree"``, ``"SaP"``,
-  ``"SSaP"``, ``"IntervalTree"``, ``"DynamicAABBTreeArray"``, ``"Naive"``): the objects are
+  ``"SSaP"``, ``"IntervalTree"``, ``"Naive"``): the objects are
   coal ``CollisionObject`` s in that manager, moved one by one from Python, and the manager runs
   broad and narrow phase in C++ (``CollisionCallBackDefault``). The benchmark
   (``benchmarks/bench_collision_nbody.py``) compares them.
@@ -35,9 +35,10 @@ import numpy as np
 
 from passo.errors import InvalidArgument
 
+# coal 3.0.3's DynamicAABBTreeArrayCollisionManager missed colliding pairs among 1,000 moving
+# objects in our benchmark (189 of ~200 in one frame), so it is not offered.
 MANAGERS = {
     "DynamicAABBTree": "DynamicAABBTreeCollisionManager",
-    "DynamicAABBTreeArray": "DynamicAABBTreeArrayCollisionManager",
     "SaP": "SaPCollisionManager",
     "SSaP": "SSaPCollisionManager",
     "IntervalTree": "IntervalTreeCollisionManager",
