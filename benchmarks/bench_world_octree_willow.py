@@ -34,7 +34,7 @@ import numpy as np, octomap
 from passo.progress import set_quiet
 from passo.world.mesh_io import load_mesh
 from passo.world.octree import OccupancyOctree
-from passo.world.voxelize import voxelize_surface
+from passo.world.voxelize import unique_voxels, voxelize_surface
 set_quiet(True)
 r = float(sys.argv[1]); mesh_path = sys.argv[2]; anchor = sys.argv[3] == "1"
 t0 = time.perf_counter(); c0 = time.process_time()
@@ -52,7 +52,7 @@ res = {"r": r, "load_s": t1 - t0, "voxelize_s": t2 - t1, "octree_s": t3 - t2, "w
        "total_s": t4 - t0, "cpu_s": c4 - c0, "octree_cpu_s": c3 - c2, "peak_rss_bytes": rss, "raw_voxels": int(len(keys)),
        "leaves": int(octree.tree.getNumLeafNodes()), "bt_bytes": out.stat().st_size}
 if anchor:
-    uniq = np.unique(keys, axis=0)
+    uniq = unique_voxels(keys)
     ref = octomap.OcTree(r)
     ta = time.perf_counter(); ca = time.process_time()
     ref.updateNodes((uniq + 0.5) * r, 1000.0, lazy_eval=True)
