@@ -1,7 +1,7 @@
 """The whole thing: passo's default limb set-up against OMPL with the exact check.
 
 passo's default: batched sphere checks while planning (exact check only for the states the
-spheres flag, and for calls of fewer than 8 states; the spheres on the robot reduced to the
+spheres flag, and for calls of fewer than 32 states; the spheres on the robot reduced to the
 group with pinocchio's buildReducedModel), only the link pairs that can change
 while the group moves, then the exact re-check of the final path at 2× finer resolution.
 OMPL: its planner with the plain exact pinocchio + coal check of the whole robot written in

@@ -187,7 +187,7 @@ class LimbSetup:
         acm: Any = None,
         floor_z: float | None = 0.0,
         margin: float = 0.005,
-        sphere_min_batch: int = 8,
+        sphere_min_batch: int = 32,
     ) -> None:
         from passo.collision import RobotCollisionChecker, SphereCollisionChecker
 
