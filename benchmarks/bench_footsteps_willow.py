@@ -85,6 +85,26 @@ def main() -> None:
               f"(set-up {build:.2f} s wall), {rate:,.0f} expansions per CPU second; after the "
               f"{ANCHOR_BUDGET_S:g} s budget: {p.status}, ε {p.epsilon:g}, cost {p.cost:.2f}, "
               f"{p.steps} steps, {p.expansions} expansions")
+    # Replanning after the start moved 1.5 m along the plan: resumed tree vs a fresh search.
+    planner = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(until_first_solution=True),
+                              footstep_set=nao_footstep_set())
+    plan = planner.plan(START, GOAL)
+    if plan.found:
+        k = next(i for i, f in enumerate(plan.footsteps)
+                 if (f.x - START[0]) ** 2 + (f.y - START[1]) ** 2 > 1.5**2)
+        a, b = plan.footsteps[k], plan.footsteps[k + 1]
+        moved = (0.5 * (a.x + b.x), 0.5 * (a.y + b.y), a.yaw)
+        c0 = time.process_time()
+        again = planner.replan(start_pose=moved)
+        c_resumed = time.process_time() - c0
+        fresh = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(until_first_solution=True),
+                                footstep_set=nao_footstep_set())
+        c0 = time.process_time()
+        ref = fresh.plan(moved, GOAL)
+        c_fresh = time.process_time() - c0
+        print(f"start moved 1.5 m along the plan: resumed search {c_resumed:.2f} s CPU, "
+              f"{again.expansions} expansions, cost {again.cost:.2f} (resumed: {planner.last_resumed}); "
+              f"fresh search {c_fresh:.2f} s CPU, {ref.expansions} expansions, cost {ref.cost:.2f}")
     first = rows["passo (anchor config defaults)"]
     print(f"target first solution ≤ {TARGET_S:g} s: {first:.2f} s CPU (ratio {first / TARGET_S:.2f}); "
           f"ratio to the anchor's default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.3f}; "

@@ -130,7 +130,7 @@ class FootstepGraph:
                                                         bins, indexing="ij"))
             keep = lat.inside(ix, iy)
             ix, iy, b = ix[keep], iy[keep], b[keep]
-            x, y, t = lat.pose(ix, iy, b)
+            x, y, t = (np.asarray(v, dtype=float) for v in lat.pose(ix, iy, b))
             cand_side = 1 - side
             if first:  # stance = start foot `side`, swing = candidate of the other side
                 dx, dy, dt = relative_step(foot[:3], (x, y, t), cand_side)
@@ -139,7 +139,8 @@ class FootstepGraph:
             ok = self.fset.reachable(self.spec, dx, dy, dt)
             if not ok.any():
                 continue
-            ix, iy, b, x, y, t, dx, dy, dt = (v[ok] for v in (ix, iy, b, x, y, t, dx, dy, dt))
+            ix, iy, b = ix[ok], iy[ok], b[ok]
+            x, y, t, dx, dy, dt = x[ok], y[ok], t[ok], dx[ok], dy[ok], dt[ok]
             ok = self.checker.free(x, y, t)
             z = np.zeros(len(x))
             if self.three_d:

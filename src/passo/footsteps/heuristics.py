@@ -150,8 +150,8 @@ class Heuristic:
         d = np.abs((yaw - self.target_yaw + math.pi) % (2 * math.pi) - math.pi)
         return np.ceil(d / self.max_turn - 1e-9) * self.min_step_cost
 
-    def bind(self, x_centres: NDArray[np.float64], y_centres: NDArray[np.float64],
-             bin_yaws: NDArray[np.float64] | None = None) -> None:
+    def bind(self, x_centres: NDArray[Any], y_centres: NDArray[Any],
+             bin_yaws: NDArray[Any] | None = None) -> None:
         """Precompute lookups for a lattice whose cell centres are ``x_centres`` × ``y_centres``.
 
         After this :meth:`at_cells` evaluates ``h`` from lattice indices with a handful of
