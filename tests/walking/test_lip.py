@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -114,3 +116,23 @@ def test_best_support_point_with_double_support_minimizes_the_cost() -> None:
     best = minimize_scalar(lambda z: _cost(z, xi, vi, xd, vd, ts, td, pp, 10.0, 1.0), bounds=(-0.2, 0.2),
                            method="bounded", options={"xatol": 1e-9})
     assert p == pytest.approx(best.x, abs=1e-6)
+
+
+def test_footsteps_from_walking_parameters_follow_9_19_to_9_21() -> None:
+    from passo.walking import WalkingParams, footsteps_from_parameters, generate
+
+    table = [(0.0, 0.2, 0.0), (0.3, 0.2, 0.0), (0.3, 0.2, 0.0), (0.3, 0.2, 0.2), (0.3, 0.2, 0.2)]
+    fs = footsteps_from_parameters(table)
+    assert [f["side"] for f in fs] == ["right", "left", "right", "left", "right", "left", "right"]
+    xy = np.array([[f["x"], f["y"]] for f in fs])
+    assert xy[2] == pytest.approx([0.3, -0.1]) and xy[3] == pytest.approx([0.6, 0.1])
+    # each step is the stride rotated by the accumulated turn, from the previous foot
+    theta = 0.2
+    expect = xy[3] + np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]]) @ [0.3, -0.2]
+    assert xy[4] == pytest.approx(expect)
+    assert np.hypot(*(xy[-1] - xy[-2])) == pytest.approx(0.2)  # the closing step lands beside
+    # Kajita's human-sized example walks: an HRP-sized stand-in spec (sole 0.2 × 0.1 m)
+    sole = np.array([[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]])
+    spec = SimpleNamespace(legs={s: SimpleNamespace(sole=sole) for s in ("left", "right")}, leg_length=0.8)
+    plan = generate(fs, spec, WalkingParams(single_support=0.8), com_height=0.8)
+    assert plan.zmp_margins().min() >= 0.01 - 1e-6

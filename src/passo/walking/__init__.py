@@ -34,6 +34,7 @@ from passo.walking.lip import (
 from passo.walking.params import GENERATOR_NAMES, WalkingParams
 from passo.walking.swing import apex_height, swing_trajectory
 from passo.walking.timeline import LEFT, RIGHT, Phase, build_timeline, footstep_arrays
+from passo.walking.walking_parameters import footsteps_from_parameters
 from passo.walking.whole_body import WholeBodyIK, WholeBodyResult
 from passo.walking.zmp_correction import correct_multibody_zmp
 
@@ -59,6 +60,7 @@ __all__ = [
     "finite_differences",
     "foot_placement",
     "footstep_arrays",
+    "footsteps_from_parameters",
     "generate",
     "lip_state",
     "modified_foot_placement",
