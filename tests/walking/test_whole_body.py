@@ -69,3 +69,14 @@ def test_step_the_leg_cannot_reach_is_named(robots) -> None:
     plan = generate(steps, spec, WalkingParams(), com_height=wb.default_com_height())
     with pytest.raises(WalkingError, match=r"step 3 \(left foot to x=0\.4"):
         wb.solve(plan)
+
+
+def test_thesis_walk_without_double_support_keeps_the_multibody_zmp_inside(robots) -> None:
+    robot = robots["passo-mini"]
+    spec = robot.humanoid
+    params = WalkingParams(generator="lipm", double_support=0.0, single_support=0.6)
+    wb = WholeBodyIK(robot, params)
+    steps = walk_footsteps(4, 0.8 * spec.step_limits.max_forward, spec.foot_separation, 0.1)
+    plan = generate(steps, spec, params, com_height=wb.default_com_height())
+    zc = check_zmp(robot, plan, wb.solve(plan).q)
+    assert zc.fraction_outside == 0.0 and zc.min_margin >= 0.005

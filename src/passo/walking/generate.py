@@ -113,8 +113,14 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     step = np.empty(n, dtype=np.int64)
     floor_knots_t, floor_knots_z = [], []
     apexes = []
+    previous = None
     for m, ph in zip(slices, phases, strict=True):
         support[m] = support_mask(ph.support)
+        if previous == "single" and ph.kind == "single" and m.stop > m.start:
+            # no double support (the thesis' instantaneous exchange): at the exchange tick
+            # the landing foot is down and the other not yet lifted
+            support[m.start] = support_mask(SIDES)
+        previous = ph.kind
         step[m] = ph.step
         for s in SIDES:
             feet[s][m] = ph.poses[s]
