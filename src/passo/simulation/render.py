@@ -58,14 +58,16 @@ def render_frames(sim: SimModel, keyframes: Sequence[tuple[float, np.ndarray]], 
         rect = mujoco.MjrRect(0, 0, width, height)
         cam = mujoco.MjvCamera()
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-        cam.azimuth, cam.elevation = 135.0, -18.0
+        cam.azimuth, cam.elevation = 135.0, -28.0
         frames = []
+        height_m: float | None = None
         for _, qpos in keyframes:
             d.qpos[:] = qpos
             mujoco.mj_forward(m, d)
             base = d.xpos[sim.root_body]
             floor = min(float(d.site_xpos[i][2]) for i in sim.sole_sites.values())
-            height_m = max(float(base[2]) - floor, 0.05)
+            if height_m is None:  # the base height of the first (standing) frame sets the framing
+                height_m = max(float(base[2]) - floor, 0.05)
             cam.lookat[:] = [base[0], base[1], floor + 0.6 * height_m]
             cam.distance = 5.0 * height_m
             mujoco.mjv_updateScene(m, d, option, perturb, cam, mujoco.mjtCatBit.mjCAT_ALL, scene)

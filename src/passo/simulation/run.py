@@ -208,7 +208,11 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
                                     or h < params.fall_height_fraction * plan_h[i]):
                 fell_at = tau
                 stop_step = min(n_steps, step + int(AFTER_FALL_S / dt))
-                key_times = {s for s in key_times if s < step} | on_ticks(np.linspace(step, stop_step - 1, 2))
+                if params.keyframes > 0:  # show the fall: now, and where it ends
+                    if step not in key_times:
+                        keyframes.append((step * dt, d.qpos.copy()))
+                    last = ((stop_step - 1) // k) * k
+                    key_times = {s for s in key_times if s < step} | ({last} if last > step else set())
         n = min(k, stop_step - step)
         mujoco.mj_step(m, d, n)
         step += n

@@ -21,6 +21,7 @@ from passo.simulation.params import SimulationParams
 
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
+OBSTACLE_RGBA = [0.62, 0.55, 0.47, 0.55]  # see-through, so furniture does not hide the robot
 
 
 def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50.0) -> None:
@@ -63,7 +64,7 @@ def add_boxes(spec: mujoco.MjSpec, boxes: np.ndarray, params: SimulationParams, 
     for i, b in enumerate(boxes[keep]):
         spec.worldbody.add_geom(
             name=f"passo_box_{i}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=b[:3].tolist(),
-            size=(b[3:] / 2).tolist(), rgba=[0.55, 0.5, 0.45, 1.0],
+            size=(b[3:] / 2).tolist(), rgba=OBSTACLE_RGBA,
             friction=list(params.friction), solref=list(params.solref), solimp=list(params.solimp),
             contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
         )
@@ -129,7 +130,7 @@ def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: Simulati
         name = f"passo_piece_{n}"
         spec.add_mesh(name=name, uservert=pts.reshape(-1).tolist())
         spec.worldbody.add_geom(
-            name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name, rgba=[0.55, 0.5, 0.45, 1.0],
+            name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name, rgba=OBSTACLE_RGBA,
             friction=list(params.friction), solref=list(params.solref), solimp=list(params.solimp),
             contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
         )
