@@ -14,18 +14,30 @@ def clutter(robot) -> BoxWorld:
     """A floor and blocks placed where the robot's limbs reach (sized by its height)."""
     h = robot.humanoid.height if getattr(robot, "humanoid", None) else 0.5
     return BoxWorld(np.array([
-        box([-1, -1, -0.04], [1, 1, 0]),
-        box([0.22 * h, -1, 0], [0.5 * h, 1, 0.35 * h]),  # knee-high block in front
+        box([-0.8 * h, -0.8 * h, -0.04], [0.8 * h, 0.8 * h, 0]),
+        box([0.22 * h, -0.8 * h, 0], [0.5 * h, 0.8 * h, 0.35 * h]),  # knee-high block in front
         box([-0.3 * h, 0.36 * h, 0.45 * h], [0.2 * h, 0.6 * h, 0.65 * h]),  # shelf at the left arm
-        box([-0.5 * h, -1, 0.0], [-0.3 * h, 1, 1.2 * h]),  # wall behind
+        box([-0.5 * h, -0.8 * h, 0.0], [-0.3 * h, 0.8 * h, 1.2 * h]),  # wall behind
     ]), resolution=0.01 if h < 0.6 else 0.02)
 
 
+_CHECKERS: dict = {}
+
+
+def _checkers(robot, refine_boxes):
+    """The exact and the sphere checker of a robot in its clutter, built once per module."""
+    key = (robot.name, refine_boxes)
+    if key not in _CHECKERS:
+        world = clutter(robot)
+        exact = RobotCollisionChecker(robot, world, floor_z=0.0)
+        assert exact.is_free(robot.q_standing), exact.check(robot.q_standing)
+        _CHECKERS[key] = exact, SphereCollisionChecker(robot, world, floor_z=0.0,
+                                                       refine_boxes=refine_boxes)
+    return _CHECKERS[key]
+
+
 def _no_misses(robot, joints, n, seed, refine_boxes=True, spread=None, move_base=True):
-    world = clutter(robot)
-    exact = RobotCollisionChecker(robot, world, floor_z=0.0)
-    assert exact.is_free(robot.q_standing), exact.check(robot.q_standing)
-    fast = SphereCollisionChecker(robot, world, floor_z=0.0, refine_boxes=refine_boxes)
+    exact, fast = _checkers(robot, refine_boxes)
     rng = np.random.default_rng(seed)
     Q = random_joint_configs(robot, n, rng, joints, spread)
     if move_base:
