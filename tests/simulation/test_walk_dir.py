@@ -108,3 +108,37 @@ def test_cli_simulate_prints_the_verdict(tmp_path: Path, mini) -> None:
     verdict = json.loads(out.stdout)
     assert verdict["fell"] is False and verdict["stabilizer"] == "zmp"
     assert json.loads((d / "sim.json").read_text())["params"]["hold_time"] == 0.2
+
+
+def test_robot_mujoco_rejects_exits_2_with_one_line(tmp_path: Path, capsys) -> None:
+    """A walk directory whose URDF has a moving link without mass: MuJoCo refuses to compile it."""
+    from tests.simulation.conftest import make_testbot_urdf
+
+    urdf = tmp_path / "massless.urdf"
+    urdf.write_text(make_testbot_urdf(massless_link=True))
+    robot = load_robot(urdf)
+    d = write_walk_dir(tmp_path / "walk", robot, duration=0.2)
+    before = sorted(p.name for p in d.iterdir())
+    assert main(["simulate", str(d), "--no-render"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len([line for line in err if "error" in line]) == 1
+    assert "MuJoCo cannot compile" in err[-1] and "mass" in err[-1]
+    assert sorted(p.name for p in d.iterdir()) == before
+
+
+def test_world_named_in_the_summary_is_loaded(tmp_path: Path, mini) -> None:
+    from passo.world import builtin_world_route
+
+    d = write_walk_dir(tmp_path / "walk", mini, duration=0.3)
+    start, _ = builtin_world_route("room")
+    traj = JointTrajectory.from_csv(d / "trajectory.csv")
+    traj.base[:] = mini.q_from(start, {})[:7]
+    traj.to_csv(d / "trajectory.csv")
+    summary = json.loads((d / "summary.json").read_text())
+    summary["world"] = {"source": "room"}
+    (d / "summary.json").write_text(json.dumps(summary))
+    (d / "footsteps.json").unlink()  # the planned final stance then comes from the trajectory
+    res = simulate_walk_dir(d, SimulationParams(keyframes=0))
+    sim = json.loads((d / "sim.json").read_text())
+    assert sim["world_obstacles"]["obstacles"] == "mesh" and sim["world_obstacles"]["count"] > 0
+    assert not res.fell and res.goal_error_m < 0.005
