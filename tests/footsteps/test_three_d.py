@@ -67,3 +67,16 @@ def test_two_d_mode_ignores_heights(climber, climber_set, small_params):
     params = replace(small_params, until_first_solution=True, initial_epsilon=2.0)
     plan = FootstepPlanner(fm, climber, params, footstep_set=climber_set).plan(START, GOAL)
     assert plan.status == "exact" and plan.footsteps[-1].z == pytest.approx(0.06)
+
+
+def test_resumed_search_keeps_heights(climber, climber_set, small_params):
+    fm = platform_map(0.03)
+    params = replace(small_params, three_d=True, forward_search=False, until_first_solution=True,
+                     initial_epsilon=2.0)
+    planner = FootstepPlanner(fm, climber, params, footstep_set=climber_set)
+    planner.plan(START, GOAL)
+    plan = planner.replan(start_pose=(0.3, 0.42, 0.0))
+    assert planner.last_resumed and plan.status == "exact"
+    for a, b in zip(plan.footsteps[1:], plan.footsteps[2:]):
+        assert -climber.max_step_down - 1e-9 <= b.z - a.z <= climber.max_step_up + 1e-9
+    assert plan.footsteps[-1].z == pytest.approx(0.03)

@@ -244,6 +244,8 @@ class FootstepPlanner:
         root_feet = graph.start if self.params.forward_search else graph.goal
         tree = self._tree if resume and self._tree is not None and self._tree_root == root_feet else None
         self.last_resumed = tree is not None
+        if tree is not None and self.last_graph is not None:
+            graph.z.update(self.last_graph.z)  # 3D: standing heights of the states in the tree
         self._last_poses = (start_pose, goal_pose)
         t_build = time.perf_counter() - t0
         opts = self.params.search_options()
