@@ -231,7 +231,8 @@ class FootstepPlanner:
         Returns:
             A :class:`FootstepPlan`; its status is ``"exact"``, ``"timeout"`` or ``"infeasible"``.
             Its times (``planning_time_s``, each solution's ``time_s``) count from this call,
-            heuristic set-up included; the whole call keeps within ``time_limit``.
+            heuristic set-up included; the search stops once ``time_limit`` has passed since the
+            call (a set-up that alone takes longer is not interrupted).
 
         Raises:
             InvalidArgument, OutOfBounds, StartInCollision, GoalInCollision, Unreachable.
