@@ -109,3 +109,19 @@ def test_world_beyond_octomap_keys() -> None:
     tri = np.array([[[0, 0, 0], [5000.0, 0, 0], [0, 1, 0]]])
     with pytest.raises(ResourceLimit, match="16-bit keys"):
         voxelize_surface(tri, 0.1, max_bytes=1 << 40)
+
+
+def test_repeated_and_two_sided_triangles() -> None:
+    from passo.world.voxelize import drop_repeated_triangles
+
+    up = np.array([[[0.0, 0.0, 0.0], [0.3, 0.0, 0.0], [0.0, 0.3, 0.0]]])  # normal +z, on z = 0
+    down = up[:, ::-1]
+    same = up[:, [1, 2, 0]]
+    tri, two = drop_repeated_triangles(np.concatenate([up, same, down]))
+    assert len(tri) == 1 and two.tolist() == [True]
+    tri, two = drop_repeated_triangles(np.concatenate([up, same]))
+    assert len(tri) == 1 and two.tolist() == [False]
+    # A solid's top face fills the voxel below it; a two-sided sheet the one above (coordToKey).
+    assert set(voxelize_surface(up, 0.1)[:, 2]) == {-1}
+    assert set(voxelize_surface(down, 0.1)[:, 2]) == {0}
+    assert set(voxelize_surface(np.concatenate([up, down]), 0.1)[:, 2]) == {0}

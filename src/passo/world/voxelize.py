@@ -21,7 +21,9 @@ spill into the next voxel. A face lying exactly on a voxel face (a floor at ``z 
 the voxels on both sides of it; it is moved by 10⁻⁶ voxel against its normal first, so it fills
 only the voxel on the solid's side: a floor's voxels end at its top, where a foot stands, and
 a wall's start at its base. (Outward normals: for a mesh with flipped normals the face goes to
-the other side, still within one voxel of the surface.)
+the other side, still within one voxel of the surface; a face given with both windings is a
+two-sided sheet and stays where it is: on a boundary it fills the voxel above, as a point on it
+is looked up by ``coordToKey``.)
 
 Why hand-written: trimesh's ``voxelized`` samples points (holes) and is too memory-hungry, and
 no library in the dependency set offers exact surface voxelization.
@@ -266,6 +268,7 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         return np.zeros((0, 3), dtype=np.int64)
     if not np.all(np.isfinite(tri)):
         raise InvalidArgument("triangles have NaN or infinite vertices")
+    tri, two_sided = drop_repeated_triangles(tri)
     check_memory(estimate_voxels(tri, r), r, "the surface voxels", max_bytes)
     t = tri * (1.0 / r)  # voxel units, as octomap's coordToKey computes them
     lo_all, hi_all = np.floor(t.min(axis=(0, 1))), np.floor(t.max(axis=(0, 1)))
@@ -281,7 +284,8 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
     w_axis = np.where(degenerate, ext.argmin(axis=1), np.abs(normal).argmax(axis=1))
     # A face lying exactly on a voxel face goes to the voxel behind it (inside the solid).
     n_len = np.linalg.norm(normal, axis=1)
-    inward = np.where(degenerate[:, None], 0.0, normal / np.where(degenerate, 1.0, n_len)[:, None])
+    solid_face = ~degenerate & ~two_sided
+    inward = np.where(solid_face[:, None], normal / np.where(degenerate, 1.0, n_len)[:, None], 0.0)
     t = t - _INSET * inward[:, None, :]
     half = 0.5 - _EPS
     out: list[NDArray[np.int64]] = []
@@ -338,6 +342,28 @@ def voxelize_surface(triangles: NDArray[np.float64], resolution: float, *,
         return np.zeros((0, 3), dtype=np.int64)
     keys = np.concatenate(out, axis=1).T  # (N, 3), each coordinate contiguous
     return unique_voxels(keys) if unique else keys
+
+
+def drop_repeated_triangles(tri: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """``tri`` without repeats (same three vertices in any order), and which are two-sided.
+
+    Meshes exported from SketchUp (Willow Garage) model every face twice, once per side; the
+    voxels are the same, the work would be double. A triangle present with both windings is a
+    two-sided sheet, not the face of a solid (see :func:`voxelize_surface`).
+    """
+    f = len(tri)
+    v = tri.reshape(-1, 3)
+    order = np.lexsort((v[:, 2], v[:, 1], v[:, 0], np.repeat(np.arange(f), 3)))
+    canon = np.ascontiguousarray(v[order].reshape(f, 9))
+    perm = order.reshape(f, 3) - 3 * np.arange(f)[:, None]
+    odd = ((perm[:, 0] > perm[:, 1]).astype(int) + (perm[:, 0] > perm[:, 2]) + (perm[:, 1] > perm[:, 2])) % 2
+    _, first, inv = np.unique(canon.view(np.dtype((np.void, canon.dtype.itemsize * 9))).ravel(),
+                              return_index=True, return_inverse=True)
+    n_odd = np.bincount(inv, weights=odd, minlength=first.size)
+    n_all = np.bincount(inv, minlength=first.size)
+    two_sided = (n_odd > 0) & (n_odd < n_all)
+    keep = np.argsort(first)
+    return tri[first[keep]], two_sided[keep]
 
 
 def unique_voxels(keys: NDArray[np.int64]) -> NDArray[np.int64]:
