@@ -100,11 +100,20 @@ def load_scenario_robot(scenario: Scenario) -> Any:
 
 
 def check_stances(robot: Any, world: Any, start: tuple[float, float, float], goal: tuple[float, float, float]) -> None:
-    """Raise :class:`StartInCollision` / :class:`GoalInCollision` naming the links that collide."""
+    """Raise :class:`StartInCollision` / :class:`GoalInCollision` naming the links that collide.
+
+    ``world`` is a World or its :class:`~passo.collision.WorldGeometry` (converted once here,
+    then cropped around each stance: a large world's voxels are many).
+    """
+    from passo.collision import WorldGeometry
     from passo.collision.pose import check_pose
 
+    wg = WorldGeometry.from_world(world)
+    reach = 2.0 * float(robot.humanoid.height)
     for pose, err in ((start, StartInCollision), (goal, GoalInCollision)):
-        res = check_pose(robot, world, pose)
+        lo = np.array([pose[0] - reach, pose[1] - reach, -np.inf])
+        hi = np.array([pose[0] + reach, pose[1] + reach, np.inf])
+        res = check_pose(robot, wg.within(lo, hi), pose)
         if not res.free:
             what = f"the robot standing at x={pose[0]:.3f}, y={pose[1]:.3f}, yaw={pose[2]:.3f}"
             raise err(what, list(res.links))
@@ -307,10 +316,13 @@ def run_scenario(scenario: Scenario, out_dir: str | Path | None = None, *, simul
     with tm("robot"):
         robot = load_scenario_robot(scenario)
     with tm("start/goal check"):
-        check_stances(robot, world, scenario.start, scenario.goal)
+        from passo.collision import WorldGeometry
+
+        geometry = WorldGeometry.from_world(world)  # once: the stance and walk checks crop it
+        check_stances(robot, geometry, scenario.start, scenario.goal)
     with tm("footsteps"):
         footsteps = plan_footsteps(floor_map, robot, scenario.start, scenario.goal, scenario.footsteps)
-    outcome = walk_footsteps(robot, footsteps, scenario.walking, floor_map=floor_map, world=world, timer=tm)
+    outcome = walk_footsteps(robot, footsteps, scenario.walking, floor_map=floor_map, world=geometry, timer=tm)
     outcome.robot, outcome.world, outcome.floor_map = robot, world, floor_map
     outcome.timings = tm.timings
     do_sim = (scenario.simulation is not None) if simulate is None else simulate
