@@ -61,3 +61,24 @@ def test_unsupported_joints_fall_back_to_pinocchio():
     pin.forwardKinematics(model, data, Q[2])
     assert np.allclose(R[2, :, :, 2], data.oMi[2].rotation)
     assert np.allclose(p[2, :, 2], data.oMi[2].translation)
+
+
+def test_unaligned_negative_and_prismatic_joints():
+    model = pin.Model()
+    rot = pin.SE3(pin.utils.rpyToMatrix(0.3, -0.2, 0.5), np.array([0.1, 0.0, 0.2]))
+    j1 = model.addJoint(0, pin.JointModelRevoluteUnaligned(0.0, -1.0, 0.0), rot, "neg_y")
+    j2 = model.addJoint(j1, pin.JointModelRevoluteUnaligned(0.6, 0.0, 0.8), rot, "tilted")
+    j3 = model.addJoint(j2, pin.JointModelPrismaticUnaligned(0.0, 0.6, 0.8), rot, "slide")
+    j4 = model.addJoint(j3, pin.JointModelPlanar(), rot, "planar")
+    model.addJoint(j4, pin.JointModelSpherical(), rot, "ball")
+    fk = BatchKinematics(model)
+    assert fk.vectorized
+    Q = np.array([pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+                  for _ in range(10)])
+    R, p = fk.joint_placements(Q)
+    data = model.createData()
+    for n, q in enumerate(Q):
+        pin.forwardKinematics(model, data, q)
+        for i in range(1, model.njoints):
+            assert np.allclose(R[i, :, :, n], data.oMi[i].rotation, atol=1e-10)
+            assert np.allclose(p[i, :, n], data.oMi[i].translation, atol=1e-10)

@@ -84,12 +84,17 @@ class BatchKinematics:
         self._data = model.createData()
         self._plan: list[tuple[int, int, str, np.ndarray, int, np.ndarray, np.ndarray]] = []
         self.vectorized = True
+        self._identity = [True] * model.njoints  # joint placement without rotation
+        self._aligned = [-1] * model.njoints  # index of the coordinate axis a joint turns about
         for i in range(1, model.njoints):
             j = model.joints[i]
             kind, axis = self._kind(j)
             if kind == "unsupported":
                 self.vectorized = False
             M = model.jointPlacements[i]
+            self._identity[i] = bool(np.allclose(M.rotation, np.eye(3)))
+            hits = np.flatnonzero(np.abs(axis) > 1 - 1e-12)
+            self._aligned[i] = int(hits[0]) if len(hits) == 1 else -1
             self._plan.append(
                 (i, int(model.parents[i]), kind, axis, int(j.idx_q), M.rotation.astype(self.dtype),
                  M.translation.astype(self.dtype))
@@ -106,13 +111,13 @@ class BatchKinematics:
         if tail in ("RUBX", "RUBY", "RUBZ"):
             return "continuous", np.array(_ROT_AXES[tail[3]])
         if tail == "RevoluteUnaligned":
-            return "revolute", np.asarray(j.axis, dtype=float)
+            return "revolute", np.asarray(j.extract().axis, dtype=float)
         if tail == "RevoluteUnboundedUnaligned":
-            return "continuous", np.asarray(j.axis, dtype=float)
+            return "continuous", np.asarray(j.extract().axis, dtype=float)
         if tail in ("PX", "PY", "PZ"):
             return "prismatic", np.array(_ROT_AXES[tail[1]])
         if tail == "PrismaticUnaligned":
-            return "prismatic", np.asarray(j.axis, dtype=float)
+            return "prismatic", np.asarray(j.extract().axis, dtype=float)
         if tail == "Planar":
             return "planar", np.zeros(3)
         if tail == "Spherical":
@@ -153,10 +158,9 @@ class BatchKinematics:
                 else:
                     n = np.sqrt(Qt[iq] ** 2 + Qt[iq + 1] ** 2)
                     c, s = Qt[iq] / n, Qt[iq + 1] / n
-                R0 = Rp if np.allclose(Rj, np.eye(3)) else mul_const(Rp, Rj)
-                ax = np.flatnonzero(np.abs(axis) > 1 - 1e-12)
-                if len(ax) == 1:  # axis-aligned: R0·Rq(θ) mixes two columns of R0
-                    k = int(ax[0])
+                R0 = Rp if self._identity[i] else mul_const(Rp, Rj)
+                k = self._aligned[i]
+                if k >= 0:  # axis-aligned: R0·Rq(θ) mixes two columns of R0
                     u, v = (k + 1) % 3, (k + 2) % 3
                     sg = np.sign(axis[k])
                     R[i, :, k] = R0[:, k]
