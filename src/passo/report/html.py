@@ -97,6 +97,13 @@ def write_report(outcome: Any, directory: str | os.PathLike[str], pictures: dict
                      f"CoM height {s.get('com_height_m')} m"),
         _row("result", s.get("status"), "ok" if s.get("status") == "ok" else "bad"),
     ]
+    fit = s.get("fit") or []
+    if len(fit) > 1 or s.get("stretched_steps"):
+        drop = (s.get("walking") or {}).get("com_drop")
+        head.append(_row("fitted to the robot",
+                         f"{len(fit)} attempts; CoM lowered by {drop} × leg length; "
+                         f"{len(s.get('stretched_steps') or {})} steps given a longer single support "
+                         "(their swing was too fast for the joints' velocity limits)"))
     timings = s.get("timings_s", {})
     t_rows = "".join(_row(k, f"{v:.3f} s") for k, v in timings.items())
     t_rows += _row("total", f"{sum(timings.values()):.3f} s")
