@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from passo.errors import InvalidArgument
+from passo.errors import InvalidArgument, OutputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -64,7 +64,6 @@ def world_summary(world: Any) -> dict[str, Any]:
 
 
 def run_map(args: argparse.Namespace) -> int:
-    from passo._io import atomic_dir
     from passo.world import load_world
     from passo.world.report import write_world_pictures
 
@@ -73,11 +72,15 @@ def run_map(args: argparse.Namespace) -> int:
         raise InvalidArgument(f"-o must name an OctoMap file ending in .bt, got {out.name}")
     world = load_world(args.mesh, resolution=args.resolution, scale=args.scale, up=args.up,
                        bbox=args.bbox, fill=args.fill or None, mark_free=args.mark_free)
-    if args.png:
-        fm = world.floor_map(args.floor_resolution)
-        with atomic_dir(args.png) as tmp:
-            write_world_pictures(world, fm, tmp)
+    fm = world.floor_map(args.floor_resolution) if args.png else None
     world.save(out)
+    if fm is not None:
+        png_dir = Path(args.png)
+        if png_dir.exists() and not png_dir.is_dir():
+            raise OutputError(f"--png {png_dir} exists and is not a directory")
+        png_dir.mkdir(parents=True, exist_ok=True)
+        for p in write_world_pictures(world, fm, png_dir):  # each file written atomically
+            print(f"wrote {p}")
     st = world.octree.stats()
     print(f"wrote {out}: {st['occupied_leaves']} occupied and {st['free_leaves']} free leaves at "
           f"{world.resolution:g} m, occupied volume {st['occupied_volume_m3']:.3f} m³")
