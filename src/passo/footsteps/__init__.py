@@ -8,7 +8,7 @@ alternating footholds with anytime search. Start with :class:`FootstepPlanner`::
     plan.to_json("footsteps.json")
 """
 
-from passo.footsteps.ara_star import ARAStarOptions, SearchResult, Solution, ara_star
+from passo.footsteps.ara_star import ARAStarOptions, SearchResult, SearchTree, Solution, ara_star
 from passo.footsteps.environment import GOAL, START, FootstepGraph, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import STATUSES, Footstep, FootstepPlan, SolutionRecord
@@ -21,6 +21,7 @@ from passo.footsteps.footstep_set import (
 from passo.footsteps.heuristics import HEURISTICS, Heuristic
 from passo.footsteps.lattice import Lattice, StepTable, relative_step, wrap_angle
 from passo.footsteps.planner import FootstepPlanner, FootstepPlannerParams
+from passo.footsteps.plot import plot_footstep_plan
 from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
 
 __all__ = [
@@ -41,6 +42,7 @@ __all__ = [
     "Heuristic",
     "Lattice",
     "SearchResult",
+    "SearchTree",
     "SoleChecker",
     "Solution",
     "SolutionRecord",
@@ -50,6 +52,7 @@ __all__ = [
     "footstep_set_from_limits",
     "load_footstep_set",
     "nao_footstep_set",
+    "plot_footstep_plan",
     "relative_step",
     "wrap_angle",
 ]
