@@ -19,10 +19,11 @@ stabilization based on linear inverted pendulum tracking", IROS 2010):
 
     theta_dot = K [-(e_y), e_x] - theta / T,        e = p_des - p,
 
-(toes down moves the pressure forward, outer edge down moves it sideways) and maps the foot
-rotation onto the leg's joints by the leg's own Jacobian, ``dq = J_leg^+ [0, 0, 0, w_x, w_y, 0]``,
-so the sole turns about its centre and does not move. Any leg with at least roll and pitch
-freedom at the foot works; no joint names are assumed.
+(toes down moves the pressure forward, outer edge down moves it sideways) and turns the foot with
+the leg's two joints nearest the foot (the ankle), ``dq = J_ankle^+ [w_x, w_y]`` with the
+angular Jacobian of the sole; ``whole_leg=True`` instead uses all joints of a 6-DoF leg,
+``dq = J_leg^+ [0, 0, 0, w_x, w_y, 0]``, so the sole turns about its centre without moving (no
+better on the built-in robots, measured). No joint names are assumed.
 """
 
 from __future__ import annotations
@@ -40,13 +41,14 @@ class AnkleStabilizer:
     """ZMP or DCM feedback through the support legs (see the module docstring)."""
 
     def __init__(self, sim: SimModel, mode: str, *, gain: float, dcm_gain: float,
-                 max_rad: float, leak_time: float = 0.5) -> None:
+                 max_rad: float, leak_time: float = 0.5, whole_leg: bool = False) -> None:
         self.sim = sim
         self.mode = mode
         self.gain = gain
         self.dcm_gain = dcm_gain
         self.max_rad = max_rad
         self.leak_time = leak_time
+        self.whole_leg = whole_leg
         self.floor_z = 0.0
         self.theta = np.zeros((2, 2))  # per foot: rotation about world x, y [rad]
         self._jacp = np.zeros((3, sim.model.nv))
@@ -80,8 +82,15 @@ class AnkleStabilizer:
                 continue
             mujoco.mj_jacSite(self.sim.model, d, self._jacp, self._jacr, self.sim.sole_sites[side])
             dofs = self.sim.leg_dofs[side]
-            J = np.vstack([self._jacp[:, dofs], self._jacr[:, dofs]])
-            twist = np.array([0.0, 0.0, 0.0, self.theta[k, 0], self.theta[k, 1], 0.0])
-            # damped least squares: exact for a 6-DoF leg, best fit for fewer joints
-            dq[self._col[side]] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(J.shape[1]), J.T @ twist)
+            cols = self._col[side]
+            if len(dofs) >= 6 and self.whole_leg:
+                # the whole leg turns the sole about its centre, which stays put
+                J = np.vstack([self._jacp[:, dofs], self._jacr[:, dofs]])
+                twist = np.array([0.0, 0.0, 0.0, self.theta[k, 0], self.theta[k, 1], 0.0])
+                dq[cols] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(J.shape[1]), J.T @ twist)
+            else:
+                # fewer joints cannot hold the sole still while turning it: the two joints
+                # nearest the foot (the ankle) take the roll and pitch alone
+                J = self._jacr[:2, dofs[-2:]]
+                dq[cols[-2:]] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(2), J.T @ self.theta[k])
         return dq
