@@ -80,3 +80,20 @@ def test_thesis_walk_without_double_support_keeps_the_multibody_zmp_inside(robot
     plan = generate(steps, spec, params, com_height=wb.default_com_height())
     zc = check_zmp(robot, plan, wb.solve(plan).q)
     assert zc.fraction_outside == 0.0 and zc.min_margin >= 0.005
+
+
+def test_steps_up_keep_balance_and_continuity(robots) -> None:
+    robot = robots["passo-mini"]
+    spec = robot.humanoid
+    steps = walk_footsteps(6, 0.06, spec.foot_separation)
+    for f in steps:  # a stair of 2 cm treads every 12 cm
+        f["z"] = 0.02 * round(f["x"] / 0.12)
+    params = WalkingParams(single_support=0.7)
+    wb = WholeBodyIK(robot, params)
+    plan = generate(steps, spec, params, com_height=wb.default_com_height())
+    assert np.all(np.abs(np.diff(plan.com[:, 2])) < 1e-3)  # the CoM rises smoothly
+    body = wb.solve(plan)
+    zc = check_zmp(robot, plan, body.q)
+    assert zc.fraction_outside == 0.0 and zc.min_margin >= 0.005
+    assert check_limits(robot, body.trajectory.positions, body.trajectory.joint_names, plan.dt).position_ok
+    assert plan.feet["left"][-1][2] == pytest.approx(steps[-1]["z"] if steps[-1]["side"] == "left" else steps[-2]["z"])

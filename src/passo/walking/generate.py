@@ -41,6 +41,25 @@ def _slices(time: np.ndarray, starts: list[float]) -> list[slice]:
     return [slice(int(a), int(b)) for a, b in zip(i, ends, strict=True)]
 
 
+def _smooth_knots(t: np.ndarray, kt: np.ndarray, kz: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Height through knots ``(kt, kz)`` by quintic smoothsteps (C², at rest at every knot):
+    the CoM rises and sinks with the stance without a kink (steps up and down)."""
+    z = np.interp(t, kt, kz)
+    v = np.zeros_like(t)
+    a = np.zeros_like(t)
+    seg = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, len(kt) - 2) if len(kt) > 1 else None
+    if seg is None:
+        return z, v, a
+    t0, t1 = kt[seg], kt[seg + 1]
+    h = np.maximum(t1 - t0, 1e-12)
+    u = np.clip((t - t0) / h, 0.0, 1.0)
+    dz = kz[seg + 1] - kz[seg]
+    z = kz[seg] + dz * u**3 * (10 - 15 * u + 6 * u**2)
+    v = dz * 30 * u**2 * (1 - u) ** 2 / h
+    a = dz * 60 * u * (1 - u) * (1 - 2 * u) / h**2
+    return z, v, a
+
+
 def _time_grid(t_end: float, dt: float) -> np.ndarray:
     n = int(np.floor(t_end / dt + 1e-9))
     t = np.arange(n + 1) * dt
@@ -131,15 +150,16 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
             apexes.append(apex)
             tau = (time[m] - ph.t0) / ph.duration
             feet[ph.swing][m] = swing_trajectory(src, ph.target, tau, apex)
-            z = 0.5 * (ph.poses[ph.support[0]][2] + ph.target[2])
+            # the CoM keeps z_c above the lowest foot involved: the lower foot stays in reach
+            z = min(ph.poses[ph.support[0]][2], src[2], ph.target[2])
         else:
-            z = 0.5 * (ph.poses["left"][2] + ph.poses["right"][2])
+            z = min(ph.poses["left"][2], ph.poses["right"][2])
         floor_knots_t.append(0.5 * (ph.t0 + ph.t1))
         floor_knots_z.append(z)
-    z_floor = np.interp(time, floor_knots_t, floor_knots_z)
+    z_floor, vz, az = _smooth_knots(time, np.asarray(floor_knots_t), np.asarray(floor_knots_z))
     com3 = np.column_stack([com, z_floor + z_c])
-    vel3 = np.column_stack([vel, np.gradient(com3[:, 2], time) if n > 1 else np.zeros(n)])
-    acc3 = np.column_stack([acc, np.gradient(vel3[:, 2], time) if n > 1 else np.zeros(n)])
+    vel3 = np.column_stack([vel, vz])
+    acc3 = np.column_stack([acc, az])
     yl, yr = feet["left"][:, 3], feet["right"][:, 3]
     pelvis_yaw = np.unwrap(yl + 0.5 * wrap_angle(yr - yl))
     return CentroidalPlan(
