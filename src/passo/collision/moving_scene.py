@@ -110,10 +110,10 @@ class MovingObjectsScene:
         self._offsets = np.array([(0, 0, 0), *ahead], dtype=np.int64)
         self.stats: dict[str, int] = {"candidates": 0, "coal_calls": 0}
         if method == "coherent":
-            data = [_convex_data(s) for s in self.shapes]
-            self.convex = np.array([d is not None for d in data])
+            found = [_convex_data(s) for s in self.shapes]
+            self.convex = np.array([d is not None for d in found])
             fill = (np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]), np.array([np.inf]))
-            data = [d if d is not None else fill for d in data]
+            data = [d if d is not None else fill for d in found]
             self._V = _pad([d[0] for d in data], max(len(d[0]) for d in data))
             self._N = _pad([d[1] for d in data], max(len(d[1]) for d in data))
             self._D = _pad([d[2][:, None] for d in data], max(len(d[2]) for d in data))[..., 0]
@@ -163,7 +163,10 @@ class MovingObjectsScene:
         cb.data.request.num_max_contacts = 10 * self.n * self.n
         self._mgr.collide(cb)
         idx = self._index
-        pairs = {tuple(sorted((idx[c.o1.id()], idx[c.o2.id()]))) for c in cb.data.result.getContacts()}
+        pairs: set[tuple[int, int]] = set()
+        for c in cb.data.result.getContacts():
+            a, b = idx[c.o1.id()], idx[c.o2.id()]
+            pairs.add((min(a, b), max(a, b)))
         return _as_pairs(pairs)
 
     # --- the coherent method --------------------------------------------------------------

@@ -207,7 +207,7 @@ class SphereCollisionChecker:
         if self.field is not None:
             lb = self.field.lower_bound(bc)  # (L, N)
             near = lb <= self._br[:, None]
-            for li in np.flatnonzero(near.any(axis=1)):
+            for li in np.flatnonzero(near.any(axis=1)).tolist():
                 static = not link_moves[li]
                 rows = np.array([0]) if static else np.flatnonzero(near[li] & ~hit)
                 if len(rows) == 0:

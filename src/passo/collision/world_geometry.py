@@ -78,9 +78,9 @@ class WorldGeometry:
         iz = local // (nx * ny)
         lo = b[box_of, :3] - 0.5 * counts[box_of] * r
         idx = np.stack([ix, iy, iz], axis=1)
-        centers = lo + (idx + 0.5) * r
-        centers = (np.floor(centers / r) + 0.5) * r  # snap onto the octree grid
-        centers = np.unique(np.round(centers / r * 2).astype(np.int64), axis=0) * (r / 2)
+        raw = lo + (idx + 0.5) * r
+        snapped = (np.floor(raw / r) + 0.5) * r  # snap onto the octree grid
+        centers = np.unique(np.round(snapped / r * 2).astype(np.int64), axis=0) * (r / 2)
         return cls(centers, r, name)
 
     @classmethod
