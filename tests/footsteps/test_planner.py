@@ -79,6 +79,15 @@ def test_anytime_bound_and_monotone(small_box_map, nao, nao_set, small_params, r
     for s in plan.solutions:
         assert s.cost <= s.epsilon * opt + 1e-9
     assert plan.epsilon == 1.0 and plan.cost == pytest.approx(opt)
+    # every improvement carries its own footsteps (for live displays): a whole plan from the start
+    # stance to the goal stance whose cost is the reported one; the last is the plan itself
+    final = [f.to_dict() for f in plan.footsteps]
+    for sol in seen:
+        steps = sol.footsteps
+        assert steps[0] == final[0] and steps[1] == final[1]
+        assert steps[-1] == final[-1] and steps[-2] == final[-2]
+        assert all(a["side"] != b["side"] for a, b in itertools.pairwise(steps))
+    assert seen[-1].footsteps == final
 
 
 @pytest.mark.parametrize("heuristic", ["euclidean", "euclidean_step", "path_cost"])

@@ -62,6 +62,7 @@ class Solution:
     cost: float
     time_s: float
     expansions: int
+    path: list[int] = field(default_factory=list, repr=False)  # root → target; only for on_solution
 
 
 @dataclass
@@ -146,6 +147,15 @@ def ara_star(graph: SearchGraph, options: ARAStarOptions,
     finally:
         if enabled:
             gc.enable()
+
+
+def _path(bp: dict[int, int], root: int, target: int) -> list[int]:
+    """The states from ``root`` to ``target`` along the back pointers."""
+    path = [target]
+    while path[-1] != root:
+        path.append(bp[path[-1]])
+    path.reverse()
+    return path
 
 
 def _rekey(in_open: dict[int, float], h: dict[int, float], eps: float) -> list[tuple[float, float, float, int]]:
@@ -238,7 +248,8 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         found = g.get(target, INF) < INF
         if found and not timed_out and (not solutions or g[target] < solutions[-1].cost - 1e-12
                                          or eps < solutions[-1].epsilon):
-            sol = Solution(eps, g[target], perf() - t0, expansions)
+            path = _path(bp, root, target) if on_solution is not None else []
+            sol = Solution(eps, g[target], perf() - t0, expansions, path)
             solutions.append(sol)
             if on_solution is not None:
                 on_solution(sol)
@@ -256,10 +267,7 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         open_heap = _rekey(in_open, h, eps)
 
     if g.get(target, INF) < INF:
-        path = [target]
-        while path[-1] != root:
-            path.append(bp[path[-1]])
-        path.reverse()
+        path = _path(bp, root, target)
         last = solutions[-1] if solutions else Solution(eps, g[target], perf() - t0, expansions)
         tree = SearchTree(g, h, bp, in_open, incons)
         return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions, tree)

@@ -251,7 +251,14 @@ class FootstepPlanner:
         t_build = time.perf_counter() - t0
         opts = self.params.search_options()
         opts = replace(opts, time_limit=max(1e-3, opts.time_limit - t_build))
-        result = ara_star(graph, opts, on_solution, resume=tree)
+        callback = None
+        if on_solution is not None:
+            def callback(sol: Any) -> None:
+                # each improvement carries its footsteps, for live displays (the viewer)
+                steps = [f.to_dict() for f in self._footsteps(graph, sol.path)]
+                object.__setattr__(sol, "footsteps", steps)  # Solution is frozen; this is extra
+                on_solution(sol)
+        result = ara_star(graph, opts, callback, resume=tree)
         self._tree, self._tree_root = result.tree, root_feet
         # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.
         result.time_s += t_build
@@ -303,12 +310,16 @@ class FootstepPlanner:
                    f"no plan within the time limit of {self.params.time_limit:g} s; raise it")
             return FootstepPlan(result.status, [], feet, math.inf, result.epsilon, result.expansions,
                                 result.time_s, sols, msg)
-        holds = graph.footholds(result.path)
+        steps = self._footsteps(graph, result.path)
+        return FootstepPlan("exact", steps, feet, graph.path_cost(graph.footholds(result.path)),
+                            result.epsilon, result.expansions, result.time_s, sols)
+
+    def _footsteps(self, graph: FootstepGraph, path: list[int]) -> list[Footstep]:
+        """The footsteps along a search path (start feet first), standing on the floor map."""
+        holds = graph.footholds(path)
         z = [p[3] for _, p in holds]
         if not self.params.three_d:
             floor = self.floor_map.height_at(np.array([[p[0], p[1]] for _, p in holds]))
             z = np.where(np.isfinite(floor), floor, 0.0).tolist()
-        steps = [Footstep(SIDES[side], p[0], p[1], float(zk), float(wrap_angle(p[2])))
-                 for (side, p), zk in zip(holds, z)]
-        return FootstepPlan("exact", steps, feet, graph.path_cost(holds), result.epsilon,
-                            result.expansions, result.time_s, sols)
+        return [Footstep(SIDES[side], p[0], p[1], float(zk), float(wrap_angle(p[2])))
+                for (side, p), zk in zip(holds, z)]
