@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -98,14 +96,12 @@ def test_trajectory_for_another_robot_is_rejected_and_nothing_is_written(tmp_pat
     assert "simulation" not in json.loads((d / "summary.json").read_text())
 
 
-def test_cli_simulate_prints_the_verdict(tmp_path: Path, mini) -> None:
+def test_cli_simulate_prints_the_verdict(tmp_path: Path, mini, capsys) -> None:
     d = write_walk_dir(tmp_path / "walk", mini, duration=0.3)
     cfg = tmp_path / "sim.toml"
     cfg.write_text('[simulation]\nkeyframes = 0\nhold_time = 0.2\n')
-    out = subprocess.run([sys.executable, "-m", "passo", "simulate", str(d), "--config", str(cfg),
-                          "--stabilizer", "zmp"], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-    verdict = json.loads(out.stdout)
+    assert main(["simulate", str(d), "--config", str(cfg), "--stabilizer", "zmp"]) == 0
+    verdict = json.loads(capsys.readouterr().out)
     assert verdict["fell"] is False and verdict["stabilizer"] == "zmp"
     assert json.loads((d / "sim.json").read_text())["params"]["hold_time"] == 0.2
 
