@@ -27,6 +27,17 @@ from passo.world.world import World
 Pose = Sequence[float]
 
 
+def _max_pool(grid: NDArray[np.int8], max_px: int = 700) -> NDArray[np.int8]:
+    """Shrink a grid for drawing by keeping each block's maximum (thin walls stay visible)."""
+    k = int(np.ceil(max(grid.shape) / max_px))
+    if k <= 1:
+        return grid
+    h, w = grid.shape
+    pad = np.full(((h + k - 1) // k * k, (w + k - 1) // k * k), grid.min(), dtype=grid.dtype)
+    pad[:h, :w] = grid
+    return pad.reshape(pad.shape[0] // k, k, pad.shape[1] // k, k).max(axis=(1, 3))
+
+
 def _save(fig: plt.Figure, path: Path) -> Path:
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
@@ -43,12 +54,15 @@ def plot_floor_map(floor_map: FloorMap, path: str | os.PathLike[str], *, title: 
     h, w = fm.shape
     fig, ax = plt.subplots(figsize=(min(12.0, 3 + 7 * w / max(h, w)), min(10.0, 2 + 7 * h / max(h, w))))
     dist = np.where(np.isfinite(fm.distance), fm.distance, np.nan)
-    d = np.ma.masked_where(fm.blocked, dist)
+    d = np.where(fm.blocked, 0.0, dist)  # not masked: masked pixels shimmer white when downsampled
     im = ax.imshow(d, origin="lower", extent=extent, cmap="viridis", interpolation="nearest")
     fig.colorbar(im, ax=ax, shrink=0.8, label="distance to nearest obstacle [m]")
-    overlay = np.zeros((h, w, 4))
-    overlay[fm.occupancy == OCCUPIED] = (0, 0, 0, 1)
-    overlay[(fm.occupancy == UNKNOWN)] = (0.6, 0.6, 0.6, 1)
+    # Obstacles drawn from a max-pooled grid (1 obstacle > 0 unknown > -1 free) so thin walls show.
+    code = np.where(fm.occupancy == OCCUPIED, 1, np.where(fm.occupancy == UNKNOWN, 0, -1)).astype(np.int8)
+    code = _max_pool(code)
+    overlay = np.zeros((*code.shape, 4))
+    overlay[code == 1] = (0, 0, 0, 1)
+    overlay[code == 0] = (0.6, 0.6, 0.6, 1)
     ax.imshow(overlay, origin="lower", extent=extent, interpolation="nearest")
     if route is not None:
         for pose, colour, label in ((route[0], "tab:green", "start"), (route[1], "tab:red", "goal")):
@@ -101,6 +115,7 @@ def plot_octree_slices(world: World, path: str | os.PathLike[str], *,
     cmap = matplotlib.colors.ListedColormap(["#bbbbbb", "#ffffff", "#1f3b73"])
     for ax, z in zip(axes.ravel(), heights, strict=False):
         grid, ext = octree_slice(world, float(z))
+        grid = _max_pool(grid)  # the pooled grid keeps the extent (padding is negligible)
         ax.imshow(grid + 1, origin="lower", extent=tuple(ext), cmap=cmap, vmin=0, vmax=2,
                   interpolation="nearest")
         ax.set_title(f"z = {z:.2f} m")
