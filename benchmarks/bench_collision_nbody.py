@@ -139,7 +139,7 @@ def main() -> None:
             mgr = MovingObjectsScene(shapes, method=method)
         else:  # not offered by the scene (it misses pairs): measured here for the record
             mgr = _ManagerScene(shapes, getattr(_coal, method + "CollisionManager")())
-        nf = 20
+        nf = 3 if method == "SaP" else 20  # SaP re-sorts every moved object: seconds a frame
         seq = [next(frames) for _ in range(nf)]
         t0 = time.perf_counter()
         for R, p in seq:
