@@ -34,7 +34,7 @@ def main() -> None:
     arm = load_problem("arm_box")
     setup: LimbSetup = arm.problem.is_valid.__self__  # the LimbSetup behind the exact check
     x = arm.problem.space.sample_uniform(rng, 2000)
-    spheres_only = lambda s: ~setup.spheres.check_batch(setup.to_q(s))  # noqa: E731
+    spheres_only = lambda s: ~setup.spheres.check_batch(s)  # noqa: E731  (reduced model: q = group state)
     for n in (1, 10, 100, 2000):
         r_b = rate(spheres_only, x[:n], True) if n > 1 else rate(spheres_only, x[:200], False)
         print(f"arm spheres, {n:5d} states per call: {r_b:10.0f} states/s")
