@@ -190,8 +190,14 @@ class MovingObjectsScene:
         skey = key[order]
         offs = self._offsets @ np.array([dims[1] * dims[2], dims[2], 1])  # (14,)
         want = skey[:, None] + offs[None, :]  # (n, 14) neighbour keys per sorted object
-        start = np.searchsorted(skey, want, side="left")
-        stop = np.searchsorted(skey, want, side="right")
+        ncell = int(np.prod(dims))
+        if ncell <= 64 * self.n + 100_000:  # a table of cell starts (counting sort)
+            first = np.zeros(ncell + 1, dtype=np.int64)
+            np.cumsum(np.bincount(skey, minlength=ncell), out=first[1:])
+            start, stop = first[want], first[want + 1]
+        else:  # sparse: binary search in the sorted keys
+            start = np.searchsorted(skey, want, side="left")
+            stop = np.searchsorted(skey, want, side="right")
         start[:, 0] = np.arange(self.n) + 1  # own cell: only the objects after this one
         counts = np.maximum(stop - start, 0).ravel()
         total = int(counts.sum())
