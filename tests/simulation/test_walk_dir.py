@@ -58,6 +58,16 @@ def test_walk_dir_writes_sim_json_plots_keyframes_and_summary(tmp_path: Path, mi
         assert (d / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
     assert "render_error" not in sim
     assert not list(d.glob(".*part*"))
+    # what the physics did, in trajectory.csv's columns: it starts where the plan starts, and the
+    # simulated joints track the commanded ones (a standing walk: within a few degrees)
+    planned = JointTrajectory.from_csv(d / "trajectory.csv")
+    simulated = JointTrajectory.from_csv(d / "sim_trajectory.csv")
+    assert simulated.joint_names == mini.joint_names
+    ref = planned.reorder(mini.joint_names)
+    err = [np.max(np.abs(simulated.positions[:, k] - np.interp(simulated.time, planned.time, ref[:, k])))
+           for k in range(len(mini.joint_names))]
+    assert max(err) < 0.1
+    assert np.linalg.norm(simulated.base[0, :2] - planned.base[0, :2]) < 0.01
 
 
 def test_rendered_keyframes_show_the_robot(mini) -> None:

@@ -42,7 +42,7 @@ class SimResult:
         stabilizer: the stabilizer mode used.
         samples: recorded time series (``time`` [s of the trajectory], ``base`` (N, 7) xyz+wxyz,
             ``tilt``, ``cop`` (N, 2), ``zmp_ref`` (N, 2), ``sole`` (N, 2, 3), ``foot_fz`` (N, 2),
-            ``com`` (N, 3), ``base_ref`` (N, 3)).
+            ``com`` (N, 3), ``base_ref`` (N, 3), ``joints`` (N, n) in ``robot.joint_names`` order).
         keyframes: ``[(time, qpos)]`` for rendering.
         extra: more for ``sim.json``; ``obstacle_contact`` is ``None`` or ``{"first_time_s",
             "first_links", "links"}``: the robot's links that touched anything but the floor.
@@ -149,7 +149,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         return set((np.round(steps / k) * k).astype(int).tolist())
 
     key_times = on_ticks(np.linspace(0, n_steps - 1, params.keyframes)) if params.keyframes > 0 else set()
-    rec: dict[str, list] = {k: [] for k in ("t_sim", "time", "base", "tilt", "cop", "zmp_ref", "sole",
+    rec: dict[str, list] = {k: [] for k in ("t_sim", "time", "base", "joints", "tilt", "cop", "zmp_ref", "sole",
                                             "foot_fz", "com", "base_ref", "h_ratio")}
     keyframes: list[tuple[float, np.ndarray]] = []
     dq = np.zeros(m.nu)
@@ -196,6 +196,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
             rec["t_sim"].append(step * dt)
             rec["time"].append(tau)
             rec["base"].append(np.concatenate([d.xpos[sim.root_body], d.xquat[sim.root_body]]))
+            rec["joints"].append(d.qpos[sim.qpos_adr].copy())
             rec["tilt"].append(tilt)
             rec["cop"].append(contact.cop)
             rec["zmp_ref"].append(zmp_ref[i] + a * (zmp_ref[j] - zmp_ref[i]))

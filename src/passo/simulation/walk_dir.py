@@ -122,6 +122,18 @@ def _load_world_from(summary: Mapping[str, Any]) -> Any:
     return load_world(info["source"], **opts)
 
 
+def simulated_trajectory(result: SimResult, joint_names: Sequence[str]) -> JointTrajectory:
+    """What the physics did, as a trajectory (``sim_trajectory.csv``, same columns as
+    ``trajectory.csv``): the simulated root pose and joint positions at the recorded samples,
+    on the plan's clock (the settling time before the plan starts is left out)."""
+    s = result.samples
+    t = np.asarray(s["time"], dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    base = np.asarray(s["base"], dtype=float)[keep]
+    base_xyzw = np.column_stack([base[:, :3], base[:, 4:7], base[:, 3]])  # MuJoCo wxyz → xyzw
+    return JointTrajectory(t[keep], base_xyzw, list(joint_names), np.asarray(s["joints"], dtype=float)[keep])
+
+
 def write_outputs(result: SimResult, sim: Any, params: SimulationParams, out_dir: Path) -> dict[str, str]:
     """Plots and keyframes into ``out_dir``; returns ``{what: file name}``."""
     from passo.simulation.plots import plot_base, plot_cop_zmp
@@ -187,6 +199,8 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
             planned_final_stance=final_stance_of(footsteps), package_paths=package_paths)
     if write:
         result.extra["files"] = write_outputs(result, sim, params, d)
+        simulated_trajectory(result, robot.joint_names).to_csv(d / "sim_trajectory.csv")
+        result.extra["files"]["trajectory"] = "sim_trajectory.csv"
         record = result.to_json()
         write_json(d / "sim.json", record)
         if summary:

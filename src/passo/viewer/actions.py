@@ -72,22 +72,3 @@ def simulate(v: Any, outcome: Any) -> Any:
     result, _ = simulate_trajectory(v.robot, outcome.body.trajectory, params, world=v.world,
                                     com_zmp=com_zmp, phases=plan.phases)
     return result
-
-
-def simulated_trajectory(result: Any, planned: Any) -> Any:
-    """What the simulation did, as a :class:`JointTrajectory`: the simulated base pose and the
-    simulated joints when recorded (else the commanded ones), resampled on the recorded times."""
-    from passo.trajectory import JointTrajectory
-
-    s = result.samples
-    t = np.asarray(s["time"], dtype=float)
-    keep = np.concatenate([[True], np.diff(t) > 0])
-    t = t[keep]
-    base_wxyz = np.asarray(s["base"], dtype=float)[keep]
-    base = np.column_stack([base_wxyz[:, :3], base_wxyz[:, 4:7], base_wxyz[:, 3]])  # wxyz -> xyzw
-    if "joints" in s:
-        joints = np.asarray(s["joints"], dtype=float)[keep]
-    else:
-        joints = np.column_stack([np.interp(t, planned.time, planned.positions[:, k])
-                                  for k in range(planned.positions.shape[1])])
-    return JointTrajectory(t, base, list(planned.joint_names), joints, meta={"simulated": True})

@@ -449,14 +449,15 @@ class Viewer:
 
     def simulate(self) -> Any:
         """Run the physics on the walk and switch playback to what really happened."""
-        from passo.viewer.actions import simulate, simulated_trajectory
+        from passo.simulation.walk_dir import simulated_trajectory
+        from passo.viewer.actions import simulate
 
         if getattr(self, "walk_outcome", None) is None:
             self.build_walk()
         self.log("simulating (MuJoCo) …")
         result = simulate(self, self.walk_outcome)
         self.sim_result = result
-        self.sim_trajectory = simulated_trajectory(result, self.trajectory)
+        self.sim_trajectory = simulated_trajectory(result, self.robot.joint_names)
         self._show_sim = True
         self.time_now = float(self.sim_trajectory.time[0])
         self._update_time_slider()
