@@ -88,7 +88,7 @@ def test_platform_height_and_unknown_without_floor(tmp_path: Path) -> None:
     assert fm.occupancy[tuple(fm.world_to_cell([0.5, 0.0]))] == FREE
     walls = load_world("corridor", resolution=0.05, bbox=(-1, -1, 0.01, 5, 2, 1))
     assert not walls.has_floor  # no floor in the model: a ground plane is assumed
-    assert walls.floor_z == pytest.approx(0.01)
+    assert walls.floor_z == pytest.approx(0.0)  # Gazebo's ground plane
     fmw = walls.floor_map(0.05)
     assert fmw.occupancy[tuple(fmw.world_to_cell([1.0, 0.4]))] == FREE
 

@@ -41,8 +41,9 @@ class World:
         mesh: The mesh it was voxelized from (``None`` for a ``.bt``).
         bounds: ``(2, 3)`` min/max corner [m] (the mesh's, else the octree's known leaves').
         floor_z: Height of the floor [m]: the top of the floor's voxels, or the lowest point.
-        has_floor: Whether the floor is in the model (else a ground plane at ``floor_z`` is
-            assumed under every floor map cell, as Gazebo's ground plane under Willow Garage).
+        has_floor: Whether the floor is in the model (else a ground plane at ``floor_z`` — z = 0,
+            or the lowest point if lower — is assumed under every floor map cell, as Gazebo's
+            ground plane under Willow Garage).
     """
 
     name: str
@@ -158,11 +159,12 @@ def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple
 
     The floor is the lowest layer of upward-facing surfaces (occupied leaves with nothing
     occupied on top) covering at least a quarter of the xy bounds; of a floor slab modelled as
-    a hollow box, the top face (the highest such layer within 15 cm). Without one: the lowest
-    point, and no floor in the model.
+    a hollow box, the top face (the highest such layer within 15 cm). Without one there is no
+    floor in the model and the ground is Gazebo's plane ``z = 0`` (or the lowest point, if the
+    world reaches below it).
     """
     if len(octree.occupied_leaves()[0]) == 0:
-        return float(bounds[0, 2]), False
+        return min(0.0, float(bounds[0, 2])), False
     r = octree.resolution
     area_xy = float(np.prod(np.maximum(bounds[1, :2] - bounds[0, :2], r)))
     top, area = _exposed_tops(octree)
@@ -171,7 +173,7 @@ def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple
     per_layer = np.bincount(inv, weights=area)
     big = z_idx[per_layer >= _FLOOR_AREA_SHARE * area_xy]
     if big.size == 0:
-        return float(bounds[0, 2]), False
+        return min(0.0, float(bounds[0, 2])), False
     slab = big[big <= big[0] + int(np.ceil(_FLOOR_SLAB / r))]
     return float(slab.max() * r), True
 
