@@ -14,8 +14,8 @@ import numpy as np
 
 from passo.planning.planner import Outcome, Planner, PlannerOptions, SolveContext, register_planner
 from passo.planning.planners.kpiece.bkpiece1 import BidirectionalKPIECE
-from passo.planning.planners.kpiece.grid import ProjectionGrid
-from passo.planning.tree import Tree, join_paths
+from passo.planning.planners.kpiece.grid import start_goal_trees
+from passo.planning.tree import join_paths
 
 
 @register_planner
@@ -27,9 +27,7 @@ class SBL(Planner):
 
     def _solve(self, ctx: SolveContext) -> Outcome:
         sp, v = ctx.space, ctx.validator
-        trees = [Tree(sp, ctx.start), Tree(sp, ctx.goal)]
-        grids = [ProjectionGrid(sp), ProjectionGrid(sp)]
-        cells: list[list[int]] = [[grids[0].add(0, ctx.start)], [grids[1].add(0, ctx.goal)]]
+        trees, grids, cells = start_goal_trees(ctx)
         side = 0
         while not ctx.done():
             ctx.iterations += 1

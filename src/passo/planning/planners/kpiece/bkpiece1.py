@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from passo.planning.planner import Outcome, Planner, SolveContext, register_planner
-from passo.planning.planners.kpiece.grid import ProjectionGrid
+from passo.planning.planners.kpiece.grid import ProjectionGrid, start_goal_trees
 from passo.planning.planners.kpiece.kpiece1 import KPIECEOptions
 from passo.planning.tree import Tree, check_chain, join_paths
 
@@ -35,9 +35,7 @@ class BidirectionalKPIECE(Planner):
         o = self.options
         assert isinstance(o, KPIECEOptions)
         sp, v = ctx.space, ctx.validator
-        trees = [Tree(sp, ctx.start), Tree(sp, ctx.goal)]
-        grids = [ProjectionGrid(sp), ProjectionGrid(sp)]
-        cells: list[list[int]] = [[grids[0].add(0, ctx.start)], [grids[1].add(0, ctx.goal)]]
+        trees, grids, cells = start_goal_trees(ctx)
         side = 0
         while not ctx.done():
             ctx.iterations += 1

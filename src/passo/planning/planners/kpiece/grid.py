@@ -9,6 +9,8 @@ States are projected (the space's default projection) and binned into cells of
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from passo.planning.spaces.base import StateSpace
@@ -115,3 +117,15 @@ class ProjectionGrid:
     def cell_of(self, x: np.ndarray) -> int | None:
         """The cell id holding state ``x``'s coordinate, or ``None``."""
         return self.index.get(self.coord(x))
+
+
+def start_goal_trees(ctx: Any) -> tuple[list[Any], list[ProjectionGrid], list[list[int]]]:
+    """The two trees of the bidirectional grid planners (from the start, from the goal), their
+    grids and the cell id of every node (``cells[side][node]``)."""
+    from passo.planning.tree import Tree
+
+    sp = ctx.space
+    trees = [Tree(sp, ctx.start), Tree(sp, ctx.goal)]
+    grids = [ProjectionGrid(sp), ProjectionGrid(sp)]
+    cells = [[grids[0].add(0, ctx.start)], [grids[1].add(0, ctx.goal)]]
+    return trees, grids, cells
