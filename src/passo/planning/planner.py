@@ -206,7 +206,8 @@ class Planner(abc.ABC):
         term = termination if isinstance(termination, Termination) else Termination(float(termination))
         term.start()
         validator = MotionValidator(problem.space, problem.is_valid, resolution=problem.resolution,
-                                    first_chunk=problem.first_chunk)
+                                    first_chunk=problem.first_chunk,
+                                    chunk_growth=problem.chunk_growth)
         rng_ = self.options.range or RANGE_AS_EXTENT_FRACTION * problem.space.max_extent
         ctx = SolveContext(problem, validator, term, self.rng, rng_)
         status: PlannerStatus

@@ -38,7 +38,8 @@ class MotionProblem:
             this long; ``inf`` stops at the first solution, ``0`` (OMPL's default) runs until
             the termination condition.
         name: for logs and benchmarks.
-        first_chunk: states per motion in the first validity call (later chunks grow ×4);
+        first_chunk: states per motion in the first validity call (later chunks grow by
+            ``chunk_growth``; a one-state-at-a-time check loses nothing with ``1`` and ``2``);
             ``None`` checks every state of a motion in one call (for checks whose cost is
             mostly per call, like the sphere check).
     """
@@ -53,6 +54,7 @@ class MotionProblem:
     cost_threshold: float = 0.0
     name: str = "problem"
     first_chunk: int | None = 4
+    chunk_growth: int = 4
     meta: dict[str, object] = field(default_factory=dict)
 
     def __post_init__(self) -> None:

@@ -79,7 +79,8 @@ class MotionValidator:
         space: the state space.
         is_valid: the batch validity function ``(N, dim) -> (N,)`` bool.
         resolution: longest valid segment as a fraction of the space's extent (0.01).
-        first_chunk: states per motion checked in the first call; later chunks grow ×4.
+        first_chunk: states per motion checked in the first call; later chunks grow by
+            ``chunk_growth``.
             ``None`` checks every state of the motions in one call.
     """
 
@@ -90,6 +91,7 @@ class MotionValidator:
         *,
         resolution: float = LONGEST_VALID_SEGMENT_FRACTION,
         first_chunk: int | None = 4,
+        chunk_growth: int = 4,
     ) -> None:
         if not (0.0 < resolution < 1.0):
             raise InvalidArgument(f"motion resolution must be in (0, 1), got {resolution}")
@@ -97,6 +99,9 @@ class MotionValidator:
         self.is_valid_fn = is_valid
         self.segment = resolution * space.max_extent
         self.first_chunk = first_chunk
+        if chunk_growth < 2:
+            raise InvalidArgument(f"chunk growth must be >= 2, got {chunk_growth}")
+        self.chunk_growth = int(chunk_growth)
         self.state_checks = 0
         self.calls = 0
 
@@ -148,7 +153,7 @@ class MotionValidator:
             ok = self.states_valid(self.space.interpolate(a[r], b[r], t))
             bad = np.unique(r[~ok])
             alive[bad] = False
-            chunk *= 4
+            chunk *= self.chunk_growth
         return alive
 
     def _one_motion(self, a: np.ndarray, b: np.ndarray, n: int) -> bool:
@@ -160,7 +165,7 @@ class MotionValidator:
             pos += len(sel)
             if not np.all(self.states_valid(self.space.interpolate(a, b, sel / n))):
                 return False
-            chunk *= 4
+            chunk *= self.chunk_growth
         return True
 
     def motion_valid(self, a: np.ndarray, b: np.ndarray) -> bool:
@@ -185,7 +190,7 @@ class MotionValidator:
                 t = j / n
                 return False, (np.array(a, dtype=float) if j == 0 else self.space.interpolate(a, b, t)), t
             done = int(idx[-1])
-            chunk *= 4
+            chunk *= self.chunk_growth
         return True, np.array(b, dtype=float), 1.0
 
     def path_valid(self, path: np.ndarray) -> bool:

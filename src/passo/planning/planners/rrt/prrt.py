@@ -74,7 +74,8 @@ class pRRT(Planner):
         for s in seeds:
             term = Termination(left, ctx.termination.max_iterations).start()
             p = ctx.problem
-            v = MotionValidator(p.space, p.is_valid, resolution=p.resolution, first_chunk=p.first_chunk)
+            v = MotionValidator(p.space, p.is_valid, resolution=p.resolution,
+                                first_chunk=p.first_chunk, chunk_growth=p.chunk_growth)
             out.append(SolveContext(p, v, term, np.random.default_rng(int(s)), ctx.range))
         return out
 
