@@ -99,3 +99,32 @@ def test_bad_spec():
     with pytest.raises(InvalidArgument, match="sole_length"):
         FootSpec(sole_length=float("nan"), sole_width=0.05, separation=0.1, max_forward=0.05,
                  max_backward=0.02, max_inward=0.08, max_outward=0.12)
+
+
+def test_soles_overlap_matches_dense_sampling(nao):
+    """The separating-axis test agrees with sampling the swing sole's area densely."""
+    rng = np.random.default_rng(3)
+    n = 400
+    dx, dy = rng.uniform(-0.2, 0.2, n), rng.uniform(-0.15, 0.15, n)
+    dt = rng.uniform(-np.pi, np.pi, n)
+    overlap = nao.soles_overlap(dx, dy, dt)
+    a, b = nao.sole_length / 2, nao.sole_width / 2
+    u, v = np.meshgrid(np.linspace(-a, a, 61), np.linspace(-b, b, 61))
+    seen_inside = 0
+    for k in range(n):
+        c, s = np.cos(dt[k]), np.sin(dt[k])
+        x = dx[k] + c * u - s * v
+        y = dy[k] + s * u + c * v
+        inside = (np.abs(x) < a - 1e-6) & (np.abs(y) < b - 1e-6)
+        if not overlap[k]:
+            assert not inside.any(), (dx[k], dy[k], dt[k])
+        else:
+            seen_inside += bool(inside.any())
+    assert 0.1 < overlap.mean() < 0.9
+    assert seen_inside >= 0.95 * overlap.sum()  # overlaps the samples miss are slivers
+
+
+def test_default_sets_never_land_on_the_stance_sole(nao):
+    for spec in (nao, no_yaw_spec()):
+        fs = footstep_set_from_limits(spec)
+        assert not spec.soles_overlap(*fs.steps.T).any()

@@ -114,8 +114,10 @@ class FootSpec:
         """Longest distance between consecutive sole centres any step can have [m]."""
         return math.hypot(max(self.max_forward, self.max_backward), self.max_outward)
 
-    def within_limits(self, dx: Any, dy: Any, dtheta: Any, *, tol: float = 1e-9) -> NDArray[np.bool_]:
-        """Whether steps (left-swing convention) respect the box limits, element-wise."""
+    def within_limits(self, dx: Any, dy: Any, dtheta: Any, *, tol: float = 1e-9,
+                      allow_overlap: bool = False) -> NDArray[np.bool_]:
+        """Whether steps (left-swing convention) respect the box limits, element-wise, and
+        (unless ``allow_overlap``) land the swing sole clear of the stance sole."""
         dx, dy, dt = np.asarray(dx, float), np.asarray(dy, float), np.asarray(dtheta, float)
         ok = (dx >= -self.max_backward - tol) & (dx <= self.max_forward + tol)
         ok &= (dy >= self.max_inward - tol) & (dy <= self.max_outward + tol)
@@ -123,7 +125,26 @@ class FootSpec:
             ok &= (dt >= -self.max_turn_in - tol) & (dt <= self.max_turn_out + tol)
         else:
             ok &= np.abs(dt) <= 1e-6
-        return ok
+        return ok if allow_overlap else ok & ~self.soles_overlap(dx, dy, dt)
+
+    def soles_overlap(self, dx: Any, dy: Any, dtheta: Any) -> NDArray[np.bool_]:
+        """Whether the swing sole at ``(dx, dy, dθ)`` in the stance sole's frame overlaps it.
+
+        The box limits alone let a turning step land the swing sole on the stance sole (a
+        0.1 m sole turned by 0.5 rad sweeps 2 cm inward); such a step would make the feet
+        collide. Exact separating-axis test of the two sole rectangles (same size), the four
+        edge normals being the only candidate axes: with half sizes ``a, b``, the turned sole's
+        half extent along an axis at angle φ is ``a|cos φ| + b|sin φ|``.
+        """
+        dx, dy, dt = np.broadcast_arrays(np.asarray(dx, float), np.asarray(dy, float), np.asarray(dtheta, float))
+        a, b = 0.5 * self.sole_length, 0.5 * self.sole_width
+        c, s = np.abs(np.cos(dt)), np.abs(np.sin(dt))
+        ext_x, ext_y = a * c + b * s, a * s + b * c  # turned sole on the stance axes (and vice versa)
+        u = dx * np.cos(dt) + dy * np.sin(dt)  # centre offset on the swing sole's own axes
+        v = -dx * np.sin(dt) + dy * np.cos(dt)
+        eps = 1e-9
+        return ((np.abs(dx) < a + ext_x - eps) & (np.abs(dy) < b + ext_y - eps)
+                & (np.abs(u) < a + ext_x - eps) & (np.abs(v) < b + ext_y - eps))
 
     # --- construction ----------------------------------------------------------------------
 

@@ -95,7 +95,10 @@ class FootstepSet:
         Raises:
             Unreachable: naming the first step outside the limits or the polygon.
         """
-        ok = spec.within_limits(self.steps[:, 0], self.steps[:, 1], self.steps[:, 2], tol=1e-6)
+        # soles are rectangles here; a set made for rounder feet (the anchor's NAO set turns a
+        # 0.16 m foot by 0.5 rad at 0.1 m) may overlap them: the lattice drops such steps
+        ok = spec.within_limits(self.steps[:, 0], self.steps[:, 1], self.steps[:, 2], tol=1e-6,
+                                allow_overlap=True)
         if not ok.all():
             i = int(np.flatnonzero(~ok)[0])
             dx, dy, dt = self.steps[i]
@@ -136,9 +139,26 @@ def footstep_set_from_limits(spec: FootSpec) -> FootstepSet:
         tout, tin = spec.max_turn_out, spec.max_turn_in
         steps += [(0.0, s, tout), (0.0, s, -tin), (0.5 * f, s, 0.5 * tout), (0.5 * f, s, -0.5 * tin),
                   (0.0, 0.5 * (s + o), tout)]
-    arr = np.unique(np.round(np.array(steps), 9), axis=0)
+    arr = _clear_of_stance(spec, np.array(steps))
+    arr = np.unique(np.round(arr, 9), axis=0)
     moving = ~((np.abs(arr[:, 0]) < 1e-9) & (np.abs(arr[:, 1] - s) < 1e-9) & (np.abs(arr[:, 2]) < 1e-9))
     return FootstepSet(arr[moving]).validate(spec)
+
+
+def _clear_of_stance(spec: FootSpec, steps: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Move each step whose sole would land on the stance sole (a turn at the standing
+    separation) outward to the nearest clear lateral offset; drop it when none is in reach."""
+    dy_grid = np.linspace(spec.max_inward, spec.max_outward, 257)
+    out = []
+    for dx, dy, dt in steps:
+        if not spec.soles_overlap(dx, dy, dt):
+            out.append((dx, dy, dt))
+            continue
+        cand = dy_grid[dy_grid >= dy]
+        clear = cand[~spec.soles_overlap(dx, cand, dt)]
+        if len(clear):
+            out.append((dx, float(clear[0]), dt))
+    return np.array(out, dtype=float).reshape(-1, 3)
 
 
 def _read_mapping(path: Path) -> Any:

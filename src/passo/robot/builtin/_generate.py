@@ -217,7 +217,10 @@ def humanoid(d: Dims) -> str:
         sole_z = -d.ankle_to_sole + 0.005
         links += [
             Link(f"{side}_hip_roll_link", m["hip_roll"], bracket, "servo", [SERVO_Y]),
-            Link(f"{side}_thigh", m["thigh"], Box((w, 1.15 * w, d.thigh), (0.0, 0.0, -d.thigh / 2)), "limb",
+            # the thigh starts one hip bracket below the hip: a box reaching up to the hip axes
+            # would swing its top corners into the pelvis under combined hip roll and pitch
+            Link(f"{side}_thigh", m["thigh"],
+                 Box((w, 1.15 * w, d.thigh - 0.6 * w), (0.0, 0.0, -(d.thigh + 0.6 * w) / 2)), "limb",
                  [SERVO_Y]),
             Link(f"{side}_shin", m["shin"], Box((w, 1.15 * w, d.shin), (0.0, 0.0, -d.shin / 2)), "limb2",
                  [SERVO_Y]),

@@ -274,14 +274,14 @@
   </link>
   <link name="l_thigh">
     <inertial>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <mass value="0.11" />
-      <inertia ixx="8.37544e-05" ixy="0" ixz="0" iyy="8.14367e-05" iyz="0" izz="1.6691e-05" />
+      <inertia ixx="5.86216e-05" ixy="0" ixz="0" iyy="5.63039e-05" iyz="0" izz="1.6691e-05" />
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <geometry>
-        <box size="0.028 0.0322 0.09" />
+        <box size="0.028 0.0322 0.0732" />
       </geometry>
       <material name="limb" />
     </visual>
@@ -293,9 +293,9 @@
       <material name="servo" />
     </visual>
     <collision>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <geometry>
-        <box size="0.028 0.0322 0.09" />
+        <box size="0.028 0.0322 0.0732" />
       </geometry>
     </collision>
   </link>
@@ -524,14 +524,14 @@
   </link>
   <link name="r_thigh">
     <inertial>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <mass value="0.11" />
-      <inertia ixx="8.37544e-05" ixy="0" ixz="0" iyy="8.14367e-05" iyz="0" izz="1.6691e-05" />
+      <inertia ixx="5.86216e-05" ixy="0" ixz="0" iyy="5.63039e-05" iyz="0" izz="1.6691e-05" />
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <geometry>
-        <box size="0.028 0.0322 0.09" />
+        <box size="0.028 0.0322 0.0732" />
       </geometry>
       <material name="limb" />
     </visual>
@@ -543,9 +543,9 @@
       <material name="servo" />
     </visual>
     <collision>
-      <origin xyz="0 0 -0.045" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0534" rpy="0 0 0" />
       <geometry>
-        <box size="0.028 0.0322 0.09" />
+        <box size="0.028 0.0322 0.0732" />
       </geometry>
     </collision>
   </link>

@@ -227,14 +227,14 @@
   </link>
   <link name="l_thigh">
     <inertial>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <mass value="0.09" />
-      <inertia ixx="4.29492e-05" ixy="0" ixz="0" iyy="4.14375e-05" iyz="0" izz="1.08867e-05" />
+      <inertia ixx="2.88867e-05" ixy="0" ixz="0" iyy="2.7375e-05" iyz="0" izz="1.08867e-05" />
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <geometry>
-        <box size="0.025 0.02875 0.07" />
+        <box size="0.025 0.02875 0.055" />
       </geometry>
       <material name="limb" />
     </visual>
@@ -246,9 +246,9 @@
       <material name="servo" />
     </visual>
     <collision>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <geometry>
-        <box size="0.025 0.02875 0.07" />
+        <box size="0.025 0.02875 0.055" />
       </geometry>
     </collision>
   </link>
@@ -450,14 +450,14 @@
   </link>
   <link name="r_thigh">
     <inertial>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <mass value="0.09" />
-      <inertia ixx="4.29492e-05" ixy="0" ixz="0" iyy="4.14375e-05" iyz="0" izz="1.08867e-05" />
+      <inertia ixx="2.88867e-05" ixy="0" ixz="0" iyy="2.7375e-05" iyz="0" izz="1.08867e-05" />
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <geometry>
-        <box size="0.025 0.02875 0.07" />
+        <box size="0.025 0.02875 0.055" />
       </geometry>
       <material name="limb" />
     </visual>
@@ -469,9 +469,9 @@
       <material name="servo" />
     </visual>
     <collision>
-      <origin xyz="0 0 -0.035" rpy="0 0 0" />
+      <origin xyz="0 0 -0.0425" rpy="0 0 0" />
       <geometry>
-        <box size="0.025 0.02875 0.07" />
+        <box size="0.025 0.02875 0.055" />
       </geometry>
     </collision>
   </link>
