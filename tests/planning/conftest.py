@@ -9,7 +9,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import problems
+import planning_problems as problems
 
 
 @pytest.fixture(scope="session")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-import problems
+import planning_problems as problems
 import pytest
 
 from passo.planning import PlannerStatus, SE2Space

@@ -4,7 +4,7 @@ under the independent exact check, starts at the start and ends at the goal."""
 from __future__ import annotations
 
 import numpy as np
-import problems
+import planning_problems as problems
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-import problems
+import planning_problems as problems
 
 from passo.planning import (
     GaussianValidSampler,
