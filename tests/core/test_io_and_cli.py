@@ -93,3 +93,18 @@ def test_trajectory_rejects_bad_files(tmp_path):
         JointTrajectory.from_csv(tmp_path / "none.csv")
     with pytest.raises(TrajectoryError, match="increasing"):
         JointTrajectory([0, 0], np.zeros((2, 7)), [], np.zeros((2, 0)))
+
+
+def test_outputs_get_the_usual_modes(tmp_path):
+    import os
+    import stat
+
+    mask = os.umask(0o022)
+    try:
+        write_json(tmp_path / "a.json", {})
+        with atomic_dir(tmp_path / "d") as d:
+            write_json(d / "b.json", {})
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE((tmp_path / "a.json").stat().st_mode) == 0o644
+    assert stat.S_IMODE((tmp_path / "d").stat().st_mode) == 0o755

@@ -241,3 +241,24 @@ def test_start_move_resumes_the_backward_search(small_box_map, nao, nao_set, sma
     # A map change starts afresh.
     planner.replan(floor_map=small_box_map)
     assert not planner.last_resumed
+
+
+def test_clearance_keeps_every_sole_that_far_from_obstacles(box_map, nao, nao_set, small_params):
+    """With a clearance c, every sole polygon stays ≥ c from every occupied cell (checked on
+    the polygon's own sample points against the map's distance field); negative is refused."""
+    from passo.footsteps import FootstepPlannerParams
+
+    c = 0.03
+    params = replace(small_params, clearance=c, until_first_solution=True, initial_epsilon=5.0)
+    plan = FootstepPlanner(box_map, nao, params, footstep_set=nao_set).plan(START, GOAL)
+    assert plan.found
+    a, b = nao.half_size
+    u, v = np.meshgrid(np.linspace(-a, a, 17), np.linspace(-b, b, 9))
+    for f in plan.footsteps:
+        cth, sth = np.cos(f.yaw), np.sin(f.yaw)
+        x = f.x + cth * u - sth * v
+        y = f.y + sth * u + cth * v
+        d = box_map.distance_at(np.stack([x.ravel(), y.ravel()], -1))
+        assert d.min() >= c - box_map.resolution, (f, d.min())
+    with pytest.raises(InvalidArgument, match="clearance"):
+        FootstepPlannerParams(clearance=-0.1)

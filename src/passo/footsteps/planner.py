@@ -59,6 +59,8 @@ class FootstepPlannerParams:
         forward_search: Search from the start (default: backward, from the goal).
         three_d: Plan on the height map (flat soles, step up/down limits).
         flat_tolerance: 3D: largest height spread under a sole [m].
+        clearance: Distance every sole keeps from obstacles [m], for a body or swing foot that
+            reaches beyond the soles (0: the anchor's check of the sole alone).
     """
 
     cell_size: float = 0.01
@@ -76,6 +78,7 @@ class FootstepPlannerParams:
     forward_search: bool = False
     three_d: bool = False
     flat_tolerance: float = 0.01
+    clearance: float = 0.0
 
     def __post_init__(self) -> None:
         if self.collision_check not in COLLISION_MODES:
@@ -89,7 +92,7 @@ class FootstepPlannerParams:
                 continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InvalidArgument(f"{name} must be a positive number, got {v!r}")
-        for name in ("step_cost", "turn_cost"):
+        for name in ("step_cost", "turn_cost", "clearance"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise InvalidArgument(f"{name} must be a non-negative number, got {v!r}")
@@ -138,7 +141,7 @@ class FootstepPlanner:
         self.table = StepTable(self.lattice, self.spec, self.footstep_set,
                                step_cost_m=p.step_cost, turn_cost=p.turn_cost)
         self.checker = SoleChecker(floor_map, self.spec, mode=p.collision_check,
-                                   flat_tolerance=p.flat_tolerance)
+                                   flat_tolerance=p.flat_tolerance, clearance=p.clearance)
         self._heuristic_cache: dict[tuple[Any, ...], Heuristic] = {}
         self.last_graph: FootstepGraph | None = None
         self.last_result: SearchResult | None = None
@@ -191,7 +194,7 @@ class FootstepPlanner:
         if h is None or not h.covers(root_xy):
             h = Heuristic(p.heuristic, [t[:2] for t in targets], step_cost=p.step_cost,
                           max_step=max(self.table.max_step, self.spec.max_step_length),
-                          floor_map=self.floor_map, inradius=self.spec.inradius, cell=p.heuristic_cell,
+                          floor_map=self.floor_map, inradius=self.spec.inradius + p.clearance, cell=p.heuristic_cell,
                           root=root_xy, target_yaw=targets[0][2],
                           max_turn=max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0,
                           min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)

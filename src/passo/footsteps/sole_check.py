@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from passo.errors import UnknownName
+from passo.errors import InvalidArgument, UnknownName
 from passo.footsteps.foot_spec import FootSpec
 
 COLLISION_MODES = ("recursive", "circumcircle", "incircle")
@@ -52,9 +52,12 @@ class SoleChecker:
     """
 
     def __init__(self, floor_map: Any, spec: FootSpec, *, mode: str = "recursive",
-                 flat_tolerance: float = 0.01) -> None:
+                 flat_tolerance: float = 0.01, clearance: float = 0.0) -> None:
         if mode not in COLLISION_MODES:
             raise UnknownName("collision check mode", mode, COLLISION_MODES)
+        if not (math.isfinite(clearance) and clearance >= 0):
+            raise InvalidArgument(f"sole clearance must be a finite distance ≥ 0 [m], got {clearance!r}")
+        self.clearance = float(clearance)
         self.mode = mode
         self.spec = spec
         self.flat_tolerance = float(flat_tolerance)
@@ -77,13 +80,15 @@ class SoleChecker:
         """Use a new distance field (after the map changed); clamped by the map border.
 
         The field is stored padded by ``-inf`` cells (off the map everything blocks), so that
-        lookups near the border need no clipping.
+        lookups near the border need no clipping. With a clearance ``c`` the field is lowered by
+        ``c``: every circle test ``D ≥ r`` becomes ``D ≥ r + c``, which checks the sole grown by
+        ``c`` in every direction (its Minkowski sum with a disc of radius ``c``).
         """
         h, w = distance.shape
         iy = np.arange(h)[:, None]
         ix = np.arange(w)[None, :]
         border = self.res * np.minimum(np.minimum(ix + 1, w - ix), np.minimum(iy + 1, h - iy))
-        self.D = np.minimum(distance, border)
+        self.D = np.minimum(distance, border) - self.clearance
         self.shape = (h, w)
         self.pad = P = math.ceil(0.5 * math.hypot(self.spec.sole_length, self.spec.sole_width) / self.res) + 2
         self._Dp = np.full((h + 2 * P, w + 2 * P), -np.inf)
