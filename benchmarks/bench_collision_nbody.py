@@ -134,12 +134,15 @@ def main() -> None:
     best = 0.0
     import coal as _coal
 
-    for method in ("DynamicAABBTree", "SaP", "DynamicAABBTreeArray"):
+    # coal's SaP manager is left out: with every object moving its frame time grows steeply
+    # (measured: 100 objects 16 ms, 200: 0.22 s, 400: 5.4 s a frame); 1,000 did not finish a frame
+    # in minutes.
+    for method in ("DynamicAABBTree", "DynamicAABBTreeArray"):
         if method in METHODS:
             mgr = MovingObjectsScene(shapes, method=method)
         else:  # not offered by the scene (it misses pairs): measured here for the record
             mgr = _ManagerScene(shapes, getattr(_coal, method + "CollisionManager")())
-        nf = 3 if method == "SaP" else 20  # SaP re-sorts every moved object: seconds a frame
+        nf = 20
         seq = [next(frames) for _ in range(nf)]
         t0 = time.perf_counter()
         for R, p in seq:
