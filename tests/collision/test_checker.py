@@ -79,3 +79,10 @@ def test_bad_configurations(toy_checker, toy_robot):
         toy_checker.is_free(q)
     with pytest.raises(InvalidArgument, match="security_margin"):
         RobotCollisionChecker(toy_robot, security_margin=-1)
+
+
+def test_check_batch_is_is_free_row_by_row(toy_robot, toy_checker):
+    Q = np.tile(toy_robot.q_standing, (3, 1))
+    Q[1, 0] = 0.28  # into the wall
+    assert toy_checker.check_batch(Q).tolist() == [False, True, False]
+    assert toy_checker.check_batch(Q[1]).tolist() == [True]

@@ -145,6 +145,16 @@ class RobotCollisionChecker:
             self.model, self.data, self.geom_model, self.geom_data, qa, True
         )
 
+    def check_batch(self, Q: Any) -> np.ndarray:
+        """``(N,)`` bool, True where the configuration collides: :meth:`is_free` row by row.
+
+        The same answer shape as :meth:`SphereCollisionChecker.check_batch`, exactly; use the
+        sphere check first and this one on its ``True`` rows to be both fast and exact.
+        """
+        Qa = np.asarray(Q, dtype=float)
+        Qa = Qa[None] if Qa.ndim == 1 else Qa
+        return np.array([not self.is_free(q) for q in Qa], dtype=bool)
+
     def self_collision(self, q: Any) -> CollisionReport:
         """The robot against itself only, under the allowed-collision matrix."""
         self._place(self._q(q))
