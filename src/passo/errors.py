@@ -185,3 +185,13 @@ class SimulationError(PassoError):
 
 class ViewerError(PassoError):
     """The web viewer cannot start (port in use, bad directory)."""
+
+
+class StepUnreachable(WalkingError):
+    """A footstep the legs cannot reach while walking; names the step, the legs and the time."""
+
+    def __init__(self, message: str, *, step: int, sides: Sequence[str] = (), time: float = float("nan")) -> None:
+        self.step = int(step)
+        self.sides = list(sides)
+        self.time = float(time)
+        super().__init__(message)

@@ -26,7 +26,13 @@ from typing import Any
 import numpy as np
 
 from passo._io import atomic_dir, write_json
-from passo.errors import GoalInCollision, StartInCollision, Unreachable, WalkingError
+from passo.errors import (
+    GoalInCollision,
+    StartInCollision,
+    StepUnreachable,
+    Unreachable,
+    WalkingError,
+)
 from passo.progress import stage
 from passo.scenario import Scenario
 from passo.walking import (
@@ -177,58 +183,81 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
 
 
+LOWER_STEP, MAX_LOWER, MAX_STRETCH = 0.05, 0.25, 2.0
+"""How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
+most) and how much longer a step's single support may become."""
+
+
 def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
               tm: Callable[[str], Any]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
-    """Plan + whole body, adapted until the legs can do it.
+    """Plan + whole body, adapted step by step until the legs can do it.
 
-    A step the legs cannot reach (usually a long step combined with a wide one and a turn, at
-    the corners of the step limits) is retried with the CoM lowered (``com_drop`` + 0.05, +0.1:
-    a lower pelvis reaches further); steps whose swing is too fast for the joints' velocity
-    limits get a longer single support (only those steps, up to three times).
+    Footstep plans sit at the corners of the step limits now and then (a long step that is
+    also wide and turned — often the goal stance's): a step the legs cannot reach
+    (:class:`~passo.errors.StepUnreachable` names it) is walked with the CoM lower during that
+    step only (a lower pelvis reaches further; 5 % of the leg length at a time, up to 25 %);
+    a step whose swing is too fast for the joints' velocity limits gets a longer single
+    support (that step only, up to twice as long), and a lower CoM too when its joints are
+    more than 1.5 times too fast (a leg near full stretch). Everything else keeps the
+    parameters. An unreachable start stance lowers the whole walk. Up to twelve attempts; the
+    one with the slowest joints is returned (its limits are then reported by the checks).
     """
     spec = robot.humanoid
-    first_error: WalkingError | None = None
-    overall: tuple[Any, ...] | None = None
+    leg = float(spec.leg_length)
     log: list[dict[str, Any]] = []
-    for extra_drop in (0.0, 0.05, 0.1):
-        p = params if extra_drop == 0.0 else params.with_(com_drop=params.com_drop + extra_drop)
-        best: tuple[Any, ...] | None = None
-        scale: dict[int, float] = {}
-        for _attempt in range(4):
-            try:
-                with tm("walking pattern"):
-                    wb = WholeBodyIK(robot, p)
-                    z_c = p.com_height or wb.default_com_height()
-                    plan = generate(footsteps, spec, p, floor_map=floor_map, com_height=z_c, step_scale=scale)
-                with tm("whole-body IK"):
-                    body = wb.solve(plan)
-            except WalkingError as e:
-                first_error = first_error or e
-                log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "error": str(e)})
-                break
-            traj = body.trajectory
-            limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
-            log.append({"com_drop": p.com_drop, "stretched_steps": len(scale),
-                        "velocity_ratio": round(limits.velocity_ratio, 4)})
-            plan.meta["fit"] = log
-            if best is None or limits.velocity_ratio < best[2].velocity_ratio:
-                best = (plan, body, limits, p)
-            if limits.velocity_ratio <= 1.0:
-                break
-            # Stretch only the steps whose swing is too fast for the joints' velocity limits.
-            for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
-                if ratio > 1.0:
-                    scale[step] = scale.get(step, 1.0) * 1.25 * ratio
-        if best is not None and best[2].ok:
-            return best  # type: ignore[return-value]
-        if best is not None and (overall is None or best[2].velocity_ratio < overall[2].velocity_ratio):
-            overall = best
-        if params.com_height:
-            break  # a CoM height the user fixed is not changed
-    if overall is not None:
-        return overall  # type: ignore[return-value]  # the limits check will say what is wrong
-    assert first_error is not None
-    raise first_error
+    scale: dict[int, float] = {}
+    lower: dict[int, float] = {}
+    p = params
+    best: tuple[Any, ...] | None = None
+    first_error: WalkingError | None = None
+    for _attempt in range(12):
+        try:
+            with tm("walking pattern"):
+                wb = WholeBodyIK(robot, p)
+                z_c = p.com_height or wb.default_com_height()
+                plan = generate(footsteps, spec, p, floor_map=floor_map, com_height=z_c, step_scale=scale,
+                                step_lower=lower)
+            with tm("whole-body IK"):
+                body = wb.solve(plan)
+        except StepUnreachable as e:
+            first_error = first_error or e
+            log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "lowered_steps": len(lower),
+                        "error": str(e)})
+            if e.step < 0:
+                if p.com_height or p.com_drop >= params.com_drop + 0.1:
+                    break
+                p = p.with_(com_drop=p.com_drop + 0.05)
+                continue
+            if lower.get(e.step, 0.0) >= MAX_LOWER * leg - 1e-9:
+                break  # this step stays out of reach
+            lower[e.step] = min(MAX_LOWER * leg, lower.get(e.step, 0.0) + LOWER_STEP * leg)
+            continue
+        traj = body.trajectory
+        limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
+        log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "lowered_steps": len(lower),
+                    "velocity_ratio": round(limits.velocity_ratio, 4)})
+        if best is None or limits.velocity_ratio < best[2].velocity_ratio:
+            best = (plan, body, limits, p)
+        if limits.velocity_ratio <= 1.0:
+            break
+        grew = False
+        for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
+            if ratio <= 1.0:
+                continue
+            if scale.get(step, 1.0) < MAX_STRETCH:
+                scale[step] = min(MAX_STRETCH, scale.get(step, 1.0) * 1.15 * ratio)
+                grew = True
+            if ratio > 1.5 and step >= 0 and lower.get(step, 0.0) < MAX_LOWER * leg - 1e-9:
+                # joints this fast are near a stretched leg: lower the pelvis too
+                lower[step] = min(MAX_LOWER * leg, lower.get(step, 0.0) + LOWER_STEP * leg)
+                grew = True
+        if not grew:
+            break
+    if best is None:
+        assert first_error is not None
+        raise first_error
+    best[0].meta["fit"] = log
+    return best  # type: ignore[return-value]
 
 
 def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, Any]:
@@ -266,6 +295,7 @@ def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, 
         "timings_s": {k: round(v, 4) for k, v in outcome.timings.items()},
         "fit": plan.meta.get("fit", []),
         "stretched_steps": {str(k): round(v, 4) for k, v in plan.meta.get("step_scale", {}).items()},
+        "lowered_steps_m": {str(k): round(v, 4) for k, v in plan.meta.get("step_lower", {}).items()},
     }
     if scenario is not None:
         summary["scenario"] = scenario.to_dict()

@@ -70,7 +70,8 @@ def _time_grid(t_end: float, dt: float) -> np.ndarray:
 
 def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *,
              floor_map: Any = None, com_height: float | None = None,
-             step_scale: Mapping[int, float] | None = None) -> CentroidalPlan:
+             step_scale: Mapping[int, float] | None = None,
+             step_lower: Mapping[int, float] | None = None) -> CentroidalPlan:
     """The CoM, ZMP and feet of a walk over a footstep plan.
 
     Args:
@@ -84,6 +85,8 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
             passes the robot's); else ``spec.leg_length``.
         step_scale: footstep index → factor stretching that step's single support (a step the
             legs must swing fast takes longer).
+        step_lower: footstep index → how much lower [m] the CoM goes during that step (a long
+            step reaches further with the pelvis lower).
 
     Returns:
         The :class:`CentroidalPlan` at ``params.control_rate``.
@@ -156,6 +159,17 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
             z = min(ph.poses["left"][2], ph.poses["right"][2])
         floor_knots_t.append(0.5 * (ph.t0 + ph.t1))
         floor_knots_z.append(z)
+    if step_lower:
+        # a step the legs reach only with the pelvis lower: its single support and the double
+        # supports around it go down by that much (the LIP's T_c keeps z_c: the second stage
+        # absorbs the small ZMP difference)
+        lower = np.zeros(len(phases))
+        for k, ph in enumerate(phases):
+            if ph.kind == "single" and ph.step in step_lower:
+                for j in (k - 1, k, k + 1):
+                    if 0 <= j < len(phases) and (j == k or phases[j].kind != "single"):
+                        lower[j] = max(lower[j], float(step_lower[ph.step]))
+        floor_knots_z = list(np.asarray(floor_knots_z) - lower)
     z_floor, vz, az = _smooth_knots(time, np.asarray(floor_knots_t), np.asarray(floor_knots_z))
     com3 = np.column_stack([com, z_floor + z_c])
     vel3 = np.column_stack([vel, vz])
@@ -167,5 +181,6 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         support=support, step=step, pelvis_yaw=pelvis_yaw, phase_list=phases, soles=soles,
         sides=list(sides), footsteps=poses, generator=params.generator, com_height=float(z_c),
         meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0,
-              "step_scale": dict(step_scale or {}), "zmp_inward": params.zmp_inward},
+              "step_scale": dict(step_scale or {}), "step_lower": dict(step_lower or {}),
+              "zmp_inward": params.zmp_inward},
     )

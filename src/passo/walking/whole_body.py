@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import WalkingError
+from passo.errors import StepUnreachable
 from passo.kinematics import LegIK
 from passo.trajectory import JointTrajectory
 from passo.walking.centroidal_plan import CentroidalPlan
@@ -272,8 +272,9 @@ class WholeBodyIK:
             side = plan.sides[step]
             x, y, z, yaw = plan.footsteps[step]
             where += f" ({side} foot to x={x:.3f}, y={y:.3f}, z={z:.3f}, yaw={yaw:.3f})"
-        raise WalkingError(
+        raise StepUnreachable(
             f"{where} cannot be reached by the {' and '.join(bad_sides)} leg at t={plan.time[i]:.3f} s "
             f"(inverse kinematics out of reach or out of joint limits); shorten the step, lower "
-            f"walking.com_height (now {plan.com_height:.3f} m) or plan footsteps within the robot's step limits"
+            f"walking.com_height (now {plan.com_height:.3f} m) or plan footsteps within the robot's step limits",
+            step=step, sides=bad_sides, time=float(plan.time[i]),
         )
