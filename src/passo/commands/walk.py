@@ -52,11 +52,16 @@ def run(args: argparse.Namespace) -> int:
         given = [f"--{k}" for k in ("world", "robot", "start", "goal") if getattr(args, k)]
         if given:
             raise InvalidArgument(f"give either SCENARIO.toml or {', '.join(given)}, not both")
+        from dataclasses import replace
+        from pathlib import Path
+
         scenario = load_scenario(args.scenario)
         if args.generator:
-            from dataclasses import replace
-
             scenario = replace(scenario, walking=scenario.walking.with_(generator=args.generator))
+        if args.package_path:
+            extra = [str(Path(p).resolve()) for p in args.package_path]
+            robot = dict(scenario.robot, package_path=[*scenario.robot.get("package_path", []), *extra])
+            scenario = replace(scenario, robot=robot)
     else:
         missing = [f"--{k}" for k in ("world", "robot", "start", "goal") if not getattr(args, k)]
         if missing:
