@@ -23,6 +23,7 @@ from passo.robot.humanoid import (
     step_limits_for,
 )
 from passo.robot.leg_analysis import find_knee, forward_sign, joint_axis_world, knee_bend
+from passo.robot.self_collision import default_configuration
 from passo.robot.standing import LegChain, solve_standing
 
 if TYPE_CHECKING:
@@ -167,6 +168,13 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
             raise NotAHumanoid(
                 f"no standing pose with flat feet under the hips found (pose error {residual:.2g}); "
                 "give the leg joints' standing values in an override file (standing = {joint = value})")
+    # the other joints as in the self-collision matrix's default state (0, or mid-range when 0
+    # is outside the limits: iCub's elbows), so that the standing robot is free under its matrix
+    q_default = default_configuration(robot)
+    in_legs = {j for js in leg_joints.values() for j in js}
+    for j in robot.joint_names:
+        if j not in in_legs:
+            q[robot.joint_q_index(j)] = q_default[robot.joint_q_index(j)]
     for j, v in standing_over.items():
         q[robot.joint_q_index(j)] = float(v)
     q[7:][np.abs(q[7:]) < 1e-12] = 0.0  # round-off of the solve, not a pose

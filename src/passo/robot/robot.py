@@ -21,6 +21,7 @@ import pinocchio as pin
 
 from passo.errors import FrameNotFound, InvalidArgument, URDFError
 from passo.robot.humanoid import HumanoidSpec
+from passo.robot.mesh_axes import apply_up_axis
 from passo.robot.urdf import URDFDescription, read_urdf
 
 ROOT_JOINT = "root_joint"
@@ -189,6 +190,8 @@ def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
         visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
     except Exception as e:
         raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
+    for geom in (collision, visual):  # COLLADA meshes declared y-up are turned z-up
+        apply_up_axis(geom)
     names, lower, upper, vel, eff = [], [], [], [], []
     for jid in range(2, model.njoints):
         jm = model.joints[jid]

@@ -53,7 +53,9 @@ def solve_standing(
     data = model.createData()
     pin.framesForwardKinematics(model, data, q0)
     targets = [data.oMf[lg.foot_frame] * lg.T_foot_sole for lg in legs]
-    targets = [pin.SE3(T.rotation, T.translation + np.array([0.0, 0.0, bend * leg_length])) for T in targets]
+    # both soles on one plane (left and right meshes may differ by microns), raised by the bend
+    z = float(np.mean([T.translation[2] for T in targets])) + bend * leg_length
+    targets = [pin.SE3(T.rotation, np.array([T.translation[0], T.translation[1], z])) for T in targets]
     q = q0.copy()
     for lg in legs:
         if lg.knee_iq is not None:

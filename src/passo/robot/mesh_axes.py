@@ -1,0 +1,67 @@
+"""COLLADA meshes drawn with y (or x) up: turned to z up as their files declare.
+
+A COLLADA file names its up axis in ``<asset><up_axis>`` (``Y_UP`` by default in many
+exporters, COLLADA 1.4.1 spec §5-10). Tools that honour it (Gazebo, MeshLab, Blender) rotate
+the mesh so that the declared up axis becomes +z; coal's assimp loader (used by pinocchio's
+``buildGeomFromUrdf``) and trimesh both keep the raw vertex coordinates. URDFs written against
+the honouring tools (iCub's meshes are ``Y_UP``) then load turned by 90°: iCub's feet come
+out 0.06 m long and 0.16 m wide, lying across each other.
+
+:func:`apply_up_axis` composes each geometry's placement with the rotation the file asks for,
+``Y_UP``: ``R_x(+90°)`` (``y → z``, ``z → −y``); ``X_UP``: ``R_y(−90°)`` (``x → z``). No
+library exposes the declared axis without loading the whole scene (pycollada would parse
+every mesh again), so the header is read here with a bounded regular expression.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+_UP = re.compile(rb"<up_axis>\s*([XYZ])_UP\s*</up_axis>", re.IGNORECASE)
+_HEAD_BYTES = 65536  # <asset> comes first in a COLLADA document
+
+_TO_Z_UP = {
+    b"Z": None,
+    b"Y": pin.SE3(pin.utils.rotate("x", np.pi / 2), np.zeros(3)),
+    b"X": pin.SE3(pin.utils.rotate("y", -np.pi / 2), np.zeros(3)),
+}
+
+
+@lru_cache(maxsize=1024)
+def collada_up_axis(path: str) -> str:
+    """``"X"``, ``"Y"`` or ``"Z"``: the up axis a ``.dae`` file declares (``"Z"`` if it says none
+    or cannot be read: the mesh is then taken as it is)."""
+    try:
+        with Path(path).open("rb") as f:
+            head = f.read(_HEAD_BYTES)
+    except OSError:
+        return "Z"
+    m = _UP.search(head)
+    return m.group(1).upper().decode() if m else "Z"
+
+
+def up_axis_correction(mesh_path: str) -> pin.SE3 | None:
+    """The rotation mesh → z-up frame for one mesh file, ``None`` when there is none to make."""
+    if not mesh_path.lower().endswith(".dae"):
+        return None
+    return _TO_Z_UP[collada_up_axis(mesh_path).encode()]
+
+
+def apply_up_axis(geom_model: pin.GeometryModel) -> int:
+    """Turn every y-up / x-up COLLADA geometry of ``geom_model`` to z up (in place).
+
+    Returns:
+        How many geometry objects were turned.
+    """
+    n = 0
+    for obj in geom_model.geometryObjects:
+        C = up_axis_correction(str(obj.meshPath or ""))
+        if C is not None:
+            obj.placement = obj.placement * C
+            n += 1
+    return n
