@@ -111,8 +111,9 @@ class Viewer:
         self.server.scene.set_up_direction("+z")
         # shadows cost a lot under software WebGL (SSH sessions, headless tests) and add little here
         self.server.scene.configure_default_lights(cast_shadow=False)
-        # the default environment washes colours out; a dimmer one keeps the height colours readable
-        self.server.scene.configure_environment_map(hdri="studio", environment_intensity=0.45)
+        # reflections of the default environment map wash colours out at grazing angles
+        self.server.scene.configure_environment_map(hdri=None)
+        self.server.scene.configure_fog(1.0, 100.0, enabled=False)  # fog fades a whole building out
         self._build_scene()
         self._build_gui()
         self.server.scene.on_click()(self._on_click)

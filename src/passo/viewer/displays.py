@@ -145,19 +145,20 @@ def draw_footsteps(scene: Any, footsteps: Sequence[dict[str, Any]], feet: dict[s
         cols.append(np.tile(np.array(LEFT_COLOR if side == "left" else RIGHT_COLOR, dtype=np.uint8), (len(s), 2, 1)))
     if not segs:
         return []
-    h = scene.add_line_segments(name, np.concatenate(segs), np.concatenate(cols), thickness=0.006, visible=visible)
+    h = scene.add_line_segments(name, np.concatenate(segs), np.concatenate(cols), thickness=2.5,
+                                thickness_units="screen", visible=visible)
     return [h]
 
 
 def draw_trace(scene: Any, name: str, points: np.ndarray, color: tuple[int, int, int], visible: bool = True,
-               thickness: float = 0.004) -> list[Any]:
-    """A polyline (CoM or ZMP trace, a path)."""
+               thickness: float = 2.5) -> list[Any]:
+    """A polyline (CoM or ZMP trace, a path); ``thickness`` in screen pixels."""
     pts = np.asarray(points, dtype=np.float32)
     if len(pts) < 2:
         return []
     seg = polyline_segments(pts)
     cols = np.tile(np.array(color, dtype=np.uint8), (len(seg), 2, 1))
-    return [scene.add_line_segments(name, seg, cols, thickness=thickness, visible=visible)]
+    return [scene.add_line_segments(name, seg, cols, thickness=thickness, thickness_units="screen", visible=visible)]
 
 
 def draw_polygons(scene: Any, name: str, polygons: Sequence[np.ndarray], z: float, color: tuple[int, int, int],
@@ -174,7 +175,7 @@ def draw_polygons(scene: Any, name: str, polygons: Sequence[np.ndarray], z: floa
         return []
     seg = np.concatenate(segs)
     cols = np.tile(np.array(color, dtype=np.uint8), (len(seg), 2, 1))
-    return [scene.add_line_segments(name, seg, cols, thickness=0.003, visible=visible)]
+    return [scene.add_line_segments(name, seg, cols, thickness=2.0, thickness_units="screen", visible=visible)]
 
 
 def draw_tf(scene: Any, names: Sequence[str], T_world: Sequence[np.ndarray], parents: Sequence[int],
@@ -204,4 +205,4 @@ def draw_tf(scene: Any, names: Sequence[str], T_world: Sequence[np.ndarray], par
 def draw_odometry(scene: Any, base_xyz: np.ndarray, props: OdometryDisplay) -> list[Any]:
     """Rviz's Odometry: the trail of the base (the last ``keep`` samples)."""
     pts = np.asarray(base_xyz, dtype=float)[-props.keep:]
-    return draw_trace(scene, "/odometry", pts, props.color, visible=props.enabled, thickness=0.003)
+    return draw_trace(scene, "/odometry", pts, props.color, visible=props.enabled, thickness=2.0)
