@@ -398,7 +398,9 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     """The scenario ``passo demo`` runs: a built-in world's demo route with a built-in robot.
 
     The footstep search stops at ARA*'s first solution (ε = 8), so the demo is the same on
-    every machine, however loaded (an anytime search cut by a time limit is not).
+    every machine, however loaded (an anytime search cut by a time limit is not). The
+    simulation runs with the DCM stabilizer (Englsberger et al. 2015) of
+    :mod:`passo.simulation`.
     """
     from passo.scenario import OutputOptions
     from passo.world import BUILTIN_WORLDS, builtin_world_route
@@ -410,7 +412,8 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     start, goal = builtin_world_route(world)
     return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
                     {"until_first_solution": True, "time_limit": 20.0}, WalkingParams(generator=generator),
-                    {} if simulate else None, OutputOptions(out_dir), 0, f"demo-{world}-{robot}")
+                    {"stabilizer": "dcm"} if simulate else None, OutputOptions(out_dir), 0,
+                    f"demo-{world}-{robot}")
 
 
 def run_demo(out_dir: str | Path = "passo-demo", *, world: str = DEMO_WORLD, robot: str = DEMO_ROBOT,
