@@ -21,7 +21,7 @@ from passo.progress import stage
 from passo.world.boxes import cubes_to_boxes
 from passo.world.builtin import BUILTIN_WORLDS, builtin_world_mesh
 from passo.world.floor_map import FloorMap
-from passo.world.floor_projection import project_floor
+from passo.world.floor_projection import SurfaceBand, project_floor
 from passo.world.mesh_io import MESH_FORMATS, check_bbox, crop_mesh, load_mesh
 from passo.world.octree import OccupancyOctree
 from passo.world.voxelize import check_memory, check_resolution, voxelize_surface
@@ -70,18 +70,32 @@ class World:
         return (self.floor_z, self.floor_z + DEFAULT_BAND_HEIGHT)
 
     def floor_map(self, resolution: float = 0.02, z_band: tuple[float, float] | None = None,
-                  unknown: str = "occupied") -> FloorMap:
+                  unknown: str = "occupied", *, surfaces: SurfaceBand | None = None,
+                  margin: float = 0.0) -> FloorMap:
         """The 2-D floor map for the heights ``z_band`` (default :meth:`default_z_band`).
 
         See :mod:`passo.world.floor_projection` for what each cell means.
+
+        Args:
+            resolution: Cell size [m].
+            z_band: The robot's band ``(z0, z1)`` [m]; with ``surfaces`` only ``z0`` counts.
+            unknown: Unknown-cell policy.
+            surfaces: Standing surfaces with a band above each (stairs, platforms: for 3-D
+                footstep planning) instead of the global band; ``None`` (default): global band.
+            margin: Extra ground around the world's xy bounds [m] (the floor in front of a
+                staircase modelled without one); needs a ground plane (no floor in the model).
         """
         r = check_resolution(resolution)
         band = self.default_z_band() if z_band is None else (float(z_band[0]), float(z_band[1]))
         if not band[0] < band[1]:
             raise InvalidArgument(f"z band must have z_min < z_max, got {band}")
+        if not (np.isfinite(margin) and margin >= 0):
+            raise InvalidArgument(f"floor map margin must be a finite distance ≥ 0 [m], got {margin!r}")
+        xy = self.bounds[:, :2] + np.array([[-margin], [margin]])
         c, s, o = self.octree.leaves()
-        return project_floor(c, s, o, resolution=r, xy_bounds=self.bounds[:, :2], z_band=band,
-                             ground_z=None if self.has_floor else self.floor_z, unknown=unknown)
+        return project_floor(c, s, o, resolution=r, xy_bounds=xy, z_band=band,
+                             ground_z=None if self.has_floor else self.floor_z, unknown=unknown,
+                             surfaces=surfaces)
 
     def occupied_boxes(self) -> NDArray[np.float64]:
         """Occupied space as merged axis-aligned boxes ``(N, 6)``: ``cx, cy, cz, sx, sy, sz`` [m]."""
