@@ -150,6 +150,7 @@ def test_humanoid_description_is_plausible(cache: dict[str, Any], name: str) -> 
         assert np.ptp(corners, axis=0) == pytest.approx([length, width], abs=1e-9)
     assert 0.5 * left.sole_size[1] < h.foot_separation < 0.6 * h.leg_length
     assert h.leg_length < h.height and h.mass > 5.0
+    assert robot.collada_up_axis == (name == "icub")  # only iCub's meshes need their declared up axis
     lim = h.step_limits
     assert 0 < lim.max_backward <= lim.max_forward < h.leg_length
     assert lim.max_inward < h.foot_separation < lim.max_outward

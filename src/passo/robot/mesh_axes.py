@@ -1,11 +1,14 @@
 """COLLADA meshes drawn with y (or x) up: turned to z up as their files declare.
 
-A COLLADA file names its up axis in ``<asset><up_axis>`` (``Y_UP`` by default in many
-exporters, COLLADA 1.4.1 spec §5-10). Tools that honour it (Gazebo, MeshLab, Blender) rotate
-the mesh so that the declared up axis becomes +z; coal's assimp loader (used by pinocchio's
-``buildGeomFromUrdf``) and trimesh both keep the raw vertex coordinates. URDFs written against
-the honouring tools (iCub's meshes are ``Y_UP``) then load turned by 90°: iCub's feet come
-out 0.06 m long and 0.16 m wide, lying across each other.
+A COLLADA file names its up axis in ``<asset><up_axis>`` (COLLADA 1.4.1 spec §5-10). The ROS
+tools (rviz and MoveIt through assimp, which drop the root node's axis conversion), coal's
+assimp loader (pinocchio's ``buildGeomFromUrdf``) and trimesh all keep the raw vertex
+coordinates, and most URDF meshes are made for that: MeshLab and pycollada/trimesh label their
+files ``Y_UP`` whatever the content (TIAGo's collision meshes match its STL visuals only raw).
+Some files are only right turned as declared: iCub's (example-robot-data) load with the feet
+0.06 m long, 0.16 m wide and lying across each other. :func:`passo.robot.load_robot` reads
+meshes raw and takes the declared axis only when the raw reading gives no humanoid or feet
+wider than long (``Robot.collada_up_axis`` then says so).
 
 :func:`apply_up_axis` composes each geometry's placement with the rotation the file asks for,
 ``Y_UP``: ``R_x(+90°)`` (``y → z``, ``z → −y``); ``X_UP``: ``R_y(−90°)`` (``x → z``). No
@@ -50,6 +53,12 @@ def up_axis_correction(mesh_path: str) -> pin.SE3 | None:
     if not mesh_path.lower().endswith(".dae"):
         return None
     return _TO_Z_UP[collada_up_axis(mesh_path).encode()]
+
+
+def has_turned_collada(*geom_models: pin.GeometryModel) -> bool:
+    """Whether any geometry of the models is a COLLADA mesh declared y-up or x-up."""
+    return any(up_axis_correction(str(o.meshPath or "")) is not None
+               for g in geom_models for o in g.geometryObjects)
 
 
 def apply_up_axis(geom_model: pin.GeometryModel) -> int:

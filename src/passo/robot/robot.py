@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import FrameNotFound, InvalidArgument, URDFError
+from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid, URDFError
 from passo.robot.humanoid import HumanoidSpec
-from passo.robot.mesh_axes import apply_up_axis
+from passo.robot.mesh_axes import apply_up_axis, has_turned_collada
 from passo.robot.urdf import URDFDescription, read_urdf
 
 ROOT_JOINT = "root_joint"
@@ -44,6 +44,7 @@ class Robot:
     velocity_limit: np.ndarray
     effort_limit: np.ndarray
     package_paths: list[Path] = field(default_factory=list)
+    collada_up_axis: bool = False  # True: y-up/x-up COLLADA meshes were turned z-up (passo.robot.mesh_axes)
     humanoid: HumanoidSpec | None = None  # set by load_robot (None with humanoid=False)
     q_standing: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _matrices: dict[tuple[int, int], Any] = field(default_factory=dict, repr=False)
@@ -179,7 +180,7 @@ class Robot:
         return np.array([self.joint_v_index(n) for n in self.joint_names], dtype=int)
 
 
-def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
+def _build(desc: URDFDescription, package_paths: list[Path], *, collada_up_axis: bool = False) -> Robot:
     try:
         model = pin.buildModelFromXML(desc.xml, pin.JointModelFreeFlyer(), ROOT_JOINT)
     except Exception as e:
@@ -190,8 +191,9 @@ def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
         visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
     except Exception as e:
         raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
-    for geom in (collision, visual):  # COLLADA meshes declared y-up are turned z-up
-        apply_up_axis(geom)
+    turned = 0
+    if collada_up_axis:  # COLLADA meshes declared y-up / x-up turned z-up (see load_robot)
+        turned = sum(apply_up_axis(geom) for geom in (collision, visual))
     names, lower, upper, vel, eff = [], [], [], [], []
     for jid in range(2, model.njoints):
         jm = model.joints[jid]
@@ -208,7 +210,7 @@ def _build(desc: URDFDescription, package_paths: list[Path]) -> Robot:
         name=desc.name, urdf_path=desc.path, description=desc, model=model, collision_model=collision,
         visual_model=visual, joint_names=names, joint_types=types, lower=np.array(lower),
         upper=np.array(upper), velocity_limit=np.array(vel), effort_limit=np.array(eff),
-        package_paths=package_paths,
+        package_paths=package_paths, collada_up_axis=turned > 0,
     )
 
 
@@ -252,8 +254,36 @@ def load_robot(
     desc = read_urdf(path, package_paths=pkg, xacro_args=xacro_args)
     robot = _build(desc, pkg)
     if humanoid:
-        spec, q = describe_humanoid(robot, load_overrides(overrides))
+        over = load_overrides(overrides)
+        spec: HumanoidSpec | None = None
+        q: np.ndarray | None = None
+        error: NotAHumanoid | None = None
+        try:
+            spec, q = describe_humanoid(robot, over)
+        except NotAHumanoid as e:
+            error = e
+        if (spec is None or _feet_turned(spec)) and has_turned_collada(robot.collision_model, robot.visual_model):
+            # ROS tools draw COLLADA meshes raw (their declared up axis ignored) and most files
+            # are made for that; some (iCub's) are only right turned as declared: take that
+            # reading when the raw one gives no humanoid or feet wider than long.
+            turned = _build(desc, pkg, collada_up_axis=True)
+            try:
+                spec2, q2 = describe_humanoid(turned, over)
+            except NotAHumanoid:
+                spec2 = None
+            if spec2 is not None and not _feet_turned(spec2):
+                desc.warnings.append("COLLADA meshes turned to z up as their files declare (<up_axis>): "
+                                     "read raw, the robot's feet would be wider than long")
+                robot, spec, q, error = turned, spec2, q2, None
+        if error is not None:
+            raise error
+        assert spec is not None and q is not None
         robot.humanoid, robot.q_standing = spec, q
     else:
         robot.q_standing = robot.neutral()
     return robot
+
+
+def _feet_turned(spec: HumanoidSpec) -> bool:
+    """A sole wider than long: the foot's geometry lies across the heading."""
+    return any(leg.sole_size[0] < leg.sole_size[1] for leg in spec.legs.values())
