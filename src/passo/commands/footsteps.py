@@ -9,6 +9,8 @@ says so), 2 on bad input.
 from __future__ import annotations
 
 import argparse
+import math
+from dataclasses import replace
 from pathlib import Path
 
 from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
@@ -45,7 +47,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--angle-bins", type=int, default=64, metavar="N", help="heading bins (64)")
     p.add_argument("--footstep-set", metavar="FILE", help="footstep set (.json/.yaml, anchor layout)")
     p.add_argument("--3d", dest="three_d", action="store_true",
-                   help="plan on the height map: flat soles, step up/down within the robot's limits")
+                   help="plan on the height map: flat soles, step up/down within the robot's limits; "
+                   "the floor map then has standing surfaces (stair treads, platforms free at their "
+                   "tops, obstacles within the robot's height above them occupied)")
+    p.add_argument("--flat-tolerance", type=float, default=0.01, metavar="M",
+                   help="3D: largest height spread under a sole [m] (0.01)")
+    p.add_argument("--max-step-height", type=float, metavar="M",
+                   help="3D: step up/down limit [m] instead of the robot's own (e.g. a URDF's "
+                   "conservative estimate)")
+    p.add_argument("--margin", type=float, default=0.0, metavar="M",
+                   help="ground added around the world's bounds [m] (a model without a floor, "
+                   "e.g. a staircase: room to start in front of it); default 0")
     p.add_argument("--png", metavar="OUT.png", help="where to draw the plan (default: beside -o)")
     p.add_argument("--no-png", action="store_true", help="do not draw the plan")
     add_package_path(p)
@@ -71,15 +83,30 @@ def run(args: argparse.Namespace) -> int:
         cell_size=args.cell_size, num_angle_bins=args.angle_bins, collision_check=args.collision_check,
         heuristic=args.heuristic, initial_epsilon=args.initial_epsilon, time_limit=args.time_limit,
         until_first_solution=args.first_solution, forward_search=args.forward, three_d=args.three_d,
+        flat_tolerance=args.flat_tolerance,
     )
     if not (args.resolution > 0):
         raise InvalidArgument(f"--resolution must be a positive cell size in metres, got {args.resolution}")
+    if not (math.isfinite(args.margin) and args.margin >= 0):
+        raise InvalidArgument(f"--margin must be a distance ≥ 0 in metres, got {args.margin}")
+    step_h = args.max_step_height
+    if step_h is not None and not (math.isfinite(step_h) and step_h >= 0):
+        raise InvalidArgument(f"--max-step-height must be a height ≥ 0 in metres, got {step_h}")
     robot = load_robot(args.robot, package_paths=args.package_path)
     spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
+    if step_h is not None:
+        spec = replace(spec, max_step_up=step_h, max_step_down=step_h)
     fset = load_footstep_set(args.footstep_set, spec) if args.footstep_set else None
     is_bt = str(args.world).lower().endswith(".bt")
     world = load_world(args.world) if is_bt else load_world(args.world, resolution=args.resolution)
-    floor_map = world.floor_map(resolution=max(args.resolution, float(world.resolution)))
+    surfaces = None
+    if args.three_d:  # a band of the robot's height (and 10 %) above each standing surface
+        from passo.world.floor_projection import SurfaceBand
+
+        body = 1.1 * float(robot.humanoid.height)
+        surfaces = SurfaceBand(body_height=body)
+    floor_map = world.floor_map(resolution=max(args.resolution, float(world.resolution)),
+                                surfaces=surfaces, margin=args.margin)
     planner = FootstepPlanner(floor_map, spec, params, footstep_set=fset)
     plan = planner.plan(start, goal)
     if png is not None:

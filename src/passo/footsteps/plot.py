@@ -18,8 +18,9 @@ def plot_footstep_plan(plan: FootstepPlan, floor_map: Any, path: str | os.PathLi
                        start: tuple[float, float, float] | None = None,
                        goal: tuple[float, float, float] | None = None, title: str | None = None,
                        margin: float = 0.5) -> None:
-    """Draw the map (obstacles dark, unknown grey), every sole (left blue, right red), the
-    start (green) and goal (orange) stances, and write the PNG to ``path`` atomically.
+    """Draw the map (obstacles dark, unknown grey; on a map with heights, free cells shaded by
+    height and each sole labelled with its z), every sole (left blue, right red), the start
+    (green) and goal (orange) stances, and write the PNG to ``path`` atomically.
 
     The view is cropped to the plan (and start/goal) plus ``margin`` [m].
     """
@@ -31,6 +32,13 @@ def plot_footstep_plan(plan: FootstepPlan, floor_map: Any, path: str | os.PathLi
 
     occ = np.asarray(floor_map.occupancy)
     img = np.ones((*occ.shape, 3))
+    hgt = np.asarray(floor_map.height, dtype=float)
+    fin = np.isfinite(hgt)
+    relief = fin.any() and float(np.ptp(hgt[fin])) > 1e-9
+    if relief:  # standing heights (stairs, platforms): lighter is higher
+        lo_h, hi_h = float(hgt[fin].min()), float(hgt[fin].max())
+        shade = 0.55 + 0.45 * np.clip((np.where(fin, hgt, lo_h) - lo_h) / (hi_h - lo_h), 0, 1)
+        img = np.stack([shade * 0.85, shade * 0.95, shade], -1)
     img[occ == 1] = (0.15, 0.15, 0.15)
     img[occ == -1] = (0.75, 0.75, 0.75)
     (x0, y0), (x1, y1) = floor_map.bounds
@@ -56,6 +64,10 @@ def plot_footstep_plan(plan: FootstepPlan, floor_map: Any, path: str | os.PathLi
             L = 0.15
             ax.arrow(pose[0], pose[1], L * math.cos(pose[2]), L * math.sin(pose[2]), color=colour,
                      width=0.01, length_includes_head=True)
+    if relief:
+        for f in plan.footsteps:
+            ax.annotate(f"{f.z:.2f}", (f.x, f.y), fontsize=6, ha="center", va="center")
+        ax.plot([], [], "s", color=(0.47, 0.52, 0.55), label=f"height {lo_h:.2f}–{hi_h:.2f} m (lighter: higher)")
     ax.plot([], [], "s", color=SIDE_COLOURS["left"], label="left foot")
     ax.plot([], [], "s", color=SIDE_COLOURS["right"], label="right foot")
     if pts:
