@@ -10,6 +10,7 @@ so the stair set adds 0.20–0.26 m forward steps.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -18,7 +19,13 @@ import numpy as np
 import pytest
 import trimesh
 
-from passo.footsteps import FootSpec, FootstepPlanner, FootstepPlannerParams, FootstepSet, footstep_set_from_limits
+from passo.footsteps import (
+    FootSpec,
+    FootstepPlanner,
+    FootstepPlannerParams,
+    FootstepSet,
+    footstep_set_from_limits,
+)
 from passo.footsteps.plot import plot_footstep_plan
 from passo.progress import set_quiet
 from passo.world import FREE, OCCUPIED, load_world
@@ -103,10 +110,10 @@ def test_climbs_the_stairs(stairs_map, mesh, tmp_path: Path) -> None:
     feet = plan.footsteps
     assert feet[0].z == 0.0 and feet[-1].z == pytest.approx(stairs_map.height_at([GOAL[:2]])[0])
     assert {round(f.z, 6) for f in feet} >= {0.0, 0.24, 0.44, 0.64, 0.84, 1.04}  # every tread
-    for a, b in zip(feet, feet[1:]):
+    for a, b in itertools.pairwise(feet):
         if a.side != b.side:
             assert -TALL.max_step_down - 1e-9 <= b.z - a.z <= TALL.max_step_up + 1e-9
-    assert all(a.side != b.side for a, b in zip(feet[1:-1], feet[2:-1]))  # alternate
+    assert all(a.side != b.side for a, b in itertools.pairwise(feet[1:-1]))  # alternate
     for f in feet:
         # against the height map, densely: flat within the tolerance, z its top
         under = stairs_map.height_at(sole_points(f, TALL))
@@ -131,3 +138,36 @@ def test_low_step_limit_cannot_climb(stairs_map, step_up: float) -> None:
     flat = FootstepPlanner(stairs_map, spec, replace(PARAMS, three_d=False, until_first_solution=True),
                            footstep_set=stair_set(spec)).plan(START, GOAL)
     assert flat.found
+
+
+def _cli(capsys, mesh_path: Path, out: Path, *extra: str) -> tuple[int, str, str]:
+    from passo.cli import main
+
+    code = main(["footsteps", "--world", str(mesh_path), "--robot", "passo-mini", "--start", "0,-0.8,1.5708",
+                 "--goal", "0,-0.47,1.5708", "-o", str(out), "--3d", "--margin", "0.4", "--cell-size", "0.02",
+                 "--angle-bins", "16", "--time-limit", "20", "--no-png", *extra])
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def test_cli_3d_onto_the_first_tread(nist_stairs_mesh: Path, tmp_path: Path, capsys) -> None:
+    import json
+
+    out = tmp_path / "up.json"
+    code, stdout, _ = _cli(capsys, nist_stairs_mesh, out, "--max-step-height", "0.25")
+    assert code == 0, stdout
+    steps = json.loads(out.read_text())["footsteps"]
+    assert steps[0]["z"] == 0.0 and steps[-1]["z"] == pytest.approx(0.24)
+    # the robot's own limit (0.04 m) cannot climb 0.24 m: exit 1, the file says infeasible
+    code, stdout, _ = _cli(capsys, nist_stairs_mesh, out)
+    assert code == 1 and json.loads(out.read_text())["status"] == "infeasible"
+
+
+@pytest.mark.parametrize(("extra", "needle"), [(("--margin", "-1"), "--margin"),
+                                               (("--max-step-height", "nan"), "--max-step-height"),
+                                               (("--flat-tolerance", "0"), "flat_tolerance")])
+def test_cli_bad_3d_options(nist_stairs_mesh: Path, tmp_path: Path, capsys, extra, needle) -> None:
+    out = tmp_path / "bad.json"
+    code, _, err = _cli(capsys, nist_stairs_mesh, out, *extra)
+    assert code == 2 and needle in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
