@@ -188,28 +188,73 @@ LOWER_STEP, MAX_LOWER, MAX_STRETCH = 0.05, 0.25, 2.0
 most) and how much longer a step's single support may become."""
 
 
+def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
+    """A first guess of each step's single-support stretch from how far its foot travels.
+
+    The default single support suits a swing of about 1.5 × the robot's longest forward step
+    (the foot passes the stance foot); a step whose foot travels further (position and the
+    turn at the sole's half length) gets proportionally longer, up to ``MAX_STRETCH``.
+    """
+    from passo.walking.timeline import footstep_arrays, wrap_angle
+
+    sides, poses = footstep_arrays(footsteps)
+    nominal = 1.5 * float(spec.step_limits.max_forward)
+    half_length = 0.5 * float(spec.legs["left"].sole_size[0])
+    last = {sides[0]: poses[0], sides[1]: poses[1]}
+    out: dict[int, float] = {}
+    for i in range(2, len(sides)):
+        prev = last[sides[i]]
+        travel = float(np.hypot(*(poses[i][:2] - prev[:2]))) + half_length * abs(float(wrap_angle(poses[i][3] - prev[3])))
+        if travel > nominal:
+            out[i] = min(MAX_STRETCH, travel / nominal)
+        last[sides[i]] = poses[i]
+    return out
+
+
 def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
               tm: Callable[[str], Any]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
     """Plan + whole body, adapted step by step until the legs can do it.
 
     Footstep plans sit at the corners of the step limits now and then (a long step that is
-    also wide and turned — often the goal stance's): a step the legs cannot reach
-    (:class:`~passo.errors.StepUnreachable` names it) is walked with the CoM lower during that
-    step only (a lower pelvis reaches further; 5 % of the leg length at a time, up to 25 %);
-    a step whose swing is too fast for the joints' velocity limits gets a longer single
-    support (that step only, up to twice as long), and a lower CoM too when its joints are
-    more than 1.5 times too fast (a leg near full stretch). Everything else keeps the
-    parameters. An unreachable start stance lowers the whole walk. Up to twelve attempts; the
-    one with the slowest joints is returned (its limits are then reported by the checks).
+    also wide and turned — often the goal stance's). Two fits are tried, from the default
+    timing and from :func:`swing_time_scale` (long swings given more time up front), and the
+    better one kept: the one inside the joint limits, else the one with the slowest joints.
+    Within a fit (:func:`_fit_from`), a step the legs cannot reach
+    (:class:`~passo.errors.StepUnreachable` names it) first loses the extra time it was given
+    (a long single support sways the CoM further), then is walked with the CoM lower during
+    that step only (5 % of the leg length at a time, up to 25 %); a step whose swing is too
+    fast for the joints' velocity limits gets a longer single support (that step only, up to
+    twice as long), and a lower CoM too when its joints are more than 1.5 times too fast (a
+    leg near full stretch). An unreachable start stance lowers the whole walk.
     """
+    results: list[tuple[Any, ...]] = []
+    first_error: WalkingError | None = None
+    for initial in ({}, swing_time_scale(footsteps, robot.humanoid)):
+        try:
+            fit = _fit_from(robot, footsteps, params, floor_map, tm, dict(initial))
+        except StepUnreachable as e:
+            first_error = first_error or e
+            continue
+        results.append(fit)
+        if fit[2].ok:
+            break
+    if not results:
+        assert first_error is not None
+        raise first_error
+    results.sort(key=lambda r: (not r[2].ok, r[2].velocity_ratio))
+    return results[0]  # type: ignore[return-value]
+
+
+def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, tm: Callable[[str], Any],
+              scale: dict[int, float]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
+    """One fit from an initial stretch (see :func:`_fit_walk`); up to twelve attempts."""
     spec = robot.humanoid
     leg = float(spec.leg_length)
     log: list[dict[str, Any]] = []
-    scale: dict[int, float] = {}
     lower: dict[int, float] = {}
     p = params
     best: tuple[Any, ...] | None = None
-    first_error: WalkingError | None = None
+    first_error: StepUnreachable | None = None
     for _attempt in range(12):
         try:
             with tm("walking pattern"):
@@ -228,6 +273,9 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
                     break
                 p = p.with_(com_drop=p.com_drop + 0.05)
                 continue
+            if scale.get(e.step, 1.0) > 1.0:
+                scale[e.step] = max(1.0, scale[e.step] / 1.5)
+                continue
             if lower.get(e.step, 0.0) >= MAX_LOWER * leg - 1e-9:
                 break  # this step stays out of reach
             lower[e.step] = min(MAX_LOWER * leg, lower.get(e.step, 0.0) + LOWER_STEP * leg)
@@ -236,6 +284,7 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
         limits = check_limits(robot, traj.positions, traj.joint_names, plan.dt)
         log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "lowered_steps": len(lower),
                     "velocity_ratio": round(limits.velocity_ratio, 4)})
+        plan.meta["fit"] = list(log)
         if best is None or limits.velocity_ratio < best[2].velocity_ratio:
             best = (plan, body, limits, p)
         if limits.velocity_ratio <= 1.0:
@@ -339,12 +388,15 @@ def run_scenario(scenario: Scenario, out_dir: str | Path | None = None, *, simul
     """
     tm = _Timer()
     out = Path(out_dir) if out_dir is not None else Path(scenario.output.dir)
+    with tm("robot"):
+        robot = load_scenario_robot(scenario)
     with tm("world"):
         world = load_scenario_world(scenario)
         floor_res = float(scenario.world.get("floor_resolution", 0.02))
-        floor_map = world.floor_map(resolution=floor_res)
-    with tm("robot"):
-        robot = load_scenario_robot(scenario)
+        # the obstacles that matter are those up to the robot's height (a table top the head
+        # would hit is one), not a fixed band
+        z0 = float(world.floor_z)
+        floor_map = world.floor_map(resolution=floor_res, z_band=(z0, z0 + float(robot.humanoid.height) + 0.02))
     with tm("start/goal check"):
         from passo.collision import WorldGeometry
 
@@ -398,7 +450,8 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     """The scenario ``passo demo`` runs: a built-in world's demo route with a built-in robot.
 
     The footstep search stops at ARA*'s first solution (ε = 8), so the demo is the same on
-    every machine, however loaded (an anytime search cut by a time limit is not). The
+    every machine, however loaded (an anytime search cut by a time limit is not); the soles
+    keep 4 cm from obstacles, so arms and thighs clear the doorway's jambs. The
     simulation runs with the DCM stabilizer (Englsberger et al. 2015) of
     :mod:`passo.simulation`.
     """
@@ -411,7 +464,8 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
         raise UnknownName("built-in world", world, BUILTIN_WORLDS)
     start, goal = builtin_world_route(world)
     return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
-                    {"until_first_solution": True, "time_limit": 20.0}, WalkingParams(generator=generator),
+                    {"until_first_solution": True, "time_limit": 20.0, "clearance": 0.04},
+                    WalkingParams(generator=generator),
                     {"stabilizer": "dcm"} if simulate else None, OutputOptions(out_dir), 0,
                     f"demo-{world}-{robot}")
 
