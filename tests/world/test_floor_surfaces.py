@@ -7,10 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from passo.errors import InvalidArgument
-from passo.world import FREE, OCCUPIED, World, load_world
-from passo.world.floor_projection import SurfaceBand
+from passo.world import FREE, OCCUPIED, OccupancyOctree, World, load_world
+from passo.world.floor_projection import SurfaceBand, project_floor
 
 BAND = SurfaceBand(clearance=0.02, body_height=1.5, max_height=1.0)
 # name: (x0, x1, z0, z1) of boxes spanning y ∈ [0, 1]; no floor in the model (ground z = 0).
@@ -80,3 +82,48 @@ def test_bad_surface_band(kwargs: dict[str, float]) -> None:
 def test_bad_margin(scene: World) -> None:
     with pytest.raises(InvalidArgument, match="margin"):
         scene.floor_map(0.05, margin=-1.0)
+
+
+def _brute(solid: np.ndarray, v: float, band: SurfaceBand, f: int) -> tuple[np.ndarray, np.ndarray]:
+    """Expected heights and blocked cells of a dense voxel grid ``solid[ix, iy, iz]`` (z from 0)
+    on cells of ``f × f`` voxels (``f`` odd), cell by cell: the height is the highest top with
+    nothing on it, up to ``max_height``, of the voxel column under the cell centre; the cell is
+    blocked when a voxel of its footprint lies in the band above that height."""
+    nx, ny, nz = solid.shape[0] // f, solid.shape[1] // f, solid.shape[2]
+    height = np.zeros((ny, nx))
+    blocked = np.zeros((ny, nx), dtype=bool)
+    z_lo, z_hi = np.arange(nz) * v, np.arange(1, nz + 1) * v
+    for ix in range(nx):
+        for iy in range(ny):
+            col = solid[f * ix + f // 2, f * iy + f // 2]
+            tops = [(k + 1) * v for k in range(nz) if col[k] and (k + 1 == nz or not col[k + 1])]
+            h = max([t for t in tops if t <= band.max_height + 1e-9], default=0.0)
+            height[iy, ix] = h
+            foot = solid[f * ix:f * ix + f, f * iy:f * iy + f].any(axis=(0, 1))
+            in_band = (z_hi > h + band.clearance + 1e-9) & (z_lo < h + band.body_height - 1e-9)
+            blocked[iy, ix] = bool((foot & in_band).any())
+    return height, blocked
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 14), st.integers(1, 5), st.integers(0, 8), st.integers(1, 4),
+                          st.integers(0, 14), st.integers(1, 6)), min_size=1, max_size=6),
+       st.sampled_from([SurfaceBand(0.05, 0.3, 0.4), SurfaceBand(0.0, 0.2, 0.6), SurfaceBand(0.1, 0.5, 0.25)]),
+       st.sampled_from([1, 3]))
+@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 3)], SurfaceBand(0.05, 0.3, 0.4), 3)  # a voxel-high bump
+@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 4)], SurfaceBand(0.05, 0.3, 0.4), 3)  # two: blocks
+def test_surfaces_match_brute_force(boxes: list[tuple[int, ...]], band: SurfaceBand, f: int) -> None:
+    """Random boxes of voxels (pruned into larger octree leaves) against a per-cell brute force,
+    on cells of one voxel and of 3 × 3 voxels (where the clearance decides partial overlaps)."""
+    v = 0.05
+    solid = np.zeros((15, 9, 22), dtype=bool)
+    for x, dx, y, dy, z, dz in boxes:
+        solid[x:x + dx, y:y + dy, z:z + dz] = True
+    oct_ = OccupancyOctree.from_voxels(np.argwhere(solid), v)
+    c, s, o = oct_.leaves()
+    fm = project_floor(c, s, o, resolution=f * v, xy_bounds=np.array([[0.0, 0.0], [15 * v, 9 * v]]),
+                       z_band=(0.0, 0.4), ground_z=0.0, surfaces=band)
+    height, blocked = _brute(solid, v, band, f)
+    np.testing.assert_allclose(fm.height, height, atol=1e-9)
+    np.testing.assert_array_equal(fm.occupancy == OCCUPIED, blocked)
+    assert ((fm.occupancy == FREE) == ~blocked).all()
