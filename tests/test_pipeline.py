@@ -131,3 +131,19 @@ def test_cli_walk_writes_the_directory(tmp_path: Path, capsys: pytest.CaptureFix
     assert s["generator"] == "lipm" and s["robot_name"] == "robovie-x"
     assert (code == 0) == (s["status"] == "ok")
     assert f"wrote {out}" in stdout
+
+
+def test_fit_gives_a_fast_swing_more_time_and_respects_the_limits() -> None:
+    from passo.pipeline import swing_time_scale, walk_footsteps
+    from passo.robot import load_robot
+    from passo.walking import WalkingParams, footsteps_from_parameters
+
+    robot = load_robot("passo-mini")
+    w, fwd = robot.humanoid.foot_separation, robot.humanoid.step_limits.max_forward
+    # four ordinary steps, then a long, wide, turned one (as goal stances often are)
+    steps = footsteps_from_parameters([(0.0, w, 0.0)] + [(0.8 * fwd, w, 0.0)] * 4 + [(fwd, w + 0.03, 0.2)])
+    assert max(swing_time_scale(steps, robot.humanoid), key=swing_time_scale(steps, robot.humanoid).get) == 6
+    out = walk_footsteps(robot, steps, WalkingParams())
+    assert out.limits.ok, out.limits.to_json()
+    assert out.zmp.min_margin >= 0.005
+    assert len(out.plan.meta["fit"]) >= 2 and 6 in out.plan.meta["step_scale"]
