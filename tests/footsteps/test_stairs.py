@@ -34,8 +34,8 @@ from passo.world.mesh_io import load_mesh
 
 set_quiet(True)
 VOXEL = 0.02
-BAND = SurfaceBand(clearance=0.02, body_height=1.5, max_height=1.5)
-START, GOAL = (0.0, -0.85, math.pi / 2), (0.0, 0.47, math.pi / 2)  # facing up the stairs (+y)
+BAND = SurfaceBand(clearance=0.02, body_height=1.5, max_height=1.5, max_step=0.25)
+START, GOAL = (0.0, -0.85, math.pi / 2), (0.0, 0.46, math.pi / 2)  # facing up the stairs (+y)
 TREAD_Y = (-0.48, -0.25, -0.02, 0.22, 0.47)  # middles of the five treads' visible parts [m]
 TALL = FootSpec(sole_length=0.2, sole_width=0.1, separation=0.2, max_forward=0.3, max_backward=0.1,
                 max_inward=0.16, max_outward=0.3, max_turn_in=0.3, max_turn_out=0.3,

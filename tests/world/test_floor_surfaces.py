@@ -102,16 +102,23 @@ def _brute(solid: np.ndarray, v: float, band: SurfaceBand, f: int) -> tuple[np.n
             foot = solid[f * ix:f * ix + f, f * iy:f * iy + f].any(axis=(0, 1))
             in_band = (z_hi > h + band.clearance + 1e-9) & (z_lo < h + band.body_height - 1e-9)
             blocked[iy, ix] = bool((foot & in_band).any())
+    if band.max_step is not None:  # both sides of a height jump
+        for ix in range(nx):
+            for iy in range(ny):
+                for jx, jy in ((ix + 1, iy), (ix - 1, iy), (ix, iy + 1), (ix, iy - 1)):
+                    if 0 <= jx < nx and 0 <= jy < ny and abs(height[iy, ix] - height[jy, jx]) > band.max_step + 1e-9:
+                        blocked[iy, ix] = True
     return height, blocked
 
 
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 14), st.integers(1, 5), st.integers(0, 8), st.integers(1, 4),
                           st.integers(0, 14), st.integers(1, 6)), min_size=1, max_size=6),
-       st.sampled_from([SurfaceBand(0.05, 0.3, 0.4), SurfaceBand(0.0, 0.2, 0.6), SurfaceBand(0.1, 0.5, 0.25)]),
+       st.sampled_from([SurfaceBand(0.05, 0.3, 0.4), SurfaceBand(0.0, 0.2, 0.6, None), SurfaceBand(0.1, 0.5, 0.25),
+                        SurfaceBand(0.02, 0.3, 0.6, 0.1)]),
        st.sampled_from([1, 3]))
-@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 3)], SurfaceBand(0.05, 0.3, 0.4), 3)  # a voxel-high bump
-@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 4)], SurfaceBand(0.05, 0.3, 0.4), 3)  # two: blocks
+@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 3)], SurfaceBand(0.05, 0.3, 0.4, None), 3)  # a voxel-high bump
+@example([(0, 3, 0, 3, 0, 2), (2, 1, 0, 3, 0, 4)], SurfaceBand(0.05, 0.3, 0.4, None), 3)  # two: blocks
 def test_surfaces_match_brute_force(boxes: list[tuple[int, ...]], band: SurfaceBand, f: int) -> None:
     """Random boxes of voxels (pruned into larger octree leaves) against a per-cell brute force,
     on cells of one voxel and of 3 × 3 voxels (where the clearance decides partial overlaps)."""

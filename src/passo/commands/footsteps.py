@@ -100,11 +100,11 @@ def run(args: argparse.Namespace) -> int:
     is_bt = str(args.world).lower().endswith(".bt")
     world = load_world(args.world) if is_bt else load_world(args.world, resolution=args.resolution)
     surfaces = None
-    if args.three_d:  # a band of the robot's height (and 10 %) above each standing surface
+    if args.three_d:  # a band of the robot's height (and 10 %) above each surface; its step as edges
         from passo.world.floor_projection import SurfaceBand
 
         body = 1.1 * float(robot.humanoid.height)
-        surfaces = SurfaceBand(body_height=body)
+        surfaces = SurfaceBand(body_height=body, max_step=max(spec.max_step_up, spec.max_step_down))
     floor_map = world.floor_map(resolution=max(args.resolution, float(world.resolution)),
                                 surfaces=surfaces, margin=args.margin)
     planner = FootstepPlanner(floor_map, spec, params, footstep_set=fset)

@@ -23,7 +23,8 @@ horizontal layers one voxel thick; a cell's standing height ``h`` is the highest
 an occupied leaf overlaps its column in ``(h + clearance, h + body_height)``, so a stair tread is
 free at its top while a wall, a riser seen from the floor below it or a shelf over a floor
 stays occupied. Occupied space less than ``clearance`` above ``h`` is uneven ground, left to
-the footstep planner's flatness test. The sweep loops over layers (not cells): two rasters per
+the footstep planner's flatness test. Cells beside a height jump larger than ``max_step`` are
+occupied too (a partition's top is no floor; a ledge is an obstacle on both sides). The sweep loops over layers (not cells): two rasters per
 layer, ``O(layers · (leaves + cells))``.
 """
 
@@ -53,15 +54,22 @@ class SurfaceBand:
             [m]: the robot's height (with a margin).
         max_height: Highest standing surface above the floor ``z0`` [m]; higher tops (walls,
             shelves, ceilings) are never floors.
+        max_step: Cells whose height differs from a side neighbour's by more than this [m] are
+            occupied (both sides of a wall's or a ledge's edge: a thin partition lower than
+            ``max_height`` is no floor, and a cliff is an obstacle in the distance field);
+            ``None``: no edge rule. Set it to the robot's step-up limit (or more).
     """
 
     clearance: float = 0.02
     body_height: float = 0.4
     max_height: float = 1.5
+    max_step: float | None = 0.3
 
     def __post_init__(self) -> None:
-        for name in ("clearance", "body_height", "max_height"):
+        for name in ("clearance", "body_height", "max_height", "max_step"):
             v = getattr(self, name)
+            if name == "max_step" and v is None:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise InvalidArgument(f"surface band {name} must be a finite number ≥ 0 [m], got {v!r}")
         if not self.body_height > self.clearance:
@@ -242,6 +250,10 @@ def _project_surfaces(centres: NDArray[np.float64], sizes: NDArray[np.float64], 
         blocked |= in_band & layer(k, occ, False)
         if has_free and k * v < known_top - _TOL:
             unseen |= in_band & ~layer(k, ~occ, True)
+    if band.max_step is not None:  # height jumps: both sides of an edge (nan: no neighbour)
+        hp = np.pad(height, 1, constant_values=np.nan)
+        for nb in (hp[:-2, 1:-1], hp[2:, 1:-1], hp[1:-1, :-2], hp[1:-1, 2:]):
+            blocked |= np.abs(height - nb) > band.max_step + _TOL
     grid = np.full(shape, UNKNOWN, dtype=np.int8)
     grid[~np.isnan(height) & ~unseen] = FREE
     grid[blocked] = OCCUPIED
