@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     if args.three_d:  # a band of the robot's height (and 10 %) above each surface; its step as edges
         from passo.world.floor_projection import SurfaceBand
 
-        body = 1.1 * float(robot.humanoid.height)
+        body = 1.1 * float(getattr(robot.humanoid, "height", 0.0)) or SurfaceBand.body_height
         surfaces = SurfaceBand(body_height=body, max_step=max(spec.max_step_up, spec.max_step_down))
     floor_map = world.floor_map(resolution=max(args.resolution, float(world.resolution)),
                                 surfaces=surfaces, margin=args.margin)
