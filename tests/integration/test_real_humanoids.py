@@ -46,13 +46,17 @@ HUMANOIDS: dict[str, tuple[str, str]] = {
     "icub": ("icub_description/robots/icub_reduced.urdf", "analytic6"),  # y-up COLLADA meshes
     "g1": ("g1_description/urdf/g1_29dof_rev_1_0.urdf", "numerical"),  # hip axes offset
     "alexander": ("alexander_description/urdf/alexander_v1.lowerBodyOnly.urdf", "numerical"),
+    "human": ("human_description/robots/human.urdf", "analytic6"),  # y-up, visual geometry only
 }
 NAMES = list(HUMANOIDS)
 START, GOAL = (0.0, 0.0, 0.0), (0.6, 0.1, 0.3)  # a short walk with a turn, inside `empty`
 
 
 def _xfail(reason: str) -> pytest.MarkDecorator:
-    return pytest.mark.xfail(reason=reason, strict=False)
+    return pytest.mark.xfail(reason=reason, strict=False, run=not reason.startswith(NOT_RUN))
+
+
+NOT_RUN = "(not run: "  # a known failure too slow to repeat in the 60 s budget
 
 
 _UNREACHABLE = ("walking.WholeBodyIK keeps the swinging foot flat; at lift-off far behind the "
@@ -61,7 +65,8 @@ _UNREACHABLE = ("walking.WholeBodyIK keeps the swinging foot flat; at lift-off f
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
     "romeo": _UNREACHABLE,
     "icub": _UNREACHABLE,
-    "g1": _UNREACHABLE,
+    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) " + _UNREACHABLE,
+    "human": _UNREACHABLE,
 }
 ZMP_XFAIL = {
     "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
@@ -151,6 +156,8 @@ def test_humanoid_description_is_plausible(cache: dict[str, Any], name: str) -> 
     assert 0.5 * left.sole_size[1] < h.foot_separation < 0.6 * h.leg_length
     assert h.leg_length < h.height and h.mass > 5.0
     assert robot.collada_up_axis == (name == "icub")  # only iCub's meshes need their declared up axis
+    up = robot.q_standing[3:7]  # the root's orientation: only the y-up model is turned
+    assert (abs(abs(up[3]) - 1.0) < 1e-9 or abs(abs(up[2]) - 1.0) < 1e-9) == (name != "human")
     lim = h.step_limits
     assert 0 < lim.max_backward <= lim.max_forward < h.leg_length
     assert lim.max_inward < h.foot_separation < lim.max_outward

@@ -69,8 +69,13 @@ def _sole(robot: Robot, side: str, foot: str, pts: dict[str, np.ndarray], T_worl
     return T_foot_sole, size
 
 
-def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[HumanoidSpec, np.ndarray]:
+def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
+                      base_rotation: np.ndarray | None = None) -> tuple[HumanoidSpec, np.ndarray]:
     """The humanoid description and standing configuration of ``robot``.
+
+    ``base_rotation`` (world ← root, default identity) is the root's orientation in which its
+    legs hang down (−z) at the neutral configuration: a model drawn y-up (OpenSim-style
+    biomechanics models) is read turned by ``R_x(90°)``.
 
     The robot's heading (the root's +x or −x, :func:`passo.robot.leg_analysis.forward_sign`)
     decides which leg is left (+y of the heading) and the soles' x axes; ``q_standing`` turns
@@ -84,6 +89,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
     tree = link_tree(robot)
     data = model.createData()
     q0 = robot.neutral()
+    R_up = np.eye(3) if base_rotation is None else np.asarray(base_rotation, dtype=float)
+    q0[3:7] = pin.Quaternion(R_up).coeffs()
     pin.framesForwardKinematics(model, data, q0)
     pts = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     if not pts:  # a URDF with visuals only: find the feet and soles from what it shows
@@ -183,7 +190,7 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any]) -> tuple[Humanoid
     soles = {s: data.oMf[robot.frame_id(legs[s].foot_frame)] * legs[s].T_foot_sole for s in SIDES}
     mid = (soles["left"].translation + soles["right"].translation) / 2
     mid[2] = min(soles[s].translation[2] for s in SIDES)
-    T_world_root = pin.SE3(R_heading.T, -R_heading.T @ mid)
+    T_world_root = pin.SE3(R_heading.T, -R_heading.T @ mid) * pin.SE3(R_up, np.zeros(3))
     q[:7] = pin.SE3ToXYZQUAT(T_world_root)
     pin.framesForwardKinematics(model, data, q)
     pts_std = link_points_world(model, data, robot.collision_model, robot.geometry_link())

@@ -262,6 +262,9 @@ def load_robot(
             spec, q = describe_humanoid(robot, over)
         except NotAHumanoid as e:
             error = e
+            spec, q = _describe_turned(robot, over)
+            if spec is not None:
+                error = None
         if (spec is None or _feet_turned(spec)) and has_turned_collada(robot.collision_model, robot.visual_model):
             # ROS tools draw COLLADA meshes raw (their declared up axis ignored) and most files
             # are made for that; some (iCub's) are only right turned as declared: take that
@@ -287,3 +290,24 @@ def load_robot(
 def _feet_turned(spec: HumanoidSpec) -> bool:
     """A sole wider than long: the foot's geometry lies across the heading."""
     return any(leg.sole_size[0] < leg.sole_size[1] for leg in spec.legs.values())
+
+
+UP_AXES = {"+y": pin.utils.rotate("x", np.pi / 2), "-y": pin.utils.rotate("x", -np.pi / 2),
+           "+x": pin.utils.rotate("y", -np.pi / 2), "-x": pin.utils.rotate("y", np.pi / 2),
+           "-z": pin.utils.rotate("x", np.pi)}
+"""World ← root rotations that put each other root axis up, tried when z-up finds no humanoid."""
+
+
+def _describe_turned(robot: Robot, over: dict[str, Any]) -> tuple[HumanoidSpec | None, np.ndarray | None]:
+    """The humanoid read with another root axis up (a model drawn y-up), or ``(None, None)``."""
+    from passo.robot.description import describe_humanoid
+
+    for up, R in UP_AXES.items():
+        try:
+            spec, q = describe_humanoid(robot, over, base_rotation=R)
+        except NotAHumanoid:
+            continue
+        robot.description.warnings.append(f"the legs do not hang along the root's -z at q = 0: the "
+                                          f"robot is read with its root's {up} axis up")
+        return spec, q
+    return None, None

@@ -62,7 +62,7 @@ def solve_standing(
             q[lg.knee_iq] = lg.knee_start
     lo, hi = model.lowerPositionLimit, model.upperPositionLimit
     residual = np.inf
-    for _ in range(4):  # move the feet under the CoM, then solve again
+    for _ in range(8):  # move the feet under the CoM, then solve again (a fixed point: few rounds)
         for _ in range(iterations):
             pin.forwardKinematics(model, data, q)
             pin.updateFramePlacements(model, data)
