@@ -71,6 +71,10 @@ def main() -> None:
     rows = {}
     for label, params in (
         ("passo (anchor config defaults)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
+        ("passo, stance-centre bound (heuristic stance_path)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_path")),
+        ("passo, stance-centre bound, Euclidean (heuristic stance, admissible)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance")),
         ("anchor code defaults (euclidean, ε₀=3)",
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="euclidean", initial_epsilon=3.0)),
     ):

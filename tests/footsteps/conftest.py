@@ -85,6 +85,15 @@ def map_factory() -> Callable[..., FloorMap]:
 
 def dijkstra_cost(graph) -> float:
     """Exhaustive Dijkstra on a search graph (same edges as the planner's search)."""
+    return _dijkstra(graph, stop_at_target=True).get(graph.target, math.inf)
+
+
+def costs_from_root(graph) -> dict[int, float]:
+    """Dijkstra from the root over the whole reachable graph: the exact cost of every state."""
+    return _dijkstra(graph, stop_at_target=False)
+
+
+def _dijkstra(graph, *, stop_at_target: bool) -> dict[int, float]:
     dist = {graph.root: 0.0}
     heap = [(0.0, graph.root)]
     done = set()
@@ -92,8 +101,8 @@ def dijkstra_cost(graph) -> float:
         d, s = heapq.heappop(heap)
         if s in done:
             continue
-        if s == graph.target:
-            return d
+        if s == graph.target and stop_at_target:
+            return {s: d}
         done.add(s)
         ids, costs, _ = graph.expand(s)
         for n, c in zip(ids, costs):
@@ -101,9 +110,15 @@ def dijkstra_cost(graph) -> float:
             if nd < dist.get(n, math.inf):
                 dist[n] = nd
                 heapq.heappush(heap, (nd, n))
-    return math.inf
+    return dist
 
 
 @pytest.fixture(scope="session")
 def reference_dijkstra() -> Callable[..., float]:
     return dijkstra_cost
+
+
+@pytest.fixture(scope="session")
+def exhaustive_costs() -> Callable[..., dict[int, float]]:
+    """``exhaustive_costs(graph)``: exact cost from the root of every reachable state."""
+    return costs_from_root

@@ -105,3 +105,27 @@ def test_bad_options():
         ARAStarOptions(time_limit=float("nan"))
     with pytest.raises(InvalidArgument):
         ARAStarOptions(time_limit=-1)
+
+
+class TinyGraph:
+    """S=0 → A=1 (1), S → B=2 (2), A → C=3 (2), B → C (0.5), C → G=4 (3); optimum S-B-C-G 5.5.
+
+    ``h(B) = 2`` is admissible (B's cost-to-go is 3.5) but not consistent (B → C costs 0.5 and
+    ``h(C) = 0``): C is expanded first through A, and only re-opening it finds the optimum.
+    """
+
+    root, target = 0, 4
+    edges = {0: [(1, 1.0), (2, 2.0)], 1: [(3, 2.0)], 2: [(3, 0.5)], 3: [(4, 3.0)], 4: []}
+    hv = {0: 0.0, 1: 0.0, 2: 2.0, 3: 0.0, 4: 0.0}
+
+    def heuristic_of_root(self) -> float:
+        return 0.0
+
+    def expand(self, s):
+        e = self.edges[s]
+        return [n for n, _ in e], [c for _, c in e], [self.hv[n] for n, _ in e]
+
+
+def test_eps_one_reopens_for_an_inconsistent_admissible_heuristic():
+    res = ara_star(TinyGraph(), ARAStarOptions(initial_epsilon=1.0))
+    assert res.cost == pytest.approx(5.5) and res.path == [0, 2, 3, 4]

@@ -4,7 +4,9 @@ ARA* runs weighted A* searches with keys ``f(s) = g(s) + ε·h(s)`` for a decrea
 one search a state is expanded at most once; a state whose ``g`` drops after its expansion goes
 to INCONS instead of OPEN, and the next search starts from OPEN ∪ INCONS re-keyed with the new
 ε, reusing every ``g`` found so far. Each search ends when ``g(target) ≤ min f(OPEN)``; with a
-consistent ``h`` its solution costs at most ``ε`` times the optimum. ε starts at
+consistent ``h`` its solution costs at most ``ε`` times the optimum. The search at ε = 1
+re-opens closed states whose ``g`` drops (as plain A* does), so its solution is optimal under
+any admissible ``h``, consistent or not. ε starts at
 ``initial_epsilon`` and decreases by ``epsilon_decrease`` (SBPL's 0.2) down to ``final_epsilon``
 while time remains. Plain A* is ``initial_epsilon = 1``; weighted A* is a single search
 (``until_first_solution``). If OPEN empties without reaching the target, every reachable state
@@ -212,6 +214,9 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
 
     while True:
         closed: set[int] = set()
+        # At ε = 1 a state whose g drops after its expansion is re-opened (plain A*), so the
+        # last search is optimal under any admissible h; with a consistent h it never happens.
+        reopen = eps <= 1.0
         timed_out = exhausted = False
         while True:
             if not open_heap:
@@ -240,9 +245,10 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
                     g[n] = ng
                     bp[n] = s
                     h[n] = hn
-                    if n in closed:
+                    if n in closed and not reopen:
                         incons.add(n)
                     else:
+                        closed.discard(n)
                         heappush(open_heap, (ng + eps * hn, hn, ng, n))
                         in_open[n] = ng
         found = g.get(target, INF) < INF

@@ -83,6 +83,10 @@ class FootstepGraph:
         self.start_edges = self._connect(start, first=True)
         self.goal_edges = self._connect(goal, first=False)
         self.direct: tuple[float, int] | None = self._direct()
+        link = self.goal_edges if forward else self.start_edges
+        if link:
+            ids = np.fromiter(link.keys(), dtype=np.int64, count=len(link))
+            heuristic.calibrate(*lattice.decode_array(ids), np.fromiter(link.values(), float, len(link)))
 
     # --- edge pieces -------------------------------------------------------------------------
 
@@ -216,7 +220,7 @@ class FootstepGraph:
             ids, cost, nix, niy, nb = ids[ok], cost[ok], nix[ok], niy[ok], nb[ok]
         out_ids = ids.tolist()
         out_cost = cost.tolist()
-        out_h = self.heuristic.at_cells(nix, niy, nb).tolist()
+        out_h = self.heuristic.at_cells(nix, niy, nb, new_side).tolist()
         link = self.goal_edges if self.forward else self.start_edges
         c = link.get(s)
         if c is not None:
@@ -248,8 +252,8 @@ class FootstepGraph:
         out = np.zeros(len(a))
         lat = a >= 0
         if lat.any():
-            ix, iy, b, _ = self.lattice.decode_array(a[lat])
-            out[lat] = self.heuristic.at_cells(ix, iy, b)
+            ix, iy, b, side = self.lattice.decode_array(a[lat])
+            out[lat] = self.heuristic.at_cells(ix, iy, b, side)
         out[a == self.root] = self.heuristic_of_root()
         return out.tolist()
 
@@ -265,8 +269,8 @@ class FootstepGraph:
         if s != self.root:
             return [], [], []
         ids = np.fromiter(edges.keys(), dtype=np.int64, count=len(edges))
-        ix, iy, b, _ = self.lattice.decode_array(ids)
-        hs = self.heuristic.at_cells(ix, iy, b).tolist() if len(ids) else []
+        ix, iy, b, side = self.lattice.decode_array(ids)
+        hs = self.heuristic.at_cells(ix, iy, b, side).tolist() if len(ids) else []
         out_ids, out_cost = ids.tolist(), list(edges.values())
         if self.direct is not None:
             out_ids.append(self.target)

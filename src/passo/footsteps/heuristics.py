@@ -16,7 +16,24 @@ The three of Hornung's ``footstep_planner``, each vectorized over positions:
   (the floor map's resolution or a multiple of it); cells it cannot reach fall back to the
   Euclidean estimate, so infeasibility is still decided by the footstep search itself.
 
-Beyond the anchor, every kind also bounds the **turn** still to make: the footholds' headings
+Beyond the anchor, two **stance-centre** kinds measure from ``m``, the point ``w`` beside the
+sole centre towards the other foot (see :func:`stance_factor`): footholds alternate sides, so
+the sideways part of every step — paid in full by ``|Δp|`` — barely moves ``m``, and
+``α = min c / |Δm|`` over the discretized step table is about ``1.7×`` the sole-centre factor
+``1 + step_cost / L`` (2.23 against 1.31 for passo-mini, 2.13 against 1.31 for NAO):
+
+* ``"stance"`` — ``h = max(0, α·|m - m*| - κ)``, ``m*`` the target feet's stance centres and
+  ``κ`` the smallest offset keeping ``h ≤ c`` on the exact first / last steps into the target
+  (:meth:`Heuristic.calibrate`). Admissible and consistent by construction: every other edge
+  is a table step, where ``c ≥ α·|Δm|``.
+* ``"stance_path"`` — the same with the 2D path length of ``"path_cost"`` (Dijkstra on the
+  inflated grid, from ``m*``) in place of ``|m - m*|``. It sees walls; as ``"path_cost"`` it
+  is admissible only as far as the grid path is a lower bound (the tests check it against an
+  exhaustive search at every state of a small map), and the grid interpolation is not exactly
+  1-Lipschitz (edges measured up to 2.4 % off consistency), which is why ARA*'s last search
+  at ε = 1 re-opens states.
+
+Every kind also bounds the **turn** still to make: the footholds' headings
 change by at most ``T`` (the largest turn of a step) per step, and every step costs at least
 ``c_min = max_inward + step_cost`` (a step moves the foot sideways by ``max_inward`` at
 least), so ``h_turn = ⌈|θ - θ_target| / T⌉ · c_min``. It is consistent (one step lowers the
@@ -37,12 +54,52 @@ from scipy.sparse.csgraph import dijkstra
 
 from passo.errors import UnknownName
 
-HEURISTICS = ("euclidean", "euclidean_step", "path_cost")
+HEURISTICS = ("euclidean", "euclidean_step", "path_cost", "stance", "stance_path")
+STANCE_HEURISTICS = ("stance", "stance_path")  # the stance-centre bound (see stance_factor)
 
 
 def _pair_slices(d: int, n: int) -> tuple[slice, slice]:
     """Slices pairing index ``i`` with ``i + d`` inside ``[0, n)``."""
     return (slice(0, n - d), slice(d, n)) if d >= 0 else (slice(-d, n), slice(0, n + d))
+
+
+def stance_offsets(yaw: NDArray[np.float64], side: NDArray[np.int64], w: float) -> tuple[NDArray[np.float64], ...]:
+    """Offset from a sole centre to its stance centre ``m``: ``w`` towards the other foot
+    (to the right of a left foot, side 0; to the left of a right foot)."""
+    sgn = np.where(np.asarray(side) == 0, 1.0, -1.0)
+    return sgn * w * np.sin(yaw), -sgn * w * np.cos(yaw)
+
+
+def stance_factor(table: Any, separation: float) -> tuple[float, float]:
+    """``(α, w)``: the largest ``α`` with ``c ≥ α·|Δm|`` on every step of the table.
+
+    ``m`` is the point ``w`` beside a sole centre towards the other foot. Footholds alternate
+    sides, so the sideways part of a step (at least ``max_inward``, paid in ``|Δp|``) moves
+    ``m`` by only ``|dy - 2w|``: walking straight, ``m`` advances ``dx`` per step while the
+    step costs ``√(dx² + dy²) + step_cost`` — about twice ``dx`` for a small humanoid, where
+    the sole-centre bound ``1 + step_cost / L`` counts little more than the distance. ``α`` is
+    the exact minimum over the discretized steps of every heading bin and side (turns move
+    ``m`` too: they are in the table), for ``w`` the best of a few values in
+    ``[0, separation]`` (``w = 0`` is the sole centre itself).
+    """
+    best = (0.0, 0.0)
+    for w in np.linspace(0.0, separation, 9)[1:]:
+        alpha = np.inf
+        cs = table.lattice.cell_size
+        step = table.lattice.angle_step
+        for k, (dix, diy, nb, cost, _) in enumerate(table.forward):
+            if not len(cost):
+                continue
+            b, swing = divmod(k, 2)
+            ox0, oy0 = stance_offsets(np.array(b * step), np.array(1 - swing), w)
+            ox1, oy1 = stance_offsets(nb * step, np.full(len(nb), swing), w)
+            dm = np.hypot(dix * cs + ox1 - ox0, diy * cs + oy1 - oy0)
+            mv = dm > 1e-12
+            if mv.any():
+                alpha = min(alpha, float(np.min(cost[mv] / dm[mv])))
+        if np.isfinite(alpha) and alpha * (1 - 1e-9) > best[0]:
+            best = (alpha * (1 - 1e-9), float(w))
+    return best
 
 
 class Heuristic:
@@ -62,22 +119,29 @@ class Heuristic:
             root is reached), so distant parts of a large map cost nothing.
         target_yaw, max_turn, min_step_cost: The turn bound ``h_turn`` (off when ``max_turn``
             is 0 or ``target_yaw`` is ``None``).
+        stance: ``(α, w)`` of the stance-centre bound (see :func:`stance_factor`): distances
+            are measured from the point ``w`` beside the foot towards the other foot and
+            scaled by ``α`` instead of ``1 + step_cost / L``; ``None``: the sole centre.
     """
 
     def __init__(self, kind: str, targets: Any, *, step_cost: float, max_step: float,
                  floor_map: Any = None, inradius: float = 0.0, cell: float | None = None,
                  root: Any = None, target_yaw: float | None = None, max_turn: float = 0.0,
-                 min_step_cost: float = 0.0) -> None:
+                 min_step_cost: float = 0.0, stance: tuple[float, float] | None = None) -> None:
         if kind not in HEURISTICS:
             raise UnknownName("heuristic", kind, HEURISTICS)
         self.kind = kind
         self.targets = np.asarray(targets, dtype=float).reshape(-1, 2)
         self.factor = 1.0 if kind == "euclidean" else 1.0 + step_cost / max(max_step, 1e-9)
+        self.stance = stance
+        self.offset = 0.0  # κ of the stance bound, set by :meth:`calibrate`
+        if stance is not None:
+            self.factor = float(stance[0])
         self.grid: NDArray[np.float64] | None = None
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
-        if kind == "path_cost":
+        if kind in ("path_cost", "stance_path"):
             self._dijkstra(floor_map, inradius, cell, root)
 
     def covers(self, xy: Any) -> bool:
@@ -163,6 +227,25 @@ class Heuristic:
         self._turn = None if bin_yaws is None or self.target_yaw is None or self.max_turn <= 0 \
             else self.turn_bound(bin_yaws)
         self._rho = float(np.hypot(*(self.targets - self._m).T).max())
+        self._sx = self._sy = None
+        if self.stance is not None and bin_yaws is not None:
+            # offset (per bin · 2 + side) from the sole centre to its stance centre: w towards
+            # the other foot, i.e. to the right of a left foot (side 0), to the left of a right one
+            t = np.repeat(np.asarray(bin_yaws, float), 2)
+            self._sx, self._sy = stance_offsets(t, np.tile([0, 1], len(t) // 2), float(self.stance[1]))
+            if self.grid is not None:
+                # the grid padded by its edge values (clamping, 1-Lipschitz like the grid) far
+                # enough that every stance centre indexes it without clipping
+                pad = math.ceil(float(self.stance[1]) / self.cell) + 2
+                H, W = self.grid.shape
+                gp = np.where(np.isfinite(self.grid), self.grid, -1e9)
+                gp = np.where(gp > -1e9, gp, ndimage.grey_dilation(gp, size=3)) - 0.5 * self.cell * math.sqrt(2)
+                gp = np.pad(gp, pad, mode="edge")
+                self._spW = W + 2 * pad
+                self._spG = gp.ravel()
+                self._spFX = (self._lx - self.origin[0]) / self.cell - 0.5 + pad
+                self._spFY = (self._ly - self.origin[1]) / self.cell - 0.5 + pad
+                self._spSX, self._spSY = self._sx / self.cell, self._sy / self.cell
         if self.grid is not None:
             # Bilinear interpolation between cell centres (separable weights per lattice row and
             # column): a piecewise-constant h would leave plateaus of equal f that weighted A*
@@ -181,8 +264,13 @@ class Heuristic:
             self._wy = np.clip(fy - j0, 0.0, 1.0)
 
     def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64],
-                 b: NDArray[np.int64] | None = None) -> NDArray[np.float64]:
-        """``h`` at lattice cells and heading bins (after :meth:`bind`)."""
+                 b: NDArray[np.int64] | None = None, side: NDArray[np.int64] | int | None = None
+                 ) -> NDArray[np.float64]:
+        """``h`` at lattice cells, heading bins and sides (after :meth:`bind`)."""
+        if self._sx is not None:
+            if b is None or side is None:
+                return np.zeros(np.shape(ix))  # the stance bound needs the heading and side
+            return self._at_stance(ix, iy, b, side)
         e = np.hypot(self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]) - self._rho
         if self.grid is not None:
             G = self._gflat
@@ -195,6 +283,68 @@ class Heuristic:
         if self._turn is not None and b is not None:
             e = np.maximum(e, self._turn[b])
         return e
+
+    def _stance_points(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: Any,
+                       side: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Stance centres ``m`` of lattice states."""
+        k = 2 * np.asarray(b) + np.asarray(side)
+        return self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
+
+    def _distance(self, x: NDArray[np.float64], y: NDArray[np.float64], ix: Any = None, iy: Any = None,
+                  k: Any = None) -> NDArray[np.float64]:
+        """The unscaled distance bound at points: Euclidean, or the 2D path where known."""
+        e = np.hypot(x - self._m[0], y - self._m[1]) - self._rho
+        if self.grid is not None and k is not None:
+            # the bilinear lookup below, on the padded grid: no clipping needed
+            fx = self._spFX[ix] + self._spSX[k]
+            fy = self._spFY[iy] + self._spSY[k]
+            i0 = fx.astype(np.int64)
+            j0 = fy.astype(np.int64)
+            wx, wy = fx - i0, fy - j0
+            G, W = self._spG, self._spW
+            a = j0 * W + i0
+            g00, g10, g01, g11 = G[a], G[a + 1], G[a + W], G[a + W + 1]
+            bot = g00 + wx * (g10 - g00)
+            e = np.maximum(e, bot + wy * (g01 + wx * (g11 - g01) - bot))
+        elif self.grid is not None:
+            H, W = self.grid.shape
+            G = self._gflat
+            fx = (x - self.origin[0]) / self.cell - 0.5
+            fy = (y - self.origin[1]) / self.cell - 0.5
+            i0 = np.clip(np.floor(fx), 0, W - 1).astype(np.int64)
+            j0 = np.clip(np.floor(fy), 0, H - 1).astype(np.int64)
+            i1, j1 = np.minimum(i0 + 1, W - 1), np.minimum(j0 + 1, H - 1) * W
+            wx, wy = np.clip(fx - i0, 0.0, 1.0), np.clip(fy - j0, 0.0, 1.0)
+            j0 = j0 * W
+            top = G[j1 + i0] + wx * (G[j1 + i1] - G[j1 + i0])
+            bot = G[j0 + i0] + wx * (G[j0 + i1] - G[j0 + i0])
+            e = np.maximum(e, bot + wy * (top - bot))
+        return np.maximum(e, 0.0)
+
+    def _at_stance(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: NDArray[np.int64],
+                   side: NDArray[np.int64] | int) -> NDArray[np.float64]:
+        """The stance-centre bound ``max(0, α·d(m) - κ)``, with the turn bound."""
+        k = 2 * np.asarray(b) + side
+        x, y = self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
+        e = np.maximum(self._distance(x, y, ix, iy, k) * self.factor - self.offset, 0.0)
+        if self._turn is not None:
+            e = np.maximum(e, self._turn[b])
+        return e
+
+    def calibrate(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: NDArray[np.int64],
+                  side: NDArray[np.int64], cost: NDArray[np.float64]) -> None:
+        """Set κ so that ``h ≤ c`` on every edge into the target (stance bound only).
+
+        The states with an edge into the target (the exact first or last steps) are known, so
+        ``κ = max(0, max_s α·d(m_s) - c(s))`` keeps ``h(s) ≤ c(s, target) + h(target)`` there;
+        every other edge is a step of the table, where ``α·|Δm| ≤ c`` holds by construction of
+        ``α``, and ``max(0, α·d - κ)`` changes along an edge by no more than ``α·d`` does. (The
+        turn bound is consistent on its own, the maximum of consistent bounds is too.)
+        """
+        if self._sx is None or not len(ix):
+            return
+        raw = self._distance(*self._stance_points(np.asarray(ix), np.asarray(iy), b, side)) * self.factor
+        self.offset = max(0.0, float(np.max(raw - np.asarray(cost, float))) + 1e-12)
 
     def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
         """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""

@@ -35,7 +35,13 @@ from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
 from passo.footsteps.footstep_set import FootstepSet, footstep_set_from_limits
-from passo.footsteps.heuristics import HEURISTICS, Heuristic
+from passo.footsteps.heuristics import (
+    HEURISTICS,
+    STANCE_HEURISTICS,
+    Heuristic,
+    stance_factor,
+    stance_offsets,
+)
 from passo.footsteps.lattice import Lattice, StepTable, wrap_angle
 from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
 
@@ -48,7 +54,8 @@ class FootstepPlannerParams:
         cell_size: Lattice cell [m].
         num_angle_bins: Heading bins.
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
-        heuristic: ``"euclidean"``, ``"euclidean_step"`` or ``"path_cost"``.
+        heuristic: ``"euclidean"``, ``"euclidean_step"``, ``"path_cost"``, ``"stance"`` or
+            ``"stance_path"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
@@ -192,7 +199,13 @@ class FootstepPlanner:
         h = self._heuristic_cache.get(key)
         root_xy = np.mean([r[:2] for r in root], axis=0)
         if h is None or not h.covers(root_xy):
-            h = Heuristic(p.heuristic, [t[:2] for t in targets], step_cost=p.step_cost,
+            stance = None
+            pts = np.array([t[:2] for t in targets])
+            if p.heuristic in STANCE_HEURISTICS:
+                stance = stance_factor(self.table, self.spec.separation)
+                ox, oy = stance_offsets(np.array([t[2] for t in targets]), np.arange(len(targets)), stance[1])
+                pts = pts + np.stack([ox, oy], -1)  # the target feet's stance centres
+            h = Heuristic(p.heuristic, pts, step_cost=p.step_cost, stance=stance,
                           max_step=max(self.table.max_step, self.spec.max_step_length),
                           floor_map=self.floor_map, inradius=self.spec.inradius + p.clearance, cell=p.heuristic_cell,
                           root=root_xy, target_yaw=targets[0][2],

@@ -1,0 +1,86 @@
+"""The stance-centre bound: admissible (against an exhaustive backward Dijkstra at every
+state) and consistent on every sampled edge; ε = 1 with it still finds the Dijkstra optimum."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from passo.footsteps import FootstepPlanner
+from passo.footsteps.heuristics import stance_factor
+
+START, GOAL = (0.16, 0.30, 0.0), (0.66, 0.26, 0.6)
+BOX = ((0.36, 0.18, 0.44, 0.40),)
+
+
+@pytest.fixture(scope="module")
+def tiny_map(map_factory):
+    return map_factory(0.84, 0.56, 0.02, BOX)
+
+
+@pytest.fixture(scope="module")
+def exact_to_start(tiny_map, nao, nao_set, small_params, exhaustive_costs):
+    """Exact cost from every state to the start stance: a forward search's cost from START."""
+    graph = FootstepPlanner(tiny_map, nao, replace(small_params, forward_search=True),
+                            footstep_set=nao_set).build(START, GOAL)
+    return exhaustive_costs(graph)
+
+
+def test_factor_beats_the_sole_centre_bound(tiny_map, nao, nao_set, small_params):
+    planner = FootstepPlanner(tiny_map, nao, small_params, footstep_set=nao_set)
+    alpha, w = stance_factor(planner.table, nao.separation)
+    assert 0 < w <= nao.separation
+    assert alpha > 1.5 * (1 + small_params.step_cost / planner.table.max_step)
+
+
+@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+def test_admissible_at_every_state(kind, tiny_map, nao, nao_set, small_params, exact_to_start):
+    # backward search: h estimates the cost to the start stance, the exact one is known
+    params = replace(small_params, heuristic=kind, forward_search=False)
+    graph = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set).build(START, GOAL)
+    ids = [s for s in exact_to_start if s >= 0]
+    assert len(ids) > 5000
+    h = np.array(graph.heuristic_of(ids))
+    exact = np.array([exact_to_start[s] for s in ids])
+    assert np.all(h <= exact + 1e-9), float(np.max(h - exact))
+    # and tighter than the sole-centre bound of the same kind
+    weak = "euclidean_step" if kind == "stance" else "path_cost"
+    ref = FootstepPlanner(tiny_map, nao, replace(params, heuristic=weak), footstep_set=nao_set)
+    h_weak = np.array(ref.build(START, GOAL).heuristic_of(ids))
+    assert float(np.mean(h)) > 1.2 * float(np.mean(h_weak))
+
+
+@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+@pytest.mark.parametrize("forward", [True, False])
+def test_consistent_on_sampled_edges(kind, forward, tiny_map, nao, nao_set, small_params):
+    """``stance`` is consistent by construction. ``stance_path`` interpolates a grid Dijkstra,
+    which is not exactly 1-Lipschitz in the Euclidean metric (octile steps, bilinear cells):
+    measured violations reach 2.4 % of the edge cost; 5 % is asserted for it (ARA*'s last search
+    re-opens states, so ε = 1 stays optimal under an admissible h)."""
+    tol = 0.0 if kind == "stance" else 0.05
+    params = replace(small_params, heuristic=kind, forward_search=forward)
+    graph = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set).build(START, GOAL)
+    rng = np.random.default_rng(3)
+    frontier = [graph.root]
+    checked = 0
+    for _ in range(400):
+        s = frontier[int(rng.integers(len(frontier)))]
+        ids, costs, hs = graph.expand(s)
+        if s != graph.root:  # the root's h is never used in a bound (it is expanded first)
+            hs_ = graph.heuristic_of([s])[0]
+            for n, c, hn in zip(ids, costs, hs):
+                assert hs_ <= (1 + tol) * c + hn + 1e-9, (s, n, hs_, c, hn)
+                checked += 1
+        frontier += [n for n in ids if n >= 0]
+    assert checked > 2000
+
+
+@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+def test_eps_one_is_the_dijkstra_optimum(kind, tiny_map, nao, nao_set, small_params, reference_dijkstra):
+    params = replace(small_params, heuristic=kind, initial_epsilon=1.0, forward_search=False)
+    planner = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)
+    plan = planner.plan(START, GOAL)
+    opt = reference_dijkstra(planner.build(START, GOAL))
+    assert plan.status == "exact" and plan.cost == pytest.approx(opt, rel=1e-9)
