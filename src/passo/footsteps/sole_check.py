@@ -23,7 +23,8 @@ map border). Written by hand because the recursion is the point and it is batche
 candidate soles at once with numpy; no library offers it.
 
 3D mode (beyond the anchor): the sole also has to rest flat on the height map — the heights
-sampled on a grid over the sole (spacing ≤ one cell) must all exist and span at most
+sampled on a grid over the sole (spacing ≤ one cell for soles up to 24 × 14 cells, so an
+axis-aligned sole sees every cell it covers) must all exist and span at most
 ``flat_tolerance`` — and the standing height of a foot is the highest sample.
 """
 
@@ -70,8 +71,8 @@ class SoleChecker:
         self.half = (a, b)
         self.r_circ = math.hypot(a, b)
         self.r_in = min(a, b)
-        n_l = min(9, max(2, math.ceil(2 * a / self.res) + 1))
-        n_w = min(7, max(2, math.ceil(2 * b / self.res) + 1))
+        n_l = min(25, max(2, math.ceil(2 * a / self.res) + 1))
+        n_w = min(15, max(2, math.ceil(2 * b / self.res) + 1))
         u, v = np.meshgrid(np.linspace(-a, a, n_l), np.linspace(-b, b, n_w))
         self._samples = np.stack([u.ravel(), v.ravel()], -1)
         self._build_tree()
