@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from tests.collision.worlds import BoxWorld, box, random_joint_configs
@@ -111,3 +113,40 @@ def test_bad_inputs(robovie):
     Q[1, 9] = np.inf
     with pytest.raises(InvalidArgument, match="NaN or infinite"):
         fast.check_batch(Q)
+
+
+@pytest.mark.parametrize("name", ["robovie", "mini"])
+def test_no_misses_group_mode(name, request):
+    """The robot reduced to one arm (the rest locked at its stance), the world tested for the
+    arm's links only, pairs settled by coal where their spheres overlap: every configuration
+    it calls free is free under the exact check, on thousands of random arm configurations."""
+    import pinocchio as pin
+
+    robot = request.getfixturevalue(name)
+    arm = list(next(iter(robot.humanoid.arms.values())))
+    m = robot.model
+    keep = {m.getJointId(j) for j in arm}
+    lock = [j for j in range(1, m.njoints) if j not in keep]
+    q0 = robot.q_standing
+    rm, rg = pin.buildReducedModel(m, robot.collision_model, lock, q0)
+    reduced = SimpleNamespace(model=rm, collision_model=rg, self_collision_matrix=None, name=name)
+    moving = {f.name for f in m.frames if keep & set(m.supports[f.parentJoint])}
+    world = clutter(robot)
+    exact = RobotCollisionChecker(robot, world, floor_z=0.0)
+    assert exact.is_free(q0)
+    acm = robot.self_collision_matrix()
+    for refine in (True, False):
+        fast = SphereCollisionChecker(reduced, world, acm, floor_z=0.0, world_links=moving,
+                                      refine_exact=refine)
+        assert not fast._const_hit  # the still part is free: calls test only the arm
+        rng = np.random.default_rng(21)
+        Q = random_joint_configs(robot, 3000, rng, arm)
+        idx = [robot.joint_q_index(j) for j in arm]
+        X = Q[:, idx]
+        maybe = np.concatenate([fast.check_batch(X[:2000])] +
+                               [fast.check_batch(X[i:i + 5]) for i in range(2000, 3000, 5)])
+        truth = np.array([not exact.is_free(q) for q in Q])
+        assert truth.any() and (~truth).any()
+        misses = np.flatnonzero(truth & ~maybe)
+        assert len(misses) == 0, f"group mode called {len(misses)} colliding configurations free"
+        assert (~maybe).sum() > 0.5 * (~truth).sum()

@@ -28,6 +28,7 @@ from typing import Any
 
 import coal
 import numpy as np
+import pinocchio as pin
 
 from passo.collision.acm import disabled_link_pairs, robot_acm
 from passo.collision.batch_fk import BatchKinematics, apply_const, mul_const
@@ -60,6 +61,14 @@ class SphereCollisionChecker:
         options: :class:`SphereModelOptions` for building the sphere model.
         refine_boxes: test box geometries of self pairs as boxes (exact) instead of by their
             covering spheres.
+        refine_exact: where the covering spheres of a self pair overlap and a geometry of the
+            pair is not a box, settle that pair exactly with ``coal.collide`` for the rows in
+            question (tens of microseconds a pair and row): a pair whose spheres always
+            overlap — concave meshes next to each other, e.g. a shoulder in its torso's
+            convex hull — then no longer flags every configuration.
+        world_links: names of the links tested against the world (default: every link). A
+            caller that keeps some links still and has checked them exactly (limb planning)
+            leaves them out.
 
     Attributes:
         spheres: the sphere model; ``field``: the distance field (``None`` without a world);
@@ -78,6 +87,8 @@ class SphereCollisionChecker:
         max_cell: float = 0.01,
         options: SphereModelOptions | None = None,
         refine_boxes: bool = True,
+        world_links: Any = None,
+        refine_exact: bool = False,
     ) -> None:
         self.model = robot.model
         self.spheres = spheres if spheres is not None else SphereModel.from_robot(robot, options)
@@ -101,6 +112,10 @@ class SphereCollisionChecker:
         self._q_ranges = [(0, 0)] + [(int(m.joints[j].idx_q), int(m.joints[j].idx_q + m.joints[j].nq))
                                      for j in range(1, m.njoints)]
         self._supports = [set(int(k) for k in m.supports[j]) for j in range(m.njoints)]
+        self._refine_exact = bool(refine_exact)
+        self._coal_req = coal.CollisionRequest()
+        self._coal_req.security_margin = EPS  # float32 kinematics: stay conservative
+        self._coal_res = coal.CollisionResult()
         self._geoms = [self._link_geometries(robot.collision_model, li, refine_boxes)
                        for li in range(len(names))]
         self.field: VoxelDistanceField | None = None
@@ -110,6 +125,9 @@ class SphereCollisionChecker:
                 wg = wg.above(floor_z)
             pad = float(sm.radius.max()) + 4 * max_cell + 0.02
             self.field = VoxelDistanceField(wg, region, pad=pad, max_cell=max_cell)
+        self._world_link = np.array([world_links is None or n in world_links for n in names])
+        self._has_spheres = [any(g[0] == "spheres" for g in gs) for gs in self._geoms]
+        self._prepare_parts()
 
     def _link_geometries(self, geom_model: Any, li: int, refine_boxes: bool) -> list[tuple[Any, ...]]:
         """Per geometry of link ``li``: ``("box", R_jg, p_jg, half)`` or ``("spheres", idx)``.
@@ -124,9 +142,11 @@ class SphereCollisionChecker:
             if refine_boxes and isinstance(g.geometry, coal.Box):
                 half = np.asarray(g.geometry.halfSide, dtype=float) + EPS
                 out.append(("box", g.placement.rotation.astype(np.float32),
-                            g.placement.translation.astype(np.float32), half.astype(np.float32)))
+                            g.placement.translation.astype(np.float32), half.astype(np.float32),
+                            g.geometry, g.placement.rotation.copy(), g.placement.translation.copy()))
             else:
-                out.append(("spheres", np.flatnonzero(sm.geometry[mine] == gi)))
+                out.append(("spheres", np.flatnonzero(sm.geometry[mine] == gi),
+                            g.geometry, g.placement.rotation.copy(), g.placement.translation.copy()))
         return out
 
     # ------------------------------------------------------------------------------------
@@ -155,14 +175,21 @@ class SphereCollisionChecker:
         """``(N,)`` bool: True where the configuration is surely free (``~check_batch``)."""
         return ~self.check_batch(Q)
 
-    @staticmethod
-    def _geometry_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
+    def _geometry_pair(self, ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
                        B: tuple[Any, ...]) -> np.ndarray:
         """``(n,)`` overlap of one geometry of link a with one of link b (see module doc)."""
         if ga[0] == "box" and gb[0] == "box":
             Rwa, cwa = mul_const(A[0], ga[1]), A[1] + apply_const(A[0], ga[2])
             Rwb, cwb = mul_const(B[0], gb[1]), B[1] + apply_const(B[0], gb[2])
             return obb_overlap(Rwa, cwa, ga[3], Rwb, cwb, gb[3])
+        ov = self._covering_pair(ga, gb, A, B)
+        if self._refine_exact and ov.any():
+            ov[ov] = self._coal_pair(ga, gb, A, B, np.flatnonzero(ov))
+        return ov
+
+    @staticmethod
+    def _covering_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
+                       B: tuple[Any, ...]) -> np.ndarray:
         if gb[0] == "box":
             ga, gb, A, B = gb, ga, B, A
         if ga[0] == "box":
@@ -175,74 +202,118 @@ class SphereCollisionChecker:
         lim = (A[3][ia][:, None] + B[3][ib][None, :]) ** 2
         return np.any(d2 < lim[:, :, None], axis=(0, 1))
 
+    def _coal_pair(self, ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
+                   B: tuple[Any, ...], rows: np.ndarray) -> np.ndarray:
+        """Exact (coal) collision of the two geometries for ``rows`` of the batch."""
+        out = np.empty(len(rows), dtype=bool)
+        Ra, pa = A[0][:, :, rows].astype(float), A[1][:, rows].astype(float)
+        Rb, pb = B[0][:, :, rows].astype(float), B[1][:, rows].astype(float)
+        res, req = self._coal_res, self._coal_req
+        for k in range(len(rows)):
+            Ta = coal.Transform3s(Ra[:, :, k] @ ga[-2], Ra[:, :, k] @ ga[-1] + pa[:, k])
+            Tb = coal.Transform3s(Rb[:, :, k] @ gb[-2], Rb[:, :, k] @ gb[-1] + pb[:, k])
+            res.clear()
+            out[k] = coal.collide(ga[-3], Ta, gb[-3], Tb, req, res) > 0
+        return out
+
     def _joint_moves(self, Q: np.ndarray) -> np.ndarray:
         """``(njoints,)`` True for the joints whose value differs within the batch."""
         varies = np.any(Q != Q[:1], axis=0)
-        return np.array([bool(varies[a:b].any()) for a, b in self._q_ranges])
+        moves = np.zeros(len(self._q_ranges), dtype=bool)
+        moves[self._q_joint[varies]] = True
+        return moves
 
-    def _pair_moves(self, a: int, b: int, joint_moves: np.ndarray) -> bool:
-        """Does the relative pose of links a and b change within the batch?"""
-        only = self._supports[self._bj[a]] ^ self._supports[self._bj[b]]
-        return bool(joint_moves[list(only)].any()) if only else False
+    def _prepare_parts(self) -> None:
+        """Which links and pairs can move at all, and the constant part's answer, once.
+
+        A link whose placement depends on no joint (only the universe supports it: the fixed
+        part of a robot reduced to a joint group) is in the same place for every
+        configuration; a pair whose links share the same supporting joints keeps its relative
+        pose. Their tests are done here, once, on the neutral configuration; every call then
+        tests only the links and pairs that can move (and, per batch, treats those whose
+        joints do not vary in the batch as one configuration).
+        """
+        m = self.model
+        L = len(self._bj)
+        self._q_joint = np.zeros(m.nq, dtype=np.int64)
+        for j, (a, b) in enumerate(self._q_ranges):
+            self._q_joint[a:b] = j
+        self._link_supp = np.zeros((L, m.njoints), dtype=bool)
+        for li, j in enumerate(self._bj):
+            self._link_supp[li, sorted(self._supports[j])] = True
+        self._pa = np.array([a for a, _ in self.link_pairs], dtype=np.int64)
+        self._pb = np.array([b for _, b in self.link_pairs], dtype=np.int64)
+        self._pair_only = self._link_supp[self._pa] ^ self._link_supp[self._pb]
+        self._pair_r2 = (self._br[self._pa] + self._br[self._pb]) ** 2
+        const_link = ~self._link_supp[:, 1:].any(axis=1)
+        const_pair = ~self._pair_only.any(axis=1)
+        q0 = pin.neutral(m)[None]
+        self._const_hit = bool(self._evaluate(q0, np.flatnonzero(const_link & self._world_link),
+                                              np.flatnonzero(const_pair))[0])
+        self._var_links = np.flatnonzero(~const_link & self._world_link)
+        self._var_pairs = np.flatnonzero(~const_pair)
 
     def _chunk(self, Q: np.ndarray) -> np.ndarray:
+        if self._const_hit:
+            return np.ones(len(Q), dtype=bool)
+        return self._evaluate(Q, self._var_links, self._var_pairs)
+
+    def _evaluate(self, Q: np.ndarray, links: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+        """May-collide flags of ``Q`` against the world for ``links`` and for the self ``pairs``
+        (indices into :attr:`link_pairs`)."""
         R, p = self.fk.joint_placements(Q)
         N = len(Q)
-        # limb planning moves a few joints: links and pairs that do not move are checked once
         joint_moves = self._joint_moves(Q)
-        link_moves = [bool(joint_moves[list(self._supports[j])].any()) for j in self._bj]
+        link_moves = (self._link_supp & joint_moves).any(axis=1)
         hit = np.zeros(N, dtype=bool)
-        L = len(self._bj)
-        # link bounding spheres: (3, L, N)
-        bc = np.empty((3, L, N), dtype=np.float32)
-        for li in range(L):
-            j = self._bj[li]
-            c = self._bc[li]
-            bc[:, li] = R[j][:, 0] * c[0] + R[j][:, 1] * c[1] + R[j][:, 2] * c[2] + p[j]
+        # link bounding spheres of every link, one product: (3, L, N)
+        bc = np.einsum("lijn,lj->iln", R[self._bj], self._bc) + p[self._bj].transpose(1, 0, 2)
 
         def link_centres(li: int, rows: np.ndarray) -> np.ndarray:
             j = self._bj[li]
             return BatchKinematics.transform(R[j][:, :, rows], p[j][:, rows], self._lc[li])
 
-        if self.field is not None:
-            lb = self.field.lower_bound(bc)  # (L, N)
-            near = lb <= self._br[:, None]
-            for li in np.flatnonzero(near.any(axis=1)).tolist():
+        if self.field is not None and len(links):
+            near = self.field.lower_bound(bc[:, links]) <= self._br[links][:, None]  # (l, N)
+            near[~link_moves[links], 1:] = False
+            for k in np.flatnonzero(near.any(axis=1)).tolist():
+                li = int(links[k])
                 static = not link_moves[li]
-                rows = np.array([0]) if static else np.flatnonzero(near[li] & ~hit)
+                rows = np.array([0]) if static else np.flatnonzero(near[k] & ~hit)
                 if len(rows) == 0:
                     continue
-                X = link_centres(li, rows)  # (3, S, n)
-                d = self.field.lower_bound(X)
+                d = self.field.lower_bound(link_centres(li, rows))
                 bad = np.any(d <= self._lr[li][:, None], axis=0)
                 if static:  # the link is in the same place in every configuration
                     hit |= bool(bad[0])
                 else:
                     hit[rows[bad]] = True
-        for a, b in self.link_pairs:
-            static = not self._pair_moves(a, b, joint_moves)
-            if static:
-                rows = np.array([0])
-                gap = np.sqrt(((bc[:, a, :1] - bc[:, b, :1]) ** 2).sum(axis=0))
-                if gap[0] >= self._br[a] + self._br[b]:
-                    continue
-            else:
-                gap = np.sqrt(((bc[:, a] - bc[:, b]) ** 2).sum(axis=0))
-                rows = np.flatnonzero((gap < self._br[a] + self._br[b]) & ~hit)
+        if len(pairs) == 0:
+            return hit
+        # bounding spheres of every pair at once: (P, N) overlaps
+        pa, pb = self._pa[pairs], self._pb[pairs]
+        diff = bc[:, pa] - bc[:, pb]
+        over = (diff * diff).sum(axis=0) < self._pair_r2[pairs][:, None]
+        pair_moves = (self._pair_only[pairs] & joint_moves).any(axis=1)
+        over[~pair_moves, 1:] = False
+        for k in np.flatnonzero(over.any(axis=1)).tolist():
+            a, b = int(pa[k]), int(pb[k])
+            static = not pair_moves[k]
+            rows = np.array([0]) if static else np.flatnonzero(over[k] & ~hit)
             if len(rows) == 0:
                 continue
-            Ra, pa = R[self._bj[a]][:, :, rows], p[self._bj[a]][:, rows]
-            Rb, pb = R[self._bj[b]][:, :, rows], p[self._bj[b]][:, rows]
+            Ra, pa_ = R[self._bj[a]][:, :, rows], p[self._bj[a]][:, rows]
+            Rb, pb_ = R[self._bj[b]][:, :, rows], p[self._bj[b]][:, rows]
             # sphere centres only when a geometry of the pair is covered by spheres
             Xa = Xb = None
-            if any(g[0] == "spheres" for g in self._geoms[a] + self._geoms[b]):
-                Xa = BatchKinematics.transform(Ra, pa, self._lc[a])  # (3, Sa, n)
-                Xb = BatchKinematics.transform(Rb, pb, self._lc[b])
+            if self._has_spheres[a] or self._has_spheres[b]:
+                Xa = BatchKinematics.transform(Ra, pa_, self._lc[a])  # (3, Sa, n)
+                Xb = BatchKinematics.transform(Rb, pb_, self._lc[b])
             pair_hit = np.zeros(len(rows), dtype=bool)
             for ga in self._geoms[a]:
                 for gb in self._geoms[b]:
-                    pair_hit |= self._geometry_pair(ga, gb, (Ra, pa, Xa, self._lr[a]),
-                                                    (Rb, pb, Xb, self._lr[b]))
+                    pair_hit |= self._geometry_pair(ga, gb, (Ra, pa_, Xa, self._lr[a]),
+                                                    (Rb, pb_, Xb, self._lr[b]))
             if static:  # same relative pose in every configuration
                 hit |= bool(pair_hit[0])
             else:

@@ -116,8 +116,10 @@ class LimbPlan:
 
 
 def exact_recheck(setup: LimbSetup, path: np.ndarray, resolution: float) -> bool:
-    """The exact check of every state of ``path`` at ``resolution`` (fraction of the extent)."""
-    v = MotionValidator(setup.space, setup.valid_exact_no_margin, resolution=resolution)
+    """The exact check (no margin) of every state of ``path`` at ``resolution`` (fraction of
+    the extent), in one batch per motion: :meth:`LimbSetup.valid_recheck`, whose answer is the
+    exact check's for every state."""
+    v = MotionValidator(setup.space, setup.valid_recheck, resolution=resolution, first_chunk=None)
     return v.path_valid(path)
 
 

@@ -30,15 +30,19 @@ VALIDITY_MODES = ("spheres", "exact")
 
 
 def group_joints(robot: Any, group: str) -> list[str]:
-    """The joints of ``group`` — a planning group name, several joined by ``+`` or ``,``."""
+    """The joints of ``group`` — planning group names or joint names of the robot, several
+    joined by ``+`` or ``,`` (e.g. ``"left_arm"``, ``"left_arm+head"``, ``"j1,j2,j3,j4"``)."""
     from passo.robot.srdf import planning_groups
 
     groups = planning_groups(robot)
     joints: list[str] = []
     for g in (s.strip() for s in group.replace("+", ",").split(",")):
-        if g not in groups:
+        if g in groups:
+            joints += [j for j in groups[g].joints if j not in joints]
+        elif g in robot.joint_names:
+            joints += [g] if g not in joints else []
+        else:
             raise UnknownName("group", g, groups)
-        joints += [j for j in groups[g].joints if j not in joints]
     if not joints:
         raise InvalidArgument(f"group {group!r} has no joints")
     return joints
@@ -95,17 +99,47 @@ def moving_links(robot: Any, joints: Sequence[str]) -> set[str]:
 
 
 def planning_acm(robot: Any, acm: Any, joints: Sequence[str]) -> list[tuple[str, str]]:
-    """The matrix's disabled pairs plus every pair of links that both stay still."""
+    """The matrix's disabled pairs plus every pair of links whose relative pose cannot change
+    while ``joints`` move: both links moved by the same joints of the group (both still, or
+    both carried rigidly by the same group joint — e.g. a locked wrist and its hand). Such a
+    pair keeps the contact state it has at the start, which the full exact check settles."""
     from passo.collision.acm import disabled_link_pairs
 
     disabled = {tuple(sorted(p)) for p in disabled_link_pairs(acm, robot.model, robot.collision_model)}
-    moving = moving_links(robot, joints)
+    model = robot.model
+    ids = {model.getJointId(j) for j in joints}
+    movers = {f.name: frozenset(ids & set(model.supports[f.parentJoint])) for f in model.frames}
     links = sorted(set(robot.geometry_link()))
-    still = [lk for lk in links if lk not in moving]
-    for i, a in enumerate(still):
-        for b in still[i + 1 :]:
-            disabled.add((a, b))
+    for i, a in enumerate(links):
+        for b in links[i + 1 :]:
+            if movers.get(a) == movers.get(b):
+                disabled.add((a, b))
     return sorted(p for p in disabled if len(p) == 2)  # type: ignore[misc]
+
+
+def group_region(model: Any, spheres: Any) -> tuple[np.ndarray, np.ndarray] | None:
+    """A box [m] that the spheres of the robot reduced to a group (``model``, every joint a
+    group joint; ``spheres`` its :class:`~passo.collision.SphereModel`) cannot leave: around
+    the group's root joints, the sum of the joint-to-joint offsets along each chain plus the
+    farthest sphere (centre offset + radius) on each joint. Rotations keep every offset's
+    length, so this holds for revolute joints; ``None`` when a joint translates."""
+    roots = [i for i in range(1, model.njoints) if int(model.parents[i]) == 0]
+    if not all(model.joints[i].shortname().startswith("JointModelR") for i in range(1, model.njoints)):
+        return None
+    base = np.array([model.jointPlacements[r].translation for r in roots])
+    centre = base.mean(axis=0)
+    spread = float(np.max(np.linalg.norm(base - centre, axis=1)))
+    reach = 0.0
+    for j in np.unique(spheres.joint).tolist():
+        chain = [int(k) for k in model.supports[j] if k != 0]
+        if j == 0:
+            continue
+        arm = sum(float(np.linalg.norm(model.jointPlacements[k].translation)) for k in chain[1:])
+        sel = spheres.joint == j
+        far = float(np.max(np.linalg.norm(spheres.center_joint[sel], axis=1) + spheres.radius[sel]))
+        reach = max(reach, arm + far)
+    r = spread + reach + 0.05
+    return centre - r, centre + r
 
 
 class LimbSetup:
@@ -123,9 +157,9 @@ class LimbSetup:
             motions between checked states are collision-free too (the final path is
             re-checked exactly with no margin at a 2× finer resolution).
         sphere_min_batch: calls with fewer states than this go to the exact check directly:
-            the sphere check has a fixed cost per call (about a millisecond), the exact one a
-            cost per state, so very small batches are cheaper exactly (a constant, not a
-            timing, so that the same seed gives the same path).
+            on the robot reduced to the group the sphere check's fixed cost per call is a few
+            tenths of a millisecond, so by default every call goes through it (a constant,
+            not a timing, so that the same seed gives the same path).
     """
 
     def __init__(
@@ -139,9 +173,9 @@ class LimbSetup:
         acm: Any = None,
         floor_z: float | None = 0.0,
         margin: float = 0.005,
-        sphere_min_batch: int = 32,
+        sphere_min_batch: int = 1,
     ) -> None:
-        from passo.collision import RobotCollisionChecker, SphereCollisionChecker
+        from passo.collision import RobotCollisionChecker, SphereCollisionChecker, SphereModel
 
         self.robot = robot
         self.group = group
@@ -172,8 +206,14 @@ class LimbSetup:
         reach = float(getattr(robot.humanoid, "height", 2.0) or 2.0) * 1.2
         p = self.q_fixed[:3]
         self.reduced = reduced_robot(robot, self.joint_names, self.q_fixed)
-        self.spheres = SphereCollisionChecker(self.reduced, world, self.plan_acm, floor_z=floor_z,
-                                              region=(p - reach, p + reach))
+        model = SphereModel.from_robot(self.reduced)
+        region = group_region(self.reduced.model, model) or (p - reach, p + reach)
+        # links that stay still cannot meet the world while the group moves (the start is
+        # checked exactly), so only the moving ones are tested against it
+        moving = moving_links(robot, self.joint_names)
+        self.spheres = SphereCollisionChecker(self.reduced, world, self.plan_acm, spheres=model,
+                                              floor_z=floor_z, region=region,
+                                              world_links=moving, refine_exact=True)
 
     # --- configurations ----------------------------------------------------------------------
 
@@ -221,9 +261,21 @@ class LimbSetup:
         return np.fromiter((self.exact_margin.is_free(x) for x in q), dtype=bool, count=len(q))
 
     def valid_exact_no_margin(self, states: np.ndarray) -> np.ndarray:
-        """Exact check without margin (the final re-check)."""
+        """Exact check without margin, every state through coal."""
         q = self.to_q(states)
         return np.fromiter((self.exact.is_free(x) for x in q), dtype=bool, count=len(q))
+
+    def valid_recheck(self, states: np.ndarray) -> np.ndarray:
+        """The exact check without margin, answered faster: a state the spheres call free is
+        free under the exact check (they cover the geometry, and the pairs whose spheres
+        overlap were settled by coal), so only the flagged states go through the whole exact
+        check. Same answer as :meth:`valid_exact_no_margin` for every state."""
+        x = np.atleast_2d(states)
+        free = ~self.spheres.check_batch(x)
+        flagged = np.flatnonzero(~free)
+        if len(flagged):
+            free[flagged] = self.valid_exact_no_margin(x[flagged])
+        return free
 
     def validity(self, mode: str) -> Any:
         if mode not in VALIDITY_MODES:

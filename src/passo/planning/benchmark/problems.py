@@ -211,3 +211,47 @@ def arm_box_mesh() -> BenchProblem:
 
 BUILTIN_PROBLEMS["arm_box_mesh"] = arm_box_mesh
 DESCRIPTIONS["arm_box_mesh"] = "arm_box with the robot's collision boxes as triangle meshes"
+
+
+def example_robot_data_dir() -> Path | None:
+    """The ``robots`` folder of the PyPI package ``example-robot-data`` (cmeel), if installed."""
+    import sys
+
+    for p in sys.path:
+        cand = Path(p) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if cand.is_dir():
+            return cand
+    return None
+
+
+TALOS_URDF = "talos_data/robots/talos_reduced.urdf"
+TALOS_JOINTS = ("arm_left_1_joint", "arm_left_2_joint", "arm_left_3_joint", "arm_left_4_joint")
+TALOS_START = (0.0, 0.3, 0.0, -1.6)
+TALOS_GOAL = (-1.3, 0.3, 0.0, -1.6)
+
+
+def talos_arm_box() -> BenchProblem:
+    """PAL's Talos (``example-robot-data``: 32 joints, mesh collision geometry) standing, its
+    left arm's first four joints (the forearm held forward) swinging across the chest
+    around a 12 cm box; the anchor's kind of problem (a mesh humanoid, a 4-DoF arm, a box)."""
+    import pinocchio as pin
+
+    from passo.collision import WorldGeometry
+    from passo.robot import load_robot
+
+    root = example_robot_data_dir()
+    if root is None or not (root / TALOS_URDF).is_file():
+        raise FileMissing(Path(TALOS_URDF), "Talos URDF (pip install example-robot-data)")
+    robot = load_robot(root / TALOS_URDF, package_paths=[root])
+    mid = 0.5 * (np.array(TALOS_START) + np.array(TALOS_GOAL))
+    d = robot.new_data()
+    pin.framesForwardKinematics(robot.model, d, robot.q_from((0, 0, 0), dict(zip(TALOS_JOINTS, mid))))
+    c = d.oMf[robot.frame_id("arm_left_5_link")].translation
+    world = WorldGeometry.from_boxes(np.array([[c[0] + 0.05, c[1], c[2], 0.12, 0.12, 0.12]]), 0.01)
+    return limb_problem(robot, world, ",".join(TALOS_JOINTS), (0.0, 0.0, 0.0), TALOS_START,
+                        TALOS_GOAL, "talos_arm_box")
+
+
+BUILTIN_PROBLEMS["talos_arm_box"] = talos_arm_box
+DESCRIPTIONS["talos_arm_box"] = ("Talos (example-robot-data, mesh collision geometry) 4-DoF left "
+                                 "arm around a box, exact coal check")
