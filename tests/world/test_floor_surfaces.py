@@ -134,3 +134,15 @@ def test_surfaces_match_brute_force(boxes: list[tuple[int, ...]], band: SurfaceB
     np.testing.assert_allclose(fm.height, height, atol=1e-9)
     np.testing.assert_array_equal(fm.occupancy == OCCUPIED, blocked)
     assert ((fm.occupancy == FREE) == ~blocked).all()
+
+
+def test_known_free_space_gives_the_same_map_inside_the_bounds(tmp_path: Path, scene: World) -> None:
+    """With ``mark_free`` the bands must be known free: inside the bounds they are."""
+    known = load_world(Path(scene.source), resolution=0.05, fill=True, mark_free=True)
+    a = scene.floor_map(0.05, surfaces=BAND)
+    b = known.floor_map(0.05, surfaces=BAND)
+    assert a.shape == b.shape and (b.occupancy != -1).all()
+    np.testing.assert_array_equal(a.occupancy, b.occupancy)
+    np.testing.assert_array_equal(a.height, b.height)
+    c = known.floor_map(0.05, surfaces=BAND, margin=0.2)  # outside the known box: unknown
+    assert (c.occupancy[:, :4] == -1).all()
