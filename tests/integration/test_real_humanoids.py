@@ -59,22 +59,28 @@ def _xfail(reason: str) -> pytest.MarkDecorator:
 NOT_RUN = "(not run: "  # a known failure too slow to repeat in the 60 s budget
 
 
-_UNREACHABLE = ("walking.WholeBodyIK keeps the swinging foot flat; at lift-off far behind the "
-                "pelvis (or high in the swing) the ankle pitch passes its limit by ~0.01 rad and "
-                "StepUnreachable is raised (the bridge only covers ticks without contact)")
+_FLAT = ("walking.WholeBodyIK holds the swinging sole flat at every tick; the exact leg IK then "
+         "passes a joint limit by a few mrad and StepUnreachable is raised ")
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
-    "romeo": _UNREACHABLE,
-    "icub": _UNREACHABLE,
-    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) " + _UNREACHABLE,
-    "human": _UNREACHABLE,
+    "romeo": _FLAT + "(step 2, t≈1.09 s: right sole lifting off under the pelvis, CoM 0.640 m, "
+                     "knee 1.00 rad, ankle pitch −0.527 < −0.524 limit; the retries that lower "
+                     "the CoM bend the ankle further)",
+    "icub": _FLAT + "(step 3, t≈1.69 s: left sole lifting off 0.12 m behind and 0.14 m beside the "
+                    "pelvis, ankle pitch −0.735 < −0.733 limit)",
+    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) " + _FLAT +
+          "(step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at its 0.262 limit, "
+          "numerical IK residual 4e-5 m / 3e-3 rad)",
+    "human": _FLAT + "(step 2, t≈1.18 s: right foot 0.115 m up in the swing, knee 1.34 rad, ankle "
+                     "0.787 > 0.785 limit; the step height 0.12 × leg length is high for it)",
 }
 ZMP_XFAIL = {
     "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
                  "ticks after correct_multibody_zmp (legs-only robot: heavy swing leg)",
 }
 COLLISION_XFAIL = {
-    "talos": "walking.WholeBodyIK holds the arms at their standing values while the CoM is "
-             "lowered: the thighs (leg_*_3_link) swing into the hanging grippers' fingertips",
+    "talos": "walking.WholeBodyIK holds the arms at their standing values (hanging, at 0); the "
+             "grippers' fingertip_3 is only 12 mm from the thigh (leg_*_3_link) when standing, and "
+             "the walk's lower CoM (hips flexed) closes the gap from t = 0 on (791 of 804 ticks)",
 }
 
 
