@@ -44,6 +44,10 @@ def test_group_spheres_miss_nothing_and_recheck_is_exact(setup) -> None:
     assert np.array_equal(setup.valid_recheck(x), truth)
     # the planning check (spheres, exact with the margin on flagged states) never accepts a
     # state the exact check with the margin rejects
+    maybe2, touching = setup.spheres.check_batch_touching(x)
+    assert np.array_equal(maybe2, setup.spheres.check_batch(x)) and not np.any(touching & ~maybe2)
+    # touching: within 0.1 mm, so the exact check with the 5 mm planning margin rejects it
+    assert touching.any() and not np.any(touching & setup.valid_exact(x))
     plan = setup.valid_spheres(x)
     assert not np.any(plan & ~setup.valid_exact(x))
 

@@ -44,6 +44,10 @@ CHUNK = 8192
 #: Radius added for float32 round-off [m].
 EPS = 1e-5
 
+#: Geometries found overlapping by their own shapes (boxes grown by EPS, coal with a security
+#: margin of EPS) are at most this far apart [m].
+TOUCH = 1e-4
+
 
 class SphereCollisionChecker:
     """Batched conservative collision check of a robot against itself and a world.
@@ -65,7 +69,10 @@ class SphereCollisionChecker:
             pair is not a box, settle that pair exactly with ``coal.collide`` for the rows in
             question (tens of microseconds a pair and row): a pair whose spheres always
             overlap — concave meshes next to each other, e.g. a shoulder in its torso's
-            convex hull — then no longer flags every configuration.
+            convex hull — then no longer flags every configuration. Likewise a link whose
+            spheres reach into the world is tested against the world's ``coal.OcTree``.
+        refine_margin: clearance [m] the coal refinement demands (its security margin, at
+            least ``EPS``): geometries closer than this count as colliding.
         world_links: names of the links tested against the world (default: every link). A
             caller that keeps some links still and has checked them exactly (limb planning)
             leaves them out.
@@ -89,6 +96,7 @@ class SphereCollisionChecker:
         refine_boxes: bool = True,
         world_links: Any = None,
         refine_exact: bool = False,
+        refine_margin: float = EPS,
     ) -> None:
         self.model = robot.model
         self.spheres = spheres if spheres is not None else SphereModel.from_robot(robot, options)
@@ -114,7 +122,9 @@ class SphereCollisionChecker:
         self._supports = [set(int(k) for k in m.supports[j]) for j in range(m.njoints)]
         self._refine_exact = bool(refine_exact)
         self._coal_req = coal.CollisionRequest()
-        self._coal_req.security_margin = EPS  # float32 kinematics: stay conservative
+        # float32 kinematics: at least EPS, to stay conservative
+        self._coal_req.security_margin = max(EPS, float(refine_margin))
+        self.touch_distance = max(TOUCH, float(refine_margin))
         self._coal_res = coal.CollisionResult()
         self._geoms = [self._link_geometries(robot.collision_model, li, refine_boxes)
                        for li in range(len(names))]
@@ -125,6 +135,10 @@ class SphereCollisionChecker:
                 wg = wg.above(floor_z)
             pad = float(sm.radius.max()) + 4 * max_cell + 0.02
             self.field = VoxelDistanceField(wg, region, pad=pad, max_cell=max_cell)
+        self._octree = None
+        if self._refine_exact and self.field is not None:
+            self._octree = wg.coal_octree()
+            self._octree_tf = coal.Transform3s()
         self._world_link = np.array([world_links is None or n in world_links for n in names])
         self._has_spheres = [any(g[0] == "spheres" for g in gs) for gs in self._geoms]
         self._prepare_parts()
@@ -165,27 +179,37 @@ class SphereCollisionChecker:
 
     def check_batch(self, Q: Any) -> np.ndarray:
         """``(N,)`` bool: True where the configuration may collide, False where it is surely free."""
+        return self.check_batch_touching(Q)[0]
+
+    def check_batch_touching(self, Q: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(maybe, touching)``, both ``(N,)`` bool: ``maybe`` as :meth:`check_batch`;
+        ``touching`` (a subset) where two geometries were found within
+        :attr:`touch_distance` [m] of each other exactly — by coal (``refine_exact``, with its
+        margin) or by two boxes — so that any check demanding at least that clearance rejects
+        the configuration without being asked."""
         Qa = self._validate(Q)
         out = np.empty(len(Qa), dtype=bool)
+        touch = np.empty(len(Qa), dtype=bool)
         for s in range(0, len(Qa), CHUNK):
-            out[s:s + CHUNK] = self._chunk(Qa[s:s + CHUNK])
-        return out
+            out[s:s + CHUNK], touch[s:s + CHUNK] = self._chunk(Qa[s:s + CHUNK])
+        return out, touch
 
     def free_batch(self, Q: Any) -> np.ndarray:
         """``(N,)`` bool: True where the configuration is surely free (``~check_batch``)."""
         return ~self.check_batch(Q)
 
     def _geometry_pair(self, ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
-                       B: tuple[Any, ...]) -> np.ndarray:
-        """``(n,)`` overlap of one geometry of link a with one of link b (see module doc)."""
+                       B: tuple[Any, ...]) -> tuple[np.ndarray, bool]:
+        """``(n,)`` overlap of one geometry of link a with one of link b (see module doc), and
+        whether the overlap is the geometries' own (boxes, coal) rather than their spheres'."""
         if ga[0] == "box" and gb[0] == "box":
             Rwa, cwa = mul_const(A[0], ga[1]), A[1] + apply_const(A[0], ga[2])
             Rwb, cwb = mul_const(B[0], gb[1]), B[1] + apply_const(B[0], gb[2])
-            return obb_overlap(Rwa, cwa, ga[3], Rwb, cwb, gb[3])
+            return obb_overlap(Rwa, cwa, ga[3], Rwb, cwb, gb[3]), True
         ov = self._covering_pair(ga, gb, A, B)
         if self._refine_exact and ov.any():
             ov[ov] = self._coal_pair(ga, gb, A, B, np.flatnonzero(ov))
-        return ov
+        return ov, self._refine_exact
 
     @staticmethod
     def _covering_pair(ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
@@ -201,6 +225,21 @@ class SphereCollisionChecker:
         d2 = ((Xa[:, :, None, :] - Xb[:, None, :, :]) ** 2).sum(axis=0)  # (Sa, Sb, n)
         lim = (A[3][ia][:, None] + B[3][ib][None, :]) ** 2
         return np.any(d2 < lim[:, :, None], axis=(0, 1))
+
+    def _coal_world(self, li: int, R: np.ndarray, p: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """Exact (coal) collision of link ``li``'s geometries with the world's octree."""
+        j = self._bj[li]
+        Rj, pj = R[j][:, :, rows].astype(float), p[j][:, rows].astype(float)
+        out = np.zeros(len(rows), dtype=bool)
+        res, req, world = self._coal_res, self._coal_req, self._octree_tf
+        for k in range(len(rows)):
+            for g in self._geoms[li]:
+                res.clear()
+                T = coal.Transform3s(Rj[:, :, k] @ g[-2], Rj[:, :, k] @ g[-1] + pj[:, k])
+                if coal.collide(g[-3], T, self._octree, world, req, res) > 0:
+                    out[k] = True
+                    break
+        return out
 
     def _coal_pair(self, ga: tuple[Any, ...], gb: tuple[Any, ...], A: tuple[Any, ...],
                    B: tuple[Any, ...], rows: np.ndarray) -> np.ndarray:
@@ -249,23 +288,25 @@ class SphereCollisionChecker:
         const_pair = ~self._pair_only.any(axis=1)
         q0 = pin.neutral(m)[None]
         self._const_hit = bool(self._evaluate(q0, np.flatnonzero(const_link & self._world_link),
-                                              np.flatnonzero(const_pair))[0])
+                                              np.flatnonzero(const_pair))[0][0])
         self._var_links = np.flatnonzero(~const_link & self._world_link)
         self._var_pairs = np.flatnonzero(~const_pair)
 
     def _chunk(self, Q: np.ndarray) -> np.ndarray:
         if self._const_hit:
-            return np.ones(len(Q), dtype=bool)
+            return np.ones(len(Q), dtype=bool), np.zeros(len(Q), dtype=bool)
         return self._evaluate(Q, self._var_links, self._var_pairs)
 
-    def _evaluate(self, Q: np.ndarray, links: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-        """May-collide flags of ``Q`` against the world for ``links`` and for the self ``pairs``
-        (indices into :attr:`link_pairs`)."""
+    def _evaluate(self, Q: np.ndarray, links: np.ndarray,
+                  pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """May-collide and touching flags of ``Q`` against the world for ``links`` and for the
+        self ``pairs`` (indices into :attr:`link_pairs`)."""
         R, p = self.fk.joint_placements(Q)
         N = len(Q)
         joint_moves = self._joint_moves(Q)
         link_moves = (self._link_supp & joint_moves).any(axis=1)
         hit = np.zeros(N, dtype=bool)
+        touch = np.zeros(N, dtype=bool)
         # link bounding spheres of every link, one product: (3, L, N)
         bc = np.einsum("lijn,lj->iln", R[self._bj], self._bc) + p[self._bj].transpose(1, 0, 2)
 
@@ -284,12 +325,17 @@ class SphereCollisionChecker:
                     continue
                 d = self.field.lower_bound(link_centres(li, rows))
                 bad = np.any(d <= self._lr[li][:, None], axis=0)
+                if self._octree is not None and bad.any():
+                    bad[bad] = self._coal_world(li, R, p, rows[bad])
                 if static:  # the link is in the same place in every configuration
                     hit |= bool(bad[0])
+                    touch |= bool(bad[0]) and self._octree is not None
                 else:
                     hit[rows[bad]] = True
+                    if self._octree is not None:
+                        touch[rows[bad]] = True
         if len(pairs) == 0:
-            return hit
+            return hit, touch
         # bounding spheres of every pair at once: (P, N) overlaps
         pa, pb = self._pa[pairs], self._pb[pairs]
         diff = bc[:, pa] - bc[:, pb]
@@ -310,12 +356,18 @@ class SphereCollisionChecker:
                 Xa = BatchKinematics.transform(Ra, pa_, self._lc[a])  # (3, Sa, n)
                 Xb = BatchKinematics.transform(Rb, pb_, self._lc[b])
             pair_hit = np.zeros(len(rows), dtype=bool)
+            pair_touch = np.zeros(len(rows), dtype=bool)
             for ga in self._geoms[a]:
                 for gb in self._geoms[b]:
-                    pair_hit |= self._geometry_pair(ga, gb, (Ra, pa_, Xa, self._lr[a]),
-                                                    (Rb, pb_, Xb, self._lr[b]))
+                    ov, own = self._geometry_pair(ga, gb, (Ra, pa_, Xa, self._lr[a]),
+                                                  (Rb, pb_, Xb, self._lr[b]))
+                    pair_hit |= ov
+                    if own:
+                        pair_touch |= ov
             if static:  # same relative pose in every configuration
                 hit |= bool(pair_hit[0])
+                touch |= bool(pair_touch[0])
             else:
                 hit[rows[pair_hit]] = True
-        return hit
+                touch[rows[pair_touch]] = True
+        return hit, touch

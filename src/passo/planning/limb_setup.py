@@ -175,7 +175,12 @@ class LimbSetup:
         margin: float = 0.005,
         sphere_min_batch: int = 1,
     ) -> None:
-        from passo.collision import RobotCollisionChecker, SphereCollisionChecker, SphereModel
+        from passo.collision import (
+            RobotCollisionChecker,
+            SphereCollisionChecker,
+            SphereModel,
+            SphereModelOptions,
+        )
 
         self.robot = robot
         self.group = group
@@ -206,14 +211,17 @@ class LimbSetup:
         reach = float(getattr(robot.humanoid, "height", 2.0) or 2.0) * 1.2
         p = self.q_fixed[:3]
         self.reduced = reduced_robot(robot, self.joint_names, self.q_fixed)
-        model = SphereModel.from_robot(self.reduced)
+        # spheres grown by the margin, coal asked for the margin: the planning check demands
+        # the clearance the exact one with the margin demands
+        model = SphereModel.from_robot(self.reduced, SphereModelOptions(margin=self.margin))
         region = group_region(self.reduced.model, model) or (p - reach, p + reach)
         # links that stay still cannot meet the world while the group moves (the start is
         # checked exactly), so only the moving ones are tested against it
         moving = moving_links(robot, self.joint_names)
         self.spheres = SphereCollisionChecker(self.reduced, world, self.plan_acm, spheres=model,
                                               floor_z=floor_z, region=region,
-                                              world_links=moving, refine_exact=True)
+                                              world_links=moving, refine_exact=True,
+                                              refine_margin=self.margin)
 
     # --- configurations ----------------------------------------------------------------------
 
@@ -240,14 +248,19 @@ class LimbSetup:
 
     def valid_spheres(self, states: np.ndarray) -> np.ndarray:
         """passo's planning check: the batched sphere check, and the exact check (with the
-        margin) only for the states the spheres flag. Spheres cover the links, so a state they
-        call free is free; the flagged ones may be false alarms, which the exact check settles."""
+        margin) only for the states the spheres flag and do not find touching. Spheres cover
+        the links, so a state they call free is free; the flagged ones may be false alarms,
+        which the exact check settles; two geometries found within the margin of each other (coal on
+        the pair, or two boxes) already fail the margin."""
         x = np.atleast_2d(states)
         q = self.to_q(x)
         if len(q) < self.sphere_min_batch:
             return np.fromiter((self.exact_margin.is_free(c) for c in q), dtype=bool, count=len(q))
-        free = ~self.spheres.check_batch(x)
-        for i in np.nonzero(~free)[0]:
+        maybe, touching = self.spheres.check_batch_touching(x)
+        free = ~maybe
+        if self.margin >= self.spheres.touch_distance:  # touching fails the margin
+            maybe &= ~touching
+        for i in np.flatnonzero(maybe):
             free[i] = self.exact_margin.is_free(q[i])
         return free
 
