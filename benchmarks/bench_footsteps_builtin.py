@@ -7,6 +7,9 @@ world's demo route (through the doorway). Planner: passo's defaults, which are t
 heuristic, recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget). Measured: time of
 the first solution (heuristic set-up included), the smallest ε reached within 1 s and the
 time at which ε = 1 is reached (if it is, within the 7 s budget), expansions per second.
+Also in the same run: passo's stance-centre bounds (heuristics ``stance_path``, the
+default's 2D path seen from the stance centre and scaled by the step table's exact
+cost-per-advance ``α``, and ``stance``, its Euclidean, provably consistent version).
 Anchor in the same run: the anchor's *code* defaults (Euclidean heuristic, ε₀ = 3), emulated
 with passo's planner; the anchor's own figure is its 7 s default budget.
 

@@ -8,11 +8,16 @@ search, path-cost heuristic, recursive sole check, 0.01 m lattice, 64 angle bins
 Route: from an office in the south row (13.8, 1.5) to an office in the east block (39.5, 10.0),
 27 m apart as the crow flies, about 30 m of corridor walking.
 
-Measured: first solution (heuristic set-up included), the ε and cost reached within the 7 s
-budget, expansions per second. The anchor's own figure is its default 7 s budget (it does
+Measured: first solution (heuristic set-up included), the smallest ε within 1 s CPU, the time
+to ε = 1 (if within the budget), the ε and cost reached within the 7 s budget, expansions per
+second. The anchor's own figure is its default 7 s budget (it does
 not run here: ROS Electric); the same-run reference is the anchor's *code* defaults
 (Euclidean heuristic, ε₀ = 3) emulated with passo's planner. The machine is shared: wall-clock
 and process CPU times are both printed, targets are compared on CPU time.
+
+Also in the same run: passo's stance-centre bounds (heuristics ``stance_path``, the
+default's 2D path seen from the stance centre and scaled by the step table's exact
+cost-per-advance ``α``, and ``stance``, its Euclidean, provably consistent version).
 
 The floor map is cached in the temporary directory (keyed by the mesh's size and mtime)
 because voxelizing the building takes most of a minute.
@@ -58,7 +63,9 @@ def run(fm, params):
     plan = planner.plan(START, GOAL, on_solution=lambda s: cpu.append(time.process_time() - c0))
     c_total = time.process_time() - c0
     first = (plan.solutions[0].time_s, cpu[0]) if plan.solutions else (float("inf"), float("inf"))
-    return first, plan.expansions / max(c_total, 1e-9), plan, planner.last_build_time_s
+    eps_1s = min((s.epsilon for s, c in zip(plan.solutions, cpu) if c <= 1.0), default=float("inf"))
+    eps1 = next((c for s, c in zip(plan.solutions, cpu) if s.epsilon <= 1.0), float("inf"))
+    return first, plan.expansions / max(c_total, 1e-9), plan, planner.last_build_time_s, eps_1s, eps1
 
 
 def main() -> None:
@@ -83,10 +90,13 @@ def main() -> None:
         first_cpu = statistics.median(r[0][1] for r in res)
         rate = statistics.median(r[1] for r in res)
         build = statistics.median(r[3] for r in res)
+        eps_1s = statistics.median(r[4] for r in res)
+        eps1 = statistics.median(r[5] for r in res)
         p = res[-1][2]
         rows[label] = first_cpu
         print(f"{label}: first solution {first:.2f} s wall / {first_cpu:.2f} s CPU "
-              f"(set-up {build:.2f} s wall), {rate:,.0f} expansions per CPU second; after the "
+              f"(set-up {build:.2f} s wall), smallest ε within 1 s CPU {eps_1s:g}, ε = 1 at "
+              f"{eps1:.2f} s CPU, {rate:,.0f} expansions per CPU second; after the "
               f"{ANCHOR_BUDGET_S:g} s budget: {p.status}, ε {p.epsilon:g}, cost {p.cost:.2f}, "
               f"{p.steps} steps, {p.expansions} expansions")
     # Replanning after the start moved 1.5 m along the plan: resumed tree vs a fresh search.
