@@ -20,12 +20,17 @@ def tiny_map(map_factory):
     return map_factory(0.84, 0.56, 0.02, BOX)
 
 
-@pytest.fixture(scope="module")
-def exact_to_start(tiny_map, nao, nao_set, small_params, exhaustive_costs):
-    """Exact cost from every state to the start stance: a forward search's cost from START."""
-    graph = FootstepPlanner(tiny_map, nao, replace(small_params, forward_search=True),
+THIN_WALL = ((0.40, 0.10, 0.42, 0.56),)  # one cell thick: a sideways step can cross it
+
+
+@pytest.fixture(scope="module", params=["box", "thin wall"])
+def exact_to_start(request, tiny_map, map_factory, nao, nao_set, small_params, exhaustive_costs):
+    """A map and the exact cost from every state to the start stance (a forward search's
+    cost from START); the thin wall is the case the 2D path could get wrong."""
+    fm = tiny_map if request.param == "box" else map_factory(0.84, 0.56, 0.02, THIN_WALL)
+    graph = FootstepPlanner(fm, nao, replace(small_params, forward_search=True),
                             footstep_set=nao_set).build(START, GOAL)
-    return exhaustive_costs(graph)
+    return request.param, fm, exhaustive_costs(graph)
 
 
 def test_factor_beats_the_sole_centre_bound(tiny_map, nao, nao_set, small_params):
@@ -36,18 +41,21 @@ def test_factor_beats_the_sole_centre_bound(tiny_map, nao, nao_set, small_params
 
 
 @pytest.mark.parametrize("kind", ["stance", "stance_path"])
-def test_admissible_at_every_state(kind, tiny_map, nao, nao_set, small_params, exact_to_start):
+def test_admissible_at_every_state(kind, nao, nao_set, small_params, exact_to_start):
     # backward search: h estimates the cost to the start stance, the exact one is known
+    name, fm, exact_of = exact_to_start
     params = replace(small_params, heuristic=kind, forward_search=False)
-    graph = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set).build(START, GOAL)
-    ids = [s for s in exact_to_start if s >= 0]
-    assert len(ids) > 5000
+    graph = FootstepPlanner(fm, nao, params, footstep_set=nao_set).build(START, GOAL)
+    ids = [s for s in exact_of if s >= 0]
+    assert len(ids) > 4000
     h = np.array(graph.heuristic_of(ids))
-    exact = np.array([exact_to_start[s] for s in ids])
+    exact = np.array([exact_of[s] for s in ids])
     assert np.all(h <= exact + 1e-9), float(np.max(h - exact))
+    if name != "box":
+        return  # the thin wall checks admissibility only; tightness is compared on the box
     # and tighter than the sole-centre bound of the same kind
     weak = "euclidean_step" if kind == "stance" else "path_cost"
-    ref = FootstepPlanner(tiny_map, nao, replace(params, heuristic=weak), footstep_set=nao_set)
+    ref = FootstepPlanner(fm, nao, replace(params, heuristic=weak), footstep_set=nao_set)
     h_weak = np.array(ref.build(START, GOAL).heuristic_of(ids))
     assert float(np.mean(h)) > 1.2 * float(np.mean(h_weak))
 
