@@ -480,6 +480,8 @@ def run_demo(out_dir: str | Path = "passo-demo", *, world: str = DEMO_WORLD, rob
     scenario = demo_scenario(world, robot, simulate=simulate, out_dir=str(out_dir), generator=generator)
 
     def add_world(outcome: WalkOutcome, directory: Path) -> None:
+        t0 = time.perf_counter()
         build_world_demo(world, directory, resolution=world_resolution, echo=echo)
+        outcome.timings["world pictures"] = time.perf_counter() - t0
 
     return run_scenario(scenario, out_dir, extra=add_world)
