@@ -14,8 +14,8 @@ from typing import Any
 from passo._io import write_text
 
 CAPTIONS = {
-    "world_top.png": "The world from above",
-    "world_map.png": "The floor map",
+    "floor_map.png": "The world's floor map (obstacles, distance field) and the demo route",
+    "octree_slices.png": "Slices of the world's octree",
     "footsteps.png": "Footsteps on the floor map (left blue, right red; start green, goal orange)",
     "com_zmp_plane.png": "CoM and ZMP in the plane over the soles (double-support polygons shaded)",
     "com_zmp_time.png": "CoM and ZMP over time, and the ZMP's margin inside the support polygon",
