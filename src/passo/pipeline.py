@@ -183,7 +183,7 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
 
 
-LOWER_STEP, MAX_LOWER, MAX_STRETCH = 0.05, 0.25, 2.0
+LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 2.0, 12
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
 most) and how much longer a step's single support may become."""
 
@@ -255,7 +255,7 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
     p = params
     best: tuple[Any, ...] | None = None
     first_error: StepUnreachable | None = None
-    for _attempt in range(12):
+    for _attempt in range(MAX_ATTEMPTS):
         try:
             with tm("walking pattern"):
                 wb = WholeBodyIK(robot, p)
