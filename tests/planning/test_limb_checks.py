@@ -62,3 +62,15 @@ def test_still_pairs_and_rigid_pairs_are_left_out(setup) -> None:
     for a, b in setup.exact.self_pairs:  # every pair tested while planning can change
         assert movers[a] != movers[b]
         assert a in moving or b in moving
+
+
+def test_group_by_joint_names(setup) -> None:
+    from passo.errors import UnknownName
+    from passo.planning.limb_setup import group_joints
+
+    robot = setup.robot
+    joints = group_joints(robot, setup.group)
+    assert group_joints(robot, ",".join(joints[:2])) == joints[:2]
+    assert group_joints(robot, f"{setup.group}+{joints[0]}") == joints
+    with pytest.raises(UnknownName, match="group"):
+        group_joints(robot, "no_such_joint_or_group")
