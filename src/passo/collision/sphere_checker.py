@@ -292,7 +292,7 @@ class SphereCollisionChecker:
         self._var_links = np.flatnonzero(~const_link & self._world_link)
         self._var_pairs = np.flatnonzero(~const_pair)
 
-    def _chunk(self, Q: np.ndarray) -> np.ndarray:
+    def _chunk(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self._const_hit:
             return np.ones(len(Q), dtype=bool), np.zeros(len(Q), dtype=bool)
         return self._evaluate(Q, self._var_links, self._var_pairs)
