@@ -125,11 +125,46 @@ def check_stances(robot: Any, world: Any, start: tuple[float, float, float], goa
             raise err(what, list(res.links))
 
 
+def body_clearance(robot: Any, margin: float = 0.02) -> float:
+    """How far every sole must keep from obstacles so that the body clears them too [m].
+
+    The footstep planner checks soles only (as the anchor does); arms, hips and shoulders reach
+    beyond them. In the standing pose, the robot's collision geometry reaches ``o`` beyond the
+    outer edges of its two soles (sideways, or forward/backward beyond the toes and heels);
+    keeping every sole ``o + margin`` from obstacles keeps the standing body ``margin`` clear,
+    and the default margin covers the CoM's sideways sway while walking (a few cm on a small
+    robot). The default ``[footsteps] clearance = "auto"`` uses this.
+    """
+    import pinocchio as pin
+
+    from passo.robot.geometry import link_points_world
+
+    model, gm = robot.model, robot.collision_model
+    data = model.createData()
+    q = np.array(robot.q_standing, dtype=float)
+    q[:2] = 0.0
+    pin.forwardKinematics(model, data, q)
+    frames = [model.frames[o.parentFrame].name for o in gm.geometryObjects]
+    pts = np.vstack(list(link_points_world(model, data, gm, frames).values()))
+    pin.framesForwardKinematics(model, data, q)
+    soles = []
+    for leg in robot.humanoid.legs.values():
+        T = data.oMf[model.getFrameId(leg.foot_frame)] * leg.T_foot_sole
+        soles.append(np.asarray(leg.sole) @ T.rotation[:2, :2].T + T.translation[:2])
+    soles = np.vstack(soles)
+    lo, hi = soles.min(axis=0), soles.max(axis=0)
+    over = np.maximum(np.maximum(lo - pts[:, :2], pts[:, :2] - hi), 0.0).max()
+    return float(round(over + margin, 4))
+
+
 def plan_footsteps(floor_map: Any, robot: Any, start: tuple[float, float, float], goal: tuple[float, float, float],
                    table: dict[str, Any], *, allow_approximate: bool = True) -> Any:
     """Footsteps from start to goal; raises when the goal cannot be reached."""
     from passo.footsteps import FootstepPlanner, FootstepPlannerParams
 
+    table = dict(table)
+    if table.get("clearance", "auto") == "auto":
+        table["clearance"] = body_clearance(robot)
     params = FootstepPlannerParams(**table)
     plan = FootstepPlanner(floor_map, robot.humanoid, params).plan(start, goal)
     if plan.status == "invalid_start":

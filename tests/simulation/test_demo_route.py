@@ -45,11 +45,11 @@ def test_demo_route_on_the_bare_floor(demo) -> None:
 
 
 def test_demo_route_in_the_room(demo) -> None:
+    """Through the doorway among the furniture: the pipeline's footsteps keep the body clear
+    (``[footsteps] clearance = "auto"``), so the physics touches nothing but the floor."""
     res = _run(demo, demo[2])
     touched = res.extra["obstacle_contact"]
-    if touched is not None and (not res.fell or touched["first_time_s"] <= res.fall_time_s):
-        if res.fell or res.goal_error_m >= 0.05:
-            pytest.xfail(f"the planned walk touches the furniture with {', '.join(touched['first_links'])} "
-                         f"at t = {touched['first_time_s']:.1f} s (a planning fault MuJoCo reports)")
-    assert not res.fell, f"fell at {res.fall_time_s} s without touching the furniture"
+    assert touched is None, (f"the walk touches the furniture with {', '.join(touched['first_links'])} "
+                             f"at t = {touched['first_time_s']:.1f} s")
+    assert not res.fell, f"fell at {res.fall_time_s} s"
     assert res.goal_error_m < 0.05
