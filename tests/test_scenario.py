@@ -81,3 +81,24 @@ def test_files(tmp_path: Path) -> None:
     f.write_text("start = [0, 0\n")
     with pytest.raises(ScenarioError, match="not a valid TOML file"):
         load_scenario(f)
+
+
+def test_footstep_clearance_auto_or_metres() -> None:
+    base = {"start": [0, 0, 0], "goal": [1, 0, 0], "world": {"source": "empty"}, "robot": {"source": "passo-mini"}}
+    assert scenario_from_dict({**base, "footsteps": {"clearance": "auto"}}).footsteps["clearance"] == "auto"
+    assert scenario_from_dict({**base, "footsteps": {"clearance": 0.05}}).footsteps["clearance"] == 0.05
+    with pytest.raises(ScenarioError, match="clearance"):
+        scenario_from_dict({**base, "footsteps": {"clearance": -0.1}})
+    with pytest.raises(ScenarioError, match="clearance"):
+        scenario_from_dict({**base, "footsteps": {"clearance": "wide"}})
+
+
+def test_auto_clearance_covers_the_standing_body() -> None:
+    """The body reaches this far beyond the soles: a wall at the sole's clearance does not touch it."""
+    from passo.pipeline import body_clearance
+    from passo.robot import load_robot
+
+    for name in ("robovie-x", "passo-mini"):
+        c = body_clearance(load_robot(name), margin=0.0)
+        assert 0.0 < c < 0.1
+        assert body_clearance(load_robot(name)) == pytest.approx(c + 0.02, abs=1e-4)

@@ -196,7 +196,8 @@ def scenario_from_dict(doc: Mapping[str, Any], *, base_dir: str | os.PathLike[st
 
     _check_keys(footsteps, [f.name for f in fields(FootstepPlannerParams)], origin, "footsteps")
     try:
-        FootstepPlannerParams(**footsteps)
+        # clearance = "auto" (the default) is resolved against the robot by the pipeline
+        FootstepPlannerParams(**{k: v for k, v in footsteps.items() if not (k == "clearance" and v == "auto")})
     except (TypeError, PassoError) as e:
         raise ScenarioError(f"{origin}: [footsteps] {e}") from e
 
