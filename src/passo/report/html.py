@@ -38,6 +38,14 @@ figcaption { font-size: 0.9em; color: #555; } code { font-size: 0.9em; }
 """
 
 
+def _num(value: object, scale: float, digits: int) -> str:
+    """``value × scale`` with ``digits`` decimals, or ``?`` when it is missing."""
+    try:
+        return f"{float(value) * scale:.{digits}f}"  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return "?"
+
+
 def _row(k: str, v: Any, cls: str = "") -> str:
     c = f' class="{cls}"' if cls else ""
     return f"<tr{c}><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>"
@@ -69,8 +77,9 @@ def _check_rows(s: dict[str, Any]) -> str:
     if isinstance(sim, dict):
         fell = bool(sim.get("fell"))
         rows.append(_row("physics simulation (MuJoCo)",
-                         f"{'FELL' if fell else 'stayed up'}; goal error {sim.get('goal_error_m')} m, "
-                         f"max tilt {sim.get('max_tilt_rad')} rad, realtime ×{sim.get('realtime_factor')}",
+                         f"{'FELL' if fell else 'stayed up'}; final stance {_num(sim.get('goal_error_m'), 1e3, 1)} mm "
+                         f"from the plan, max tilt {_num(sim.get('max_tilt_rad'), 57.29578, 1)}°, "
+                         f"{_num(sim.get('realtime_factor'), 1.0, 1)}× real time",
                          "bad" if fell else "ok"))
     return "".join(rows)
 
