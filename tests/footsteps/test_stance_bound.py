@@ -40,7 +40,7 @@ def test_factor_beats_the_sole_centre_bound(tiny_map, nao, nao_set, small_params
     assert alpha > 1.5 * (1 + small_params.step_cost / planner.table.max_step)
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
 def test_admissible_at_every_state(kind, nao, nao_set, small_params, exact_to_start):
     # backward search: h estimates the cost to the start stance, the exact one is known
     name, fm, exact_of = exact_to_start
@@ -54,13 +54,16 @@ def test_admissible_at_every_state(kind, nao, nao_set, small_params, exact_to_st
     if name != "box":
         return  # the thin wall checks admissibility only; tightness is compared on the box
     # and tighter than the sole-centre bound of the same kind
-    weak = "euclidean_step" if kind == "stance" else "path_cost"
+    weak = {"stance": "euclidean_step", "stance_path": "path_cost", "stance_heading": "stance_path"}[kind]
     ref = FootstepPlanner(fm, nao, replace(params, heuristic=weak), footstep_set=nao_set)
     h_weak = np.array(ref.build(START, GOAL).heuristic_of(ids))
-    assert float(np.mean(h)) > 1.2 * float(np.mean(h_weak))
+    if kind == "stance_heading":  # never below the stance bound, strictly above somewhere
+        assert np.all(h >= h_weak - 1e-12) and float(np.mean(h)) > 1.02 * float(np.mean(h_weak))
+    else:
+        assert float(np.mean(h)) > 1.2 * float(np.mean(h_weak))
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
 @pytest.mark.parametrize("forward", [True, False])
 def test_consistent_on_sampled_edges(kind, forward, tiny_map, nao, nao_set, small_params):
     """``stance`` is consistent by construction. ``stance_path`` interpolates a grid Dijkstra,
@@ -85,10 +88,30 @@ def test_consistent_on_sampled_edges(kind, forward, tiny_map, nao, nao_set, smal
     assert checked > 2000
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
 def test_eps_one_is_the_dijkstra_optimum(kind, tiny_map, nao, nao_set, small_params, reference_dijkstra):
     params = replace(small_params, heuristic=kind, initial_epsilon=1.0, forward_search=False)
     planner = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)
     plan = planner.plan(START, GOAL)
     opt = reference_dijkstra(planner.build(START, GOAL))
     assert plan.status == "exact" and plan.cost == pytest.approx(opt, rel=1e-9)
+
+
+def test_heading_factors_bound_every_step(tiny_map, nao, nao_set, small_params):
+    """``c ≥ α_j·|Δm| + β_j·|Δθ|`` on every step of the table, recomputed here directly."""
+    from passo.footsteps.heading_bound import heading_factors
+    from passo.footsteps.heuristics import stance_offsets
+    table = FootstepPlanner(tiny_map, nao, small_params, footstep_set=nao_set).table
+    _, w = stance_factor(table, nao.separation)
+    pairs = heading_factors(table, w)
+    assert len(pairs) >= 2 and all(a > 0 and b > 0 for a, b in pairs)
+    lat = table.lattice
+    for k, (dix, diy, nb, cost, _) in enumerate(table.forward):
+        b, swing = divmod(k, 2)
+        t0, t1 = b * lat.angle_step, nb * lat.angle_step
+        x0, y0 = stance_offsets(np.array(t0), np.array(1 - swing), w)
+        x1, y1 = stance_offsets(t1, np.full(len(nb), swing), w)
+        dm = np.hypot(dix * lat.cell_size + x1 - x0, diy * lat.cell_size + y1 - y0)
+        dt = np.abs(np.angle(np.exp(1j * (t1 - t0))))
+        for a, be in pairs:
+            assert np.all(cost >= a * dm + be * dt - 1e-9)

@@ -32,6 +32,10 @@ the sideways part of every step — paid in full by ``|Δp|`` — barely moves `
   exhaustive search at every state of a small map), and the grid interpolation is not exactly
   1-Lipschitz (edges measured up to 2.4 % off consistency), which is why ARA*'s last search
   at ε = 1 re-opens states.
+* ``"stance_heading"`` — ``"stance_path"`` raised to ``max_j (α_j·d(m) + β_j·|θ - θ*| - κ_j)``
+  over a few points of the table's cost trade-off between advancing the stance centre and
+  turning towards the target heading ``θ*`` (:mod:`passo.footsteps.heading_bound`): a foot
+  facing the wrong way pays for its turning steps on top of the distance.
 
 Every kind also bounds the **turn** still to make: the footholds' headings
 change by at most ``T`` (the largest turn of a step) per step, and every step costs at least
@@ -54,8 +58,8 @@ from scipy.sparse.csgraph import dijkstra
 
 from passo.errors import UnknownName
 
-HEURISTICS = ("euclidean", "euclidean_step", "path_cost", "stance", "stance_path")
-STANCE_HEURISTICS = ("stance", "stance_path")  # the stance-centre bound (see stance_factor)
+HEURISTICS = ("euclidean", "euclidean_step", "path_cost", "stance", "stance_path", "stance_heading")
+STANCE_HEURISTICS = ("stance", "stance_path", "stance_heading")  # the stance-centre bound (see stance_factor)
 
 
 def _pair_slices(d: int, n: int) -> tuple[slice, slice]:
@@ -127,7 +131,8 @@ class Heuristic:
     def __init__(self, kind: str, targets: Any, *, step_cost: float, max_step: float,
                  floor_map: Any = None, inradius: float = 0.0, cell: float | None = None,
                  root: Any = None, target_yaw: float | None = None, max_turn: float = 0.0,
-                 min_step_cost: float = 0.0, stance: tuple[float, float] | None = None) -> None:
+                 min_step_cost: float = 0.0, stance: tuple[float, float] | None = None,
+                 heading: list[tuple[float, float]] | None = None) -> None:
         if kind not in HEURISTICS:
             raise UnknownName("heuristic", kind, HEURISTICS)
         self.kind = kind
@@ -135,13 +140,16 @@ class Heuristic:
         self.factor = 1.0 if kind == "euclidean" else 1.0 + step_cost / max(max_step, 1e-9)
         self.stance = stance
         self.offset = 0.0  # κ of the stance bound, set by :meth:`calibrate`
+        # (α_j, β_j) of the heading terms (see passo.footsteps.heading_bound) and their κ_j
+        self.heading = list(heading or []) if stance is not None and target_yaw is not None else []
+        self.heading_offsets = np.zeros(len(self.heading))
         if stance is not None:
             self.factor = float(stance[0])
         self.grid: NDArray[np.float64] | None = None
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
-        if kind in ("path_cost", "stance_path"):
+        if kind in ("path_cost", "stance_path", "stance_heading"):
             self._dijkstra(floor_map, inradius, cell, root)
 
     def covers(self, xy: Any) -> bool:
@@ -233,6 +241,9 @@ class Heuristic:
             # the other foot, i.e. to the right of a left foot (side 0), to the left of a right one
             t = np.repeat(np.asarray(bin_yaws, float), 2)
             self._sx, self._sy = stance_offsets(t, np.tile([0, 1], len(t) // 2), float(self.stance[1]))
+            if self.heading:
+                yaws = np.asarray(bin_yaws, float)
+                self._dth = np.abs((yaws - float(self.target_yaw) + math.pi) % (2 * math.pi) - math.pi)
             if self.grid is not None:
                 # the grid padded by its edge values (clamping, 1-Lipschitz like the grid) far
                 # enough that every stance centre indexes it without clipping
@@ -326,7 +337,12 @@ class Heuristic:
         """The stance-centre bound ``max(0, α·d(m) - κ)``, with the turn bound."""
         k = 2 * np.asarray(b) + side
         x, y = self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
-        e = np.maximum(self._distance(x, y, ix, iy, k) * self.factor - self.offset, 0.0)
+        d = self._distance(x, y, ix, iy, k)
+        e = np.maximum(d * self.factor - self.offset, 0.0)
+        if self.heading:
+            dth = self._dth[b]
+            for (a, be), kap in zip(self.heading, self.heading_offsets):
+                e = np.maximum(e, a * d + be * dth - kap)
         if self._turn is not None:
             e = np.maximum(e, self._turn[b])
         return e
@@ -343,8 +359,13 @@ class Heuristic:
         """
         if self._sx is None or not len(ix):
             return
-        raw = self._distance(*self._stance_points(np.asarray(ix), np.asarray(iy), b, side)) * self.factor
-        self.offset = max(0.0, float(np.max(raw - np.asarray(cost, float))) + 1e-12)
+        d = self._distance(*self._stance_points(np.asarray(ix), np.asarray(iy), b, side))
+        cost = np.asarray(cost, float)
+        self.offset = max(0.0, float(np.max(d * self.factor - cost)) + 1e-12)
+        if self.heading:
+            dth = self._dth[np.asarray(b)]
+            self.heading_offsets = np.array([max(0.0, float(np.max(a * d + be * dth - cost)) + 1e-12)
+                                             for a, be in self.heading])
 
     def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
         """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""

@@ -35,6 +35,7 @@ from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
 from passo.footsteps.footstep_set import FootstepSet, footstep_set_from_limits
+from passo.footsteps.heading_bound import heading_factors
 from passo.footsteps.heuristics import (
     HEURISTICS,
     STANCE_HEURISTICS,
@@ -54,8 +55,8 @@ class FootstepPlannerParams:
         cell_size: Lattice cell [m].
         num_angle_bins: Heading bins.
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
-        heuristic: ``"euclidean"``, ``"euclidean_step"``, ``"path_cost"``, ``"stance"`` or
-            ``"stance_path"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
+        heuristic: ``"euclidean"``, ``"euclidean_step"``, ``"path_cost"``, ``"stance"``,
+            ``"stance_path"`` or ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
@@ -200,12 +201,15 @@ class FootstepPlanner:
         root_xy = np.mean([r[:2] for r in root], axis=0)
         if h is None or not h.covers(root_xy):
             stance = None
+            heading = None
             pts = np.array([t[:2] for t in targets])
             if p.heuristic in STANCE_HEURISTICS:
                 stance = stance_factor(self.table, self.spec.separation)
+                if p.heuristic == "stance_heading" and self.spec.has_yaw:
+                    heading = heading_factors(self.table, stance[1])
                 ox, oy = stance_offsets(np.array([t[2] for t in targets]), np.arange(len(targets)), stance[1])
                 pts = pts + np.stack([ox, oy], -1)  # the target feet's stance centres
-            h = Heuristic(p.heuristic, pts, step_cost=p.step_cost, stance=stance,
+            h = Heuristic(p.heuristic, pts, step_cost=p.step_cost, stance=stance, heading=heading,
                           max_step=max(self.table.max_step, self.spec.max_step_length),
                           floor_map=self.floor_map, inradius=self.spec.inradius + p.clearance, cell=p.heuristic_cell,
                           root=root_xy, target_yaw=targets[0][2],
