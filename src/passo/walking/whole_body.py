@@ -29,6 +29,10 @@ from passo.walking.centroidal_plan import CentroidalPlan
 from passo.walking.params import WalkingParams
 from passo.walking.timeline import SIDES
 
+SWING_TILT_MAX = 0.5
+"""How far a swinging sole may tilt from its planned (flat) orientation [rad], see
+:meth:`WholeBodyIK._clamp_swing`; its corners must stay above the ground besides."""
+
 
 def _rz(yaw: np.ndarray) -> np.ndarray:
     """``(N, 3, 3)`` rotations about z."""
@@ -208,6 +212,8 @@ class WholeBodyIK:
         q, ok, err = self.configurations(p, yaw, feet)
         c = self.com_of(q)
         if not np.all(ok):
+            ok = self._clamp_swing(plan, q, ok, err, p, yaw)
+        if not np.all(ok):
             ok = self._bridge(plan, q, err, p, yaw, feet)
             if not np.all(ok):
                 self._raise_unreachable(plan, ok, q, feet)
@@ -220,6 +226,51 @@ class WholeBodyIK:
         data = self.model.createData()
         pin.framesForwardKinematics(self.model, data, self.q_nominal)
         return data.oMf[self.model.getFrameId(self.spec.legs[side].foot_frame)].homogeneous[None]
+
+    def _clamp_swing(self, plan: CentroidalPlan, q: np.ndarray, ok: np.ndarray, err: dict[str, np.ndarray],
+                     p: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+        """Accept a swinging leg's joints clamped into their limits where the sole then only tilts.
+
+        In the air the sole's orientation does not matter, only where the foot is and that it
+        stays off the ground: a tick of a foot that is not in contact whose exact IK passes a
+        joint limit keeps :meth:`configurations`' clamped angles when the foot stays within
+        ``swing_tolerance`` of its path, the sole tilts by at most :data:`SWING_TILT_MAX` and
+        no sole corner dips below the ground it lifted off from or lands on (the higher of
+        the two). Feet in contact — lift-off and touch-down ticks included — stay exact.
+        Returns the ticks now fine; ``self._last_ok`` is updated so that :meth:`_bridge` only
+        bridges what is still wrong.
+        """
+        from passo.walking.timeline import LEFT, RIGHT
+
+        tol = self.params.swing_tolerance
+        n = len(plan)
+        idx = np.arange(n)
+        T_wp = np.zeros((n, 4, 4))
+        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
+        T_wp[:, :3, 3] = p
+        T_wp[:, 3, 3] = 1.0
+        ok_sides = {}
+        for s, bit in zip(SIDES, (LEFT, RIGHT), strict=True):
+            good = self._last_ok[s].copy()
+            contact = (plan.support & bit).astype(bool)
+            cand = np.flatnonzero(~good & ~contact)
+            if len(cand) and contact.any():
+                z = plan.feet[s][:, 2]
+                c_idx = np.flatnonzero(contact)
+                prev = c_idx[np.clip(np.searchsorted(c_idx, idx, side="right") - 1, 0, len(c_idx) - 1)]
+                nxt = c_idx[np.clip(np.searchsorted(c_idx, idx, side="left"), 0, len(c_idx) - 1)]
+                ground = np.maximum(z[prev], z[nxt])[cand]
+                T_sole = T_wp[cand] @ self.legs[s].fk(q[cand][:, self.leg_q_index[s]]) @ np.linalg.inv(
+                    self.T_sole_foot[s])
+                corners = np.asarray(self.spec.legs[s].sole, dtype=float)
+                cz = (T_sole[:, 2, 3][:, None] + T_sole[:, 2, 0][:, None] * corners[None, :, 0]
+                      + T_sole[:, 2, 1][:, None] * corners[None, :, 1])
+                fine = ((err[s][cand] <= tol) & (self._last_rot[s][cand] <= SWING_TILT_MAX)
+                        & (cz.min(axis=1) >= ground - 1e-4))
+                good[cand[fine]] = True
+                self._last_ok[s] = good
+            ok_sides[s] = good
+        return ok_sides[SIDES[0]] & ok_sides[SIDES[1]]
 
     def _bridge(self, plan: CentroidalPlan, q: np.ndarray, err: dict[str, np.ndarray], p: np.ndarray,
                 yaw: np.ndarray, feet: dict[str, np.ndarray]) -> np.ndarray:
