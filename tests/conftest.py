@@ -19,6 +19,22 @@ def shared_worlds() -> Path:
 
 
 @pytest.fixture(scope="session")
+def robovie():
+    """The built-in Robovie-X, loaded once for the whole session (treat it as read-only)."""
+    from passo.robot import load_robot
+
+    return load_robot("robovie-x")
+
+
+@pytest.fixture(scope="session")
+def mini():
+    """The built-in passo-mini, loaded once for the whole session (treat it as read-only)."""
+    from passo.robot import load_robot
+
+    return load_robot("passo-mini")
+
+
+@pytest.fixture(scope="session")
 def willow_collision_mesh(shared_worlds: Path) -> Path:
     return shared_worlds / "willowgarage" / "meshes" / "willowgarage_collision.dae"
 

@@ -7,18 +7,6 @@ from pathlib import Path
 import pytest
 from tests.kinematics.bipeds import biped
 
-from passo.robot import load_robot
-
-
-@pytest.fixture(scope="session")
-def robovie():
-    return load_robot("robovie-x")
-
-
-@pytest.fixture(scope="session")
-def mini():
-    return load_robot("passo-mini")
-
 
 @pytest.fixture(scope="session")
 def biped6(tmp_path_factory: pytest.TempPathFactory):

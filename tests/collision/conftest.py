@@ -30,20 +30,6 @@ def room_world() -> BoxWorld:
 
 
 @pytest.fixture(scope="session")
-def robovie():
-    from passo.robot import load_robot
-
-    return load_robot("robovie-x")
-
-
-@pytest.fixture(scope="session")
-def mini():
-    from passo.robot import load_robot
-
-    return load_robot("passo-mini")
-
-
-@pytest.fixture(scope="session")
 def real_room():
     """The built-in room through passo.world.load_world (octree, 0.05 m)."""
     from passo.world import load_world

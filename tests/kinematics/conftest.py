@@ -8,8 +8,6 @@ from types import SimpleNamespace
 import pytest
 from tests.kinematics.bipeds import biped
 
-from passo.robot import load_robot
-
 
 @pytest.fixture(scope="session")
 def biped_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -29,16 +27,6 @@ def biped5(biped_dir: Path) -> SimpleNamespace:
 @pytest.fixture(scope="session")
 def biped_offset(biped_dir: Path) -> SimpleNamespace:
     return biped(biped_dir, 9, hip_offset=0.02)
-
-
-@pytest.fixture(scope="session")
-def robovie():
-    return load_robot("robovie-x")
-
-
-@pytest.fixture(scope="session")
-def mini():
-    return load_robot("passo-mini")
 
 
 @pytest.fixture(scope="session", params=["robovie-x", "passo-mini", "biped6", "biped5"])

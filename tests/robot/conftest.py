@@ -4,17 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from passo.robot import Robot, load_robot
-
-
-@pytest.fixture(scope="session")
-def robovie() -> Robot:
-    return load_robot("robovie-x")
-
-
-@pytest.fixture(scope="session")
-def mini() -> Robot:
-    return load_robot("passo-mini")
+from passo.robot import Robot
 
 
 @pytest.fixture(scope="session", params=["robovie-x", "passo-mini"])
