@@ -71,3 +71,24 @@ def _ns(**kw):
                 host="127.0.0.1", config=None, start=None, goal=None)
     base.update(kw)
     return argparse.Namespace(**base)
+
+
+def test_walk_directory_and_scenario_rebuild_the_run(tmp_path):
+    """``passo view DIR`` and ``passo view SCENARIO``: world, robot, poses and the walk come back."""
+    from passo.pipeline import run_scenario
+    from passo.scenario import load_scenario
+    from passo.viewer.launch import viewer_from_args
+
+    scen = tmp_path / "s.toml"
+    scen.write_text('start = [0.0, 0.0, 0.0]\ngoal = [0.2, 0.0, 0.0]\n[world]\nsource = "empty"\n'
+                    '[robot]\nsource = "passo-mini"\n[footsteps]\ntime_limit = 2.0\n[output]\nreport = false\nplots = false\n')
+    run_scenario(load_scenario(scen), tmp_path / "walk")
+    v = viewer_from_args(_ns(source=str(tmp_path / "walk")))
+    assert v.robot.name == "passo-mini" and v.world is not None and v.floor_map is not None
+    assert v.trajectory is not None and v.trajectory.joint_names
+    assert v.plan_data is not None and len(v.plan_data["footsteps"]) >= 4
+    assert v.start_pose == (0.0, 0.0, 0.0) and v.goal_pose == (0.2, 0.0, 0.0)
+    q = v.current_q()
+    assert q.shape == (v.robot.model.nq,)
+    v2 = viewer_from_args(_ns(source=str(scen)))
+    assert v2.goal_pose == (0.2, 0.0, 0.0) and v2.world is not None and v2.trajectory is None

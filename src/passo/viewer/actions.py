@@ -34,7 +34,8 @@ def check_pose(v: Any, pose: tuple[float, float, float]) -> Any:
 
         wg = WorldGeometry(np.zeros((0, 3)), 0.05, "empty")
     result = _check(v.robot, wg, pose)
-    return PoseCheck(pose=tuple(pose), free=bool(result.free), links=list(result.links), q=result.q)
+    return PoseCheck(pose=(float(pose[0]), float(pose[1]), float(pose[2])), free=bool(result.free),
+                     links=list(result.links), q=result.q)
 
 
 def plan_footsteps(v: Any, on_solution: Any = None) -> Any:

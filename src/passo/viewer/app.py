@@ -41,6 +41,10 @@ class PoseCheck:
     q: np.ndarray | None = None
 
 
+def _pose3(p: Any) -> tuple[float, float, float] | None:
+    return None if p is None else (float(p[0]), float(p[1]), float(p[2]))
+
+
 def ray_floor_hit(origin: np.ndarray, direction: np.ndarray, z_floor: float = 0.0) -> np.ndarray | None:
     """Where a ray meets the plane ``z = z_floor``; ``None`` when parallel or behind the origin."""
     o, d = np.asarray(origin, dtype=float), np.asarray(direction, dtype=float)
@@ -76,8 +80,8 @@ class Viewer:
         self.scenario = scenario
         self.config = config or DisplayConfig()
         self.host, self.port = host, port
-        self.start_pose = tuple(start) if start is not None else None
-        self.goal_pose = tuple(goal) if goal is not None else None
+        self.start_pose: tuple[float, float, float] | None = _pose3(start)
+        self.goal_pose: tuple[float, float, float] | None = _pose3(goal)
         self.floor_map = floor_map
         if self.floor_map is None and world is not None:
             self.floor_map = world.floor_map(resolution=floor_resolution)
@@ -141,7 +145,7 @@ class Viewer:
     def _build_scene(self) -> None:
         scene = self.server.scene
         cfg = self.config
-        self.handles["grid"] = D.draw_grid(scene, cfg.grid, self._center())
+        self.handles["grid"] = D.draw_grid(scene, cfg.grid, tuple(self._center()))
         if self.floor_map is not None:
             self.handles["map"] = D.draw_map(scene, self.floor_map, cfg.map)
         if self.world is not None:

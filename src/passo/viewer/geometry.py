@@ -8,6 +8,7 @@ triangle meshes, so each shape becomes a ``trimesh.Trimesh`` in the geometry obj
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import coal
 import numpy as np
@@ -36,11 +37,12 @@ def shape_to_trimesh(geometry: object, mesh_path: str = "", mesh_scale: np.ndarr
         except Exception:  # an unreadable visual mesh falls back to the collision BVH below
             pass
     if hasattr(geometry, "vertices") and hasattr(geometry, "num_tris"):
-        verts = np.asarray(geometry.vertices(), dtype=float)
-        n = int(geometry.num_tris)
+        bvh: Any = geometry
+        verts = np.asarray(bvh.vertices(), dtype=float)
+        n = int(bvh.num_tris)
         if n == 0 or len(verts) == 0:
             return None
-        tris = (geometry.tri_indices(i) for i in range(n))
+        tris = (bvh.tri_indices(i) for i in range(n))
         faces = np.array([[t[0], t[1], t[2]] for t in tris], dtype=np.int64)
         return trimesh.Trimesh(verts, faces, process=False)
     return None

@@ -57,8 +57,8 @@ def viewer_from_args(args: argparse.Namespace) -> Viewer:
             world_src = world_src or {k: v for k, v in scenario.world.items() if k != "package_path"}
             robot_src = robot_src or scenario.robot["source"]
             pkg = pkg + list(scenario.robot.get("package_path", []))
-            start = start or tuple(scenario.start)
-            goal = goal or tuple(scenario.goal)
+            start = start or scenario.start
+            goal = goal or scenario.goal
         else:
             walk = WalkData.load(src)
             robot_src = robot_src or (walk.summary.get("robot") or {}).get("source") or walk.robot_urdf

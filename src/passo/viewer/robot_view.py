@@ -53,6 +53,7 @@ class RobotView:
             mesh = shape_to_trimesh(obj.geometry, getattr(obj, "meshPath", ""), np.asarray(obj.meshScale))
             if mesh is None:
                 continue
+            rgb: tuple[int, ...]
             if self._color is not None:
                 rgb = self._color
             else:
