@@ -147,3 +147,26 @@ def test_fit_gives_a_fast_swing_more_time_and_respects_the_limits() -> None:
     assert out.limits.ok, out.limits.to_json()
     assert out.zmp.min_margin >= 0.005
     assert len(out.plan.meta["fit"]) >= 2 and 6 in out.plan.meta["step_scale"]
+
+
+# The last eight footsteps of robovie-x's room route (0.6, 0.7) → (3.3, 0.8): a diagonal
+# side-step whose goal step leaves a wide stance (0.12 m apart sideways, 0.055 m ahead).
+WIDE_GOAL = [("right", 3.095, 0.915), ("left", 3.125, 0.985), ("right", 3.155, 0.865), ("left", 3.185, 0.935),
+             ("right", 3.215, 0.815), ("left", 3.245, 0.885), ("right", 3.3, 0.761), ("left", 3.3, 0.839)]
+
+
+def test_fit_lowers_a_swing_out_of_reach_instead_of_stretching_it() -> None:
+    """The last swing starts from the wide stance: at lift-off the leg is at full stretch
+    (the IK's swing tolerance hid it), its knee flipped back (joints 5 × too fast) and the
+    multibody ZMP left the soles by decimetres. The fit must lower that step, not slow it."""
+    from passo.pipeline import swing_shortfall, walk_footsteps
+    from passo.robot import load_robot
+    from passo.walking import WalkingParams
+
+    robot = load_robot("robovie-x")
+    steps = [{"side": s, "x": x, "y": y, "z": 0.0, "yaw": 0.0} for s, x, y in WIDE_GOAL]
+    out = walk_footsteps(robot, steps, WalkingParams())
+    assert out.limits.ok, out.limits.to_json()
+    assert out.zmp.min_margin > 0.002, out.zmp.to_json()
+    assert 7 in out.plan.meta["step_lower"]
+    assert max(swing_shortfall(out.plan, out.body).values(), default=0.0) < 1e-3
