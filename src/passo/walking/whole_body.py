@@ -260,6 +260,11 @@ class WholeBodyIK:
                 prev = c_idx[np.clip(np.searchsorted(c_idx, idx, side="right") - 1, 0, len(c_idx) - 1)]
                 nxt = c_idx[np.clip(np.searchsorted(c_idx, idx, side="left"), 0, len(c_idx) - 1)]
                 ground = np.maximum(z[prev], z[nxt])[cand]
+                far = cand[err[s][cand] > 1e-6]
+                if len(far):  # several joints clamped: move the foot back onto its path
+                    self._refine_swing(s, q, far, T_wp, plan)
+                    cand_err = self._swing_errors(s, q, far, T_wp, plan)
+                    err[s][far], self._last_rot[s][far] = cand_err
                 T_sole = T_wp[cand] @ self.legs[s].fk(q[cand][:, self.leg_q_index[s]]) @ np.linalg.inv(
                     self.T_sole_foot[s])
                 corners = np.asarray(self.spec.legs[s].sole, dtype=float)
@@ -271,6 +276,53 @@ class WholeBodyIK:
                 self._last_ok[s] = good
             ok_sides[s] = good
         return ok_sides[SIDES[0]] & ok_sides[SIDES[1]]
+
+    def _swing_target(self, s: str, idx: np.ndarray, T_wp: np.ndarray, plan: CentroidalPlan) -> np.ndarray:
+        f = plan.feet[s][idx]
+        T = np.zeros((len(idx), 4, 4))
+        T[:, :3, :3] = _rz(f[:, 3])
+        T[:, :3, 3] = f[:, :3]
+        T[:, 3, 3] = 1.0
+        return _rigid_inverse(T_wp[idx]) @ T @ self.T_sole_foot[s]
+
+    def _swing_errors(self, s: str, q: np.ndarray, idx: np.ndarray, T_wp: np.ndarray,
+                      plan: CentroidalPlan) -> tuple[np.ndarray, np.ndarray]:
+        """Foot position [m] and orientation [rad] errors of ``q``'s leg ``s`` at ticks ``idx``."""
+        T = self.legs[s].fk(q[idx][:, self.leg_q_index[s]])
+        target = self._swing_target(s, idx, T_wp, plan)
+        pos = np.linalg.norm(T[:, :3, 3] - target[:, :3, 3], axis=1)
+        rel = np.einsum("nji,njk->nik", T[:, :3, :3], target[:, :3, :3])
+        rot = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
+        return pos, rot
+
+    def _refine_swing(self, s: str, q: np.ndarray, idx: np.ndarray, T_wp: np.ndarray, plan: CentroidalPlan,
+                      iterations: int = 100, w_rot: float = 0.002) -> None:
+        """Projected Levenberg–Marquardt on the foot's position, its orientation weighted by ``w_rot``.
+
+        ``Δq = (JᵀWJ + λ²I)⁻¹ JᵀW e`` then clamped into the limits (batched over ticks, the
+        Jacobian by forward differences of the batched FK): the position comes first, the
+        sole tilts where the limits leave no other way. ``q`` is updated in place.
+        """
+        iq = self.leg_q_index[s]
+        lo, hi = self.model.lowerPositionLimit[iq], self.model.upperPositionLimit[iq]
+        target = self._swing_target(s, idx, T_wp, plan)
+        w = np.r_[np.ones(3), np.full(3, w_rot)]
+
+        def residual(x: np.ndarray) -> np.ndarray:
+            T = self.legs[s].fk(x)
+            M = np.einsum("nij,nkj->nik", target[:, :3, :3], T[:, :3, :3])  # R_t R^T
+            r = 0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], axis=1)
+            return np.hstack([target[:, :3, 3] - T[:, :3, 3], r]) * w
+
+        x = q[idx][:, iq].copy()
+        h, lam = 1e-6, 1e-4
+        for _ in range(iterations):
+            e = residual(x)
+            J = np.stack([(e - residual(x + h * np.eye(len(iq))[j])) / h for j in range(len(iq))], axis=2)
+            JtJ = np.einsum("nki,nkj->nij", J, J) + lam * np.eye(len(iq))
+            dx = np.linalg.solve(JtJ, np.einsum("nki,nk->ni", J, e)[..., None])[..., 0]
+            x = np.clip(x + dx, lo, hi)
+        q[np.ix_(idx, iq)] = x
 
     def _bridge(self, plan: CentroidalPlan, q: np.ndarray, err: dict[str, np.ndarray], p: np.ndarray,
                 yaw: np.ndarray, feet: dict[str, np.ndarray]) -> np.ndarray:
