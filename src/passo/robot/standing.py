@@ -84,3 +84,87 @@ def solve_standing(
             break
         targets = [pin.SE3(T.rotation, T.translation + np.array([dx, 0.0, 0.0])) for T in targets]
     return q, residual
+
+
+def _subtree_geoms(model: pin.Model, geom_model: pin.GeometryModel, joint: str) -> list[int]:
+    """Collision geometries moved by ``joint`` (its pinocchio subtree)."""
+    sub = set(model.subtrees[model.getJointId(joint)])
+    return [k for k, g in enumerate(geom_model.geometryObjects) if g.parentJoint in sub]
+
+
+def clear_arms(
+    model: pin.Model,
+    geom_model: pin.GeometryModel,
+    q: np.ndarray,
+    arms: dict[str, tuple[str, ...]],
+    legs: dict[str, tuple[str, ...]],
+    *,
+    margin: float = 0.04,
+    step: float = 0.02,
+    max_roll: float = 0.6,
+) -> np.ndarray:
+    """``q`` with each arm rolled outward until its links are ``margin`` from both legs' links.
+
+    For each arm whose collision geometry comes closer than ``margin`` to a leg's (exact coal
+    distances over the arm × leg geometry pairs only), the shoulder's roll — of the arm's
+    three proximal joints, the one whose axis is closest to the forward (x) axis — turns by
+    ``step`` at a time in the sense that moves the arm's far end away from the body's
+    sagittal plane, until the distance is ≥ ``margin``, the joint reaches its limit or
+    ``max_roll``. Nothing here knows a link name: arms and legs are the humanoid description's
+    joint chains. Arms without geometry, or already clear, are left as they are.
+
+    Args:
+        model, geom_model: pinocchio model and collision model.
+        q: the standing configuration (root placed, robot facing +x).
+        arms, legs: ``{side: joint names}`` (proximal first).
+        margin: the clearance to reach [m].
+        step: roll increment [rad].
+        max_roll: most the shoulder may roll [rad].
+    """
+    q = np.asarray(q, dtype=float).copy()
+    leg_geoms = sorted({k for js in legs.values() if js for k in _subtree_geoms(model, geom_model, js[0])})
+    data = model.createData()
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+    for joints in arms.values():
+        joints = tuple(j for j in joints if model.existJointName(j) and model.joints[model.getJointId(j)].nq == 1)
+        if not joints or not leg_geoms:
+            continue
+        arm_geoms = _subtree_geoms(model, geom_model, joints[0])
+        if not arm_geoms:
+            continue
+        gm = geom_model.copy()
+        gm.removeAllCollisionPairs()
+        for a in arm_geoms:
+            for b in leg_geoms:
+                gm.addCollisionPair(pin.CollisionPair(a, b))
+        gd = pin.GeometryData(gm)
+
+        def clearance(x: np.ndarray, gm: pin.GeometryModel = gm, gd: pin.GeometryData = gd) -> float:
+            pin.computeDistances(model, data, gm, gd, x)
+            return min(float(r.min_distance) for r in gd.distanceResults)
+
+        if clearance(q) >= margin:
+            continue
+        pin.computeJointJacobians(model, data, q)
+        far = data.oMi[model.getJointId(joints[-1])].translation
+        base = q[:3]
+        best, best_axis = None, 0.0
+        for j in joints[:3]:
+            jid = model.getJointId(j)
+            w = pin.getJointJacobian(model, data, jid, pin.LOCAL_WORLD_ALIGNED)[3:, model.joints[jid].idx_v]
+            if abs(w[0]) > best_axis:
+                best, best_axis = j, abs(w[0])
+        assert best is not None
+        jid = model.getJointId(best)
+        w = pin.getJointJacobian(model, data, jid, pin.LOCAL_WORLD_ALIGNED)[3:, model.joints[jid].idx_v]
+        v = np.cross(w, far - data.oMi[jid].translation)
+        side = np.sign(far[1] - base[1]) or 1.0
+        sense = 1.0 if v[1] * side > 0 else -1.0
+        iq = model.joints[jid].idx_q
+        start = q[iq]
+        while abs(q[iq] - start) < max_roll and clearance(q) < margin:
+            nxt = float(np.clip(q[iq] + sense * step, lo[iq], hi[iq]))
+            if nxt == q[iq]:
+                break
+            q[iq] = nxt
+    return q

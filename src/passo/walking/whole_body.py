@@ -16,6 +16,7 @@ CoM by pinocchio per tick). Four iterations bring the CoM error to a few microme
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,10 +25,18 @@ import pinocchio as pin
 
 from passo.errors import StepUnreachable
 from passo.kinematics import LegIK
+from passo.robot.standing import clear_arms
 from passo.trajectory import JointTrajectory
 from passo.walking.centroidal_plan import CentroidalPlan
 from passo.walking.params import WalkingParams
 from passo.walking.timeline import SIDES
+
+ARM_CLEARANCE = 0.04
+"""How far the arms are kept from the legs in the walk's nominal pose [m] (the standing pose's
+arms, rolled outward by :func:`passo.robot.standing.clear_arms` where closer: the walk's lower
+hips bring the thighs nearer to hanging hands)."""
+
+_NOMINAL: weakref.WeakKeyDictionary[Any, np.ndarray] = weakref.WeakKeyDictionary()
 
 SWING_TILT_MAX = 0.5
 """How far a swinging sole may tilt from its planned (flat) orientation [rad], see
@@ -101,7 +110,7 @@ class WholeBodyIK:
         self.legs = {s: LegIK.for_leg(robot, s) for s in SIDES}
         self.leg_q_index = {s: np.array([robot.joint_q_index(j) for j in self.legs[s].joints]) for s in SIDES}
         self.T_sole_foot = {s: self.spec.legs[s].T_foot_sole.inverse().homogeneous for s in SIDES}
-        self.q_nominal = np.asarray(robot.q_standing, dtype=float).copy()
+        self.q_nominal = self.nominal_configuration(robot)
         self._data = self.model.createData()
         data = self.model.createData()
         pin.framesForwardKinematics(self.model, data, self.q_nominal)
@@ -115,6 +124,23 @@ class WholeBodyIK:
         self.sole_z = min(float((data.oMf[self.model.getFrameId(self.spec.legs[s].foot_frame)]
                                  * self.spec.legs[s].T_foot_sole).translation[2]) for s in SIDES)
         self._J_inv: np.ndarray | None = None
+
+    @staticmethod
+    def nominal_configuration(robot: Any) -> np.ndarray:
+        """The standing configuration with the arms :data:`ARM_CLEARANCE` clear of the legs
+        (computed once per robot)."""
+        try:
+            return _NOMINAL[robot].copy()
+        except (KeyError, TypeError):
+            pass
+        spec = robot.humanoid
+        q = clear_arms(robot.model, robot.collision_model, np.asarray(robot.q_standing, dtype=float),
+                       spec.arms, {s: spec.legs[s].joints for s in SIDES}, margin=ARM_CLEARANCE)
+        try:
+            _NOMINAL[robot] = q
+        except TypeError:
+            pass
+        return q.copy()
 
     # --- pieces --------------------------------------------------------------------------
 
