@@ -9,7 +9,10 @@ the first solution (heuristic set-up included), the smallest ε reached within 1
 time at which ε = 1 is reached (if it is, within the 7 s budget), expansions per second.
 Also in the same run: passo's stance-centre bounds (heuristics ``stance_path``, the
 default's 2D path seen from the stance centre and scaled by the step table's exact
-cost-per-advance ``α``, and ``stance``, its Euclidean, provably consistent version).
+cost-per-advance ``α``, and ``stance``, its Euclidean, provably consistent version; and
+``stance_heading``, the ``stance_path`` bound raised by the step table's trade-off between
+advancing and turning towards the target heading). Both built-in robots (``ROBOTS`` env var:
+a comma-separated subset).
 Anchor in the same run: the anchor's *code* defaults (Euclidean heuristic, ε₀ = 3), emulated
 with passo's planner; the anchor's own figure is its 7 s default budget.
 
@@ -27,7 +30,7 @@ import statistics
 import time
 
 from passo.footsteps import FootSpec, FootstepPlanner, FootstepPlannerParams
-from passo.robot import load_robot
+from passo.robot import BUILTIN_ROBOTS, load_robot
 from passo.world import builtin_world_route, load_world
 
 RUNS = 3
@@ -55,15 +58,24 @@ def main() -> None:
     os.environ.setdefault("PASSO_QUIET", "1")
     world = load_world("room")
     fm = world.floor_map(resolution=0.02)
-    robot = load_robot("passo-mini")
-    spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
+    names = [n for n in os.environ.get("ROBOTS", ",".join(BUILTIN_ROBOTS)).split(",") if n]
     start, goal = builtin_world_route("room")
-    print(f"room floor map {fm.shape[1]}×{fm.shape[0]} cells at 0.02 m; {robot.name}; {start} → {goal}")
+    for name in names:
+        robot = load_robot(name)
+        bench_robot(fm, FootSpec.from_humanoid(robot.humanoid, name=robot.name), robot.name, start, goal)
+
+
+def bench_robot(fm, spec, name, start, goal) -> None:
+    """The table of one robot."""
+    robot_name = name
+    print(f"room floor map {fm.shape[1]}×{fm.shape[0]} cells at 0.02 m; {robot_name}; {start} → {goal}")
     rows = {}
     for label, params in (
         ("passo (anchor config defaults)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
         ("passo, stance-centre bound (heuristic stance_path)",
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_path")),
+        ("passo, stance + heading bound (heuristic stance_heading)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_heading")),
         ("passo, stance-centre bound, Euclidean (heuristic stance, admissible)",
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance")),
         ("anchor code defaults (euclidean, ε₀=3)",

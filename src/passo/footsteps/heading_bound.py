@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from passo.footsteps.heuristics import stance_offsets
+from passo.footsteps.heuristics import stance_moves
 
 
 def heading_factors(table: Any, w: float, fractions: tuple[float, ...] = (0.25, 0.5, 0.75, 0.95)
@@ -35,18 +35,7 @@ def heading_factors(table: Any, w: float, fractions: tuple[float, ...] = (0.25, 
     Returns:
         The pairs with ``α_j > 0`` (each shrunk by a relative ``1e-9`` for rounding).
     """
-    cs, step, B = table.lattice.cell_size, table.lattice.angle_step, table.lattice.bins
-    dms, dts, cs_ = [], [], []
-    for k, (dix, diy, nb, cost, _) in enumerate(table.forward):
-        if not len(cost):
-            continue
-        b, swing = divmod(k, 2)
-        ox0, oy0 = stance_offsets(np.array(b * step), np.array(1 - swing), w)
-        ox1, oy1 = stance_offsets(nb * step, np.full(len(nb), swing), w)
-        dms.append(np.hypot(dix * cs + ox1 - ox0, diy * cs + oy1 - oy0))
-        dts.append(np.abs(((nb - b + B // 2) % B) - B // 2) * step)
-        cs_.append(cost)
-    dm, dt, c = np.concatenate(dms), np.concatenate(dts), np.concatenate(cs_)
+    dm, dt, c = stance_moves(table, w)
     turning = dt > 1e-12
     if not turning.any():
         return []

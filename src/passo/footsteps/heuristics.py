@@ -88,22 +88,29 @@ def stance_factor(table: Any, separation: float) -> tuple[float, float]:
     """
     best = (0.0, 0.0)
     for w in np.linspace(0.0, separation, 9)[1:]:
-        alpha = np.inf
-        cs = table.lattice.cell_size
-        step = table.lattice.angle_step
-        for k, (dix, diy, nb, cost, _) in enumerate(table.forward):
-            if not len(cost):
-                continue
-            b, swing = divmod(k, 2)
-            ox0, oy0 = stance_offsets(np.array(b * step), np.array(1 - swing), w)
-            ox1, oy1 = stance_offsets(nb * step, np.full(len(nb), swing), w)
-            dm = np.hypot(dix * cs + ox1 - ox0, diy * cs + oy1 - oy0)
-            mv = dm > 1e-12
-            if mv.any():
-                alpha = min(alpha, float(np.min(cost[mv] / dm[mv])))
+        dm, _, cost = stance_moves(table, float(w))
+        mv = dm > 1e-12
+        alpha = float(np.min(cost[mv] / dm[mv])) if mv.any() else np.inf
         if np.isfinite(alpha) and alpha * (1 - 1e-9) > best[0]:
             best = (alpha * (1 - 1e-9), float(w))
     return best
+
+
+def stance_moves(table: Any, w: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """``(|Δm|, |Δθ|, c)`` of every step of the table (all heading bins and sides): the move of
+    the stance centre (offset ``w``), the wrapped heading change [rad] and the cost."""
+    cs, step, B = table.lattice.cell_size, table.lattice.angle_step, table.lattice.bins
+    dms, dts, cost = [np.zeros(0)], [np.zeros(0)], [np.zeros(0)]
+    for k, (dix, diy, nb, c, _) in enumerate(table.forward):
+        if not len(c):
+            continue
+        b, swing = divmod(k, 2)
+        ox0, oy0 = stance_offsets(np.array(b * step), np.array(1 - swing), w)
+        ox1, oy1 = stance_offsets(nb * step, np.full(len(nb), swing), w)
+        dms.append(np.hypot(dix * cs + ox1 - ox0, diy * cs + oy1 - oy0))
+        dts.append(np.abs(((nb - b + B // 2) % B) - B // 2) * step)
+        cost.append(c)
+    return np.concatenate(dms), np.concatenate(dts), np.concatenate(cost)
 
 
 class Heuristic:
