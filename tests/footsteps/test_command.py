@@ -65,3 +65,20 @@ def test_bad_poses_on_the_world(tmp_path, capsys):
                        "--goal", "1,0.4,1.0", "-o", str(out))
     assert code == 2 and "cannot turn" in err and not out.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_stance_heading_from_the_cli(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    out = tmp_path / "plan.json"
+    code, stdout, _ = run(capsys, *BASE, "--start", "0.4,0.4,0", "--goal", "1.2,0.4,0.5", "-o", str(out),
+                          "--heuristic", "stance_heading", "--first-solution", "--initial-epsilon", "3",
+                          "--time-limit", "20")
+    assert code == 0, stdout
+    assert json.loads(out.read_text())["status"] == "exact"
+
+
+def test_unknown_heuristic_is_refused(tmp_path, capsys):
+    out = tmp_path / "plan.json"
+    with pytest.raises(SystemExit) as e:
+        run(capsys, *BASE, "--start", "0.4,0.4,0", "--goal", "1,0.4,0", "--heuristic", "nope", "-o", str(out))
+    assert e.value.code == 2 and "nope" in capsys.readouterr().err and not out.exists()
