@@ -54,10 +54,11 @@ def test_joints_continuous_and_within_limits(walks, case) -> None:
     assert lc.velocity_ratio <= 1.0, f"{lc.worst_joint} at {lc.velocity_ratio:.2f} × its velocity limit"
     assert traj.joint_names == list(robot.joint_names)
     assert np.all(np.diff(traj.time) > 0)
-    # arms and head hold their standing angles
+    # arms and head hold their nominal angles: standing, the arms rolled clear of the legs
+    q_nom = WholeBodyIK.nominal_configuration(robot)
     held = [j for j in (*sum(robot.humanoid.arms.values(), ()), *robot.humanoid.head)]
     for j in held:
-        assert np.allclose(traj.column(j), robot.humanoid.standing.get(j, 0.0), atol=1e-12)
+        assert np.allclose(traj.column(j), q_nom[robot.joint_q_index(j)], atol=1e-12)
 
 
 def test_step_the_leg_cannot_reach_is_named(robots) -> None:
@@ -97,3 +98,27 @@ def test_steps_up_keep_balance_and_continuity(robots) -> None:
     assert zc.fraction_outside == 0.0 and zc.min_margin >= 0.005
     assert check_limits(robot, body.trajectory.positions, body.trajectory.joint_names, plan.dt).position_ok
     assert plan.feet["left"][-1][2] == pytest.approx(steps[-1]["z"] if steps[-1]["side"] == "left" else steps[-2]["z"])
+
+
+@pytest.mark.parametrize("name", ["robovie-x", "passo-mini"])
+def test_nominal_arms_are_clear_of_the_legs(robots, name) -> None:
+    """Independent check: the exact distances of the full self-collision checker, arm links × leg links."""
+    from passo.collision import RobotCollisionChecker
+    from passo.walking.whole_body import ARM_CLEARANCE
+
+    robot = robots[name]
+    model = robot.model
+    q = WholeBodyIK.nominal_configuration(robot)
+    def links(joint: str) -> set[str]:
+        sub = set(model.subtrees[model.getJointId(joint)])
+        return {f.name for f in model.frames if f.parentJoint in sub}
+    h = robot.humanoid
+    arm = set().union(*(links(js[0]) for js in h.arms.values() if js))
+    leg = set().union(*(links(lg.joints[0]) for lg in h.legs.values()))
+    pairs = [p for p in RobotCollisionChecker(robot, acm=[]).distance(q).pairs
+             if (p.link_a in arm and p.link_b in leg) or (p.link_a in leg and p.link_b in arm)]
+    if pairs:
+        assert min(p.distance for p in pairs) >= ARM_CLEARANCE - 1e-6
+    # only the arms moved, and the legs, root and head are as standing
+    others = [robot.joint_q_index(j) for j in robot.joint_names if j not in sum(h.arms.values(), ())]
+    assert np.array_equal(q[others], robot.q_standing[others]) and np.array_equal(q[:7], robot.q_standing[:7])
