@@ -129,7 +129,8 @@ def body_clearance(robot: Any, margin: float = 0.02) -> float:
     """How far every sole must keep from obstacles so that the body clears them too [m].
 
     The footstep planner checks soles only (as the anchor does); arms, hips and shoulders reach
-    beyond them. In the standing pose, the robot's collision geometry reaches ``o`` beyond the
+    beyond them. In the walk's nominal pose (standing, the arms held clear of the legs:
+    :meth:`WholeBodyIK.nominal_configuration`), the robot's collision geometry reaches ``o`` beyond the
     outer edges of its two soles (sideways, or forward/backward beyond the toes and heels);
     keeping every sole ``o + margin`` from obstacles keeps the standing body ``margin`` clear,
     and the default margin covers the CoM's sideways sway while walking (a few cm on a small
@@ -141,7 +142,7 @@ def body_clearance(robot: Any, margin: float = 0.02) -> float:
 
     model, gm = robot.model, robot.collision_model
     data = model.createData()
-    q = np.array(robot.q_standing, dtype=float)
+    q = np.array(WholeBodyIK.nominal_configuration(robot), dtype=float)  # the arms as the walk holds them
     q[:2] = 0.0
     pin.forwardKinematics(model, data, q)
     frames = [model.frames[o.parentFrame].name for o in gm.geometryObjects]
