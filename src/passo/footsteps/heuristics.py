@@ -248,9 +248,9 @@ class Heuristic:
             # the other foot, i.e. to the right of a left foot (side 0), to the left of a right one
             t = np.repeat(np.asarray(bin_yaws, float), 2)
             self._sx, self._sy = stance_offsets(t, np.tile([0, 1], len(t) // 2), float(self.stance[1]))
-            if self.heading:
+            if self.heading and self.target_yaw is not None:
                 yaws = np.asarray(bin_yaws, float)
-                self._dth = np.abs((yaws - float(self.target_yaw) + math.pi) % (2 * math.pi) - math.pi)
+                self._dth = np.abs((yaws - self.target_yaw + math.pi) % (2 * math.pi) - math.pi)
             if self.grid is not None:
                 # the grid padded by its edge values (clamping, 1-Lipschitz like the grid) far
                 # enough that every stance centre indexes it without clipping
