@@ -86,7 +86,8 @@ class FootstepGraph:
         link = self.goal_edges if forward else self.start_edges
         if link:
             ids = np.fromiter(link.keys(), dtype=np.int64, count=len(link))
-            heuristic.calibrate(*lattice.decode_array(ids), np.fromiter(link.values(), float, len(link)))
+            ix, iy, b, side = lattice.decode_array(ids)
+            heuristic.calibrate(ix, iy, b, side, np.fromiter(link.values(), float, len(link)))
 
     # --- edge pieces -------------------------------------------------------------------------
 

@@ -306,6 +306,7 @@ class Heuristic:
                        side: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Stance centres ``m`` of lattice states."""
         k = 2 * np.asarray(b) + np.asarray(side)
+        assert self._sx is not None and self._sy is not None  # set for the stance kinds
         return self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
 
     def _distance(self, x: NDArray[np.float64], y: NDArray[np.float64], ix: Any = None, iy: Any = None,
@@ -343,6 +344,7 @@ class Heuristic:
                    side: NDArray[np.int64] | int) -> NDArray[np.float64]:
         """The stance-centre bound ``max(0, α·d(m) - κ)``, with the turn bound."""
         k = 2 * np.asarray(b) + side
+        assert self._sx is not None and self._sy is not None  # set for the stance kinds
         x, y = self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
         d = self._distance(x, y, ix, iy, k)
         e = np.maximum(d * self.factor - self.offset, 0.0)
