@@ -59,29 +59,24 @@ def _xfail(reason: str) -> pytest.MarkDecorator:
 NOT_RUN = "(not run: "  # a known failure too slow to repeat in the 60 s budget
 
 
-_FLAT = ("walking.WholeBodyIK holds the swinging sole flat at every tick; the exact leg IK then "
-         "passes a joint limit by a few mrad and StepUnreachable is raised ")
+_STANCE = ("walking.WholeBodyIK: a foot in contact must hold its planned flat pose exactly, and the "
+           "stance leg's ankle pitch passes its limit (swinging legs are clamped into their limits "
+           "since, the sole tilting ≤ 0.5 rad) ")
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
-    "romeo": _FLAT + "(step 2, t≈1.09 s: right sole lifting off under the pelvis, CoM 0.640 m, "
-                     "knee 1.00 rad, ankle pitch −0.527 < −0.524 limit; the retries that lower "
-                     "the CoM bend the ankle further)",
-    "icub": _FLAT + "(step 3, t≈1.69 s: left sole lifting off 0.12 m behind and 0.14 m beside the "
-                    "pelvis, ankle pitch −0.735 < −0.733 limit)",
-    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) " + _FLAT +
-          "(step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at its 0.262 limit, "
-          "numerical IK residual 4e-5 m / 3e-3 rad)",
-    "human": _FLAT + "(step 2, t≈1.18 s: right foot 0.115 m up in the swing, knee 1.34 rad, ankle "
-                     "0.787 > 0.785 limit; the step height 0.12 × leg length is high for it)",
+    "romeo": _STANCE + "(step 2, t≈1.12 s: left stance leg in single support, ankle pitch at its "
+                       "−0.524 limit on 156 stance ticks with the CoM at 0.640 m; the pipeline's "
+                       "retries lower the CoM and bend the ankle further — a higher CoM would help)",
+    "icub": _STANCE + "(step 5, t≈3.38 s: the rear foot's last 4 double-support ticks before lift-off, "
+                      "ankle pitch −0.735 < −0.733 limit; a toe-off or a heel lift would be needed)",
+    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) (measured before "
+          "the swing-leg clamp: step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at "
+          "its 0.262 limit, numerical IK residual 4e-5 m / 3e-3 rad)",
 }
 ZMP_XFAIL = {
     "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
                  "ticks after correct_multibody_zmp (legs-only robot: heavy swing leg)",
 }
-COLLISION_XFAIL = {
-    "talos": "walking.WholeBodyIK holds the arms at their standing values (hanging, at 0); the "
-             "grippers' fingertip_3 is only 12 mm from the thigh (leg_*_3_link) when standing, and "
-             "the walk's lower CoM (hips flexed) closes the gap from t = 0 on (791 of 804 ticks)",
-}
+COLLISION_XFAIL: dict[str, str] = {}  # Talos: its arms were 12 mm from the thighs; see standing.clear_arms
 
 
 def _params(names: list[str], marks: dict[str, str]) -> list[Any]:
@@ -269,3 +264,31 @@ def test_walk_keeps_the_multibody_zmp_in_the_support_polygon(cache: dict[str, An
 def test_walk_is_free_of_self_collision(cache: dict[str, Any], name: str) -> None:
     out = _walk(cache, name)
     assert out.collisions.free, f"colliding pairs {out.collisions.pairs}"
+
+
+@pytest.mark.parametrize("name", _params(NAMES, WALK_XFAIL))
+def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: dict[str, Any], name: str) -> None:
+    from passo.walking.timeline import LEFT, RIGHT
+
+    out = _walk(cache, name)
+    robot, plan, q = _robot(cache, name), out.plan, out.body.q
+    data = robot.new_data()
+    tol = out.params.swing_tolerance
+    for side, bit in (("left", LEFT), ("right", RIGHT)):
+        leg = robot.humanoid.legs[side]
+        fid = robot.frame_id(leg.foot_frame)
+        contact = (plan.support & bit).astype(bool)
+        for i in range(0, len(q), 3):  # independent: pinocchio's FK of the whole robot
+            pin.framesForwardKinematics(robot.model, data, q[i])
+            T = data.oMf[fid] * leg.T_foot_sole
+            x, y, z, yaw = plan.feet[side][i]
+            planned_sole = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z]))
+            d = np.linalg.norm(data.oMf[fid].translation - (planned_sole * leg.T_foot_sole.inverse()).translation)
+            corners_z = T.translation[2] + np.asarray(leg.sole) @ T.rotation[2, :2]
+            if contact[i]:
+                assert d < 1e-3, f"{side} sole {d * 1e3:.2f} mm off its planned pose at t={plan.time[i]:.3f} s"
+                R = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+                assert np.linalg.norm(pin.log3(R.T @ T.rotation)) < 1e-3
+            else:
+                assert d <= tol + 1e-6, f"swinging {side} foot {d * 1e3:.1f} mm off its path"
+                assert corners_z.min() > -1e-3, f"swinging {side} sole dips below the floor at t={plan.time[i]:.3f} s"
