@@ -269,6 +269,7 @@ def test_walk_is_free_of_self_collision(cache: dict[str, Any], name: str) -> Non
 @pytest.mark.parametrize("name", _params(NAMES, WALK_XFAIL))
 def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: dict[str, Any], name: str) -> None:
     from passo.walking.timeline import LEFT, RIGHT
+    from passo.walking.whole_body import SWING_TILT_MAX
 
     out = _walk(cache, name)
     robot, plan, q = _robot(cache, name), out.plan, out.body.q
@@ -292,3 +293,5 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
             else:
                 assert d <= tol + 1e-6, f"swinging {side} foot {d * 1e3:.1f} mm off its path"
                 assert corners_z.min() > -1e-3, f"swinging {side} sole dips below the floor at t={plan.time[i]:.3f} s"
+                tilt = float(np.linalg.norm(pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw).T @ T.rotation)))
+                assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
