@@ -155,11 +155,12 @@ WIDE_GOAL = [("right", 3.095, 0.915), ("left", 3.125, 0.985), ("right", 3.155, 0
              ("right", 3.215, 0.815), ("left", 3.245, 0.885), ("right", 3.3, 0.761), ("left", 3.3, 0.839)]
 
 
-def test_fit_lowers_a_swing_out_of_reach_instead_of_stretching_it() -> None:
-    """The last swing starts from the wide stance: at lift-off the leg is at full stretch
-    (the IK's swing tolerance hid it), its knee flipped back (joints 5 × too fast) and the
-    multibody ZMP left the soles by decimetres. The fit must lower that step, not slow it."""
-    from passo.pipeline import swing_shortfall, walk_footsteps
+def test_robovie_x_last_swing_out_of_a_wide_goal_stance_stays_balanced() -> None:
+    """The last swing starts from the wide stance: at lift-off the leg is at full stretch; the
+    whole body once flipped its knee back there (joints 5 × too fast, the multibody ZMP
+    decimetres outside the soles). The fitted walk keeps the ZMP inside with the required
+    margin and the joints within their velocity limits."""
+    from passo.pipeline import walk_footsteps
     from passo.robot import load_robot
     from passo.walking import WalkingParams
 
@@ -167,6 +168,4 @@ def test_fit_lowers_a_swing_out_of_reach_instead_of_stretching_it() -> None:
     steps = [{"side": s, "x": x, "y": y, "z": 0.0, "yaw": 0.0} for s, x, y in WIDE_GOAL]
     out = walk_footsteps(robot, steps, WalkingParams())
     assert out.limits.ok, out.limits.to_json()
-    assert out.zmp.min_margin > 0.002, out.zmp.to_json()
-    assert 7 in out.plan.meta["step_lower"]
-    assert max(swing_shortfall(out.plan, out.body).values(), default=0.0) < 1e-3
+    assert out.zmp.ok and out.zmp.min_margin >= 0.005, out.zmp.to_json()

@@ -247,30 +247,6 @@ def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
     return out
 
 
-SWING_SHORTFALL = 1e-4
-"""A swing foot missing its target by more than this [m] (within the IK's swing tolerance) was
-out of the leg's reach."""
-
-
-def swing_shortfall(plan: Any, body: Any) -> dict[int, float]:
-    """Steps whose swing foot the whole body missed by more than ``SWING_SHORTFALL`` [m].
-
-    The whole-body IK accepts a swing foot up to ``walking.swing_tolerance`` off its target
-    (a leg at full stretch for a moment); there the knee sits at its singularity and flips back
-    as soon as the target comes in reach again: a joint velocity spike and a multibody ZMP far
-    outside the soles. Returns footstep index → the largest miss during its single support.
-    """
-    step = np.asarray(plan.step)
-    out: dict[int, float] = {}
-    for err in body.foot_error.values():
-        err = np.asarray(err, dtype=float)
-        bad = err > SWING_SHORTFALL
-        for k in np.unique(step[bad]):
-            if k >= 0:
-                out[int(k)] = max(out.get(int(k), 0.0), float(np.max(err[bad & (step == k)])))
-    return out
-
-
 def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
               tm: Callable[[str], Any]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
     """Plan + whole body, adapted step by step until the legs can do it.
@@ -350,17 +326,8 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
         if limits.velocity_ratio <= 1.0:
             break
         grew = False
-        short = swing_shortfall(plan, body)
         for step, ratio in step_velocity_ratios(robot, plan, traj.positions, traj.joint_names).items():
             if ratio <= 1.0:
-                continue
-            if step in short:
-                # the swing foot was out of reach (the leg at full stretch, where the IK's knee
-                # flips): more time only sways the CoM further; a lower pelvis brings it in reach
-                if lower.get(step, 0.0) < MAX_LOWER * leg - 1e-9:
-                    lower[step] = min(MAX_LOWER * leg, lower.get(step, 0.0) + LOWER_STEP * leg)
-                    scale.pop(step, None)
-                    grew = True
                 continue
             if scale.get(step, 1.0) < MAX_STRETCH:
                 scale[step] = min(MAX_STRETCH, scale.get(step, 1.0) * 1.15 * ratio)
