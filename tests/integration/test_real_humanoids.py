@@ -68,9 +68,10 @@ WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a va
                        "retries lower the CoM and bend the ankle further — a higher CoM would help)",
     "icub": _STANCE + "(step 5, t≈3.38 s: the rear foot's last 4 double-support ticks before lift-off, "
                       "ankle pitch −0.735 < −0.733 limit; a toe-off or a heel lift would be needed)",
-    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ~90 s) (measured before "
-          "the swing-leg clamp: step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at "
-          "its 0.262 limit, numerical IK residual 4e-5 m / 3e-3 rad)",
+    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ≥ 90 s; after the "
+          "swing-leg clamp one run did not end within 400 s on the shared machine) (measured before "
+          "it: step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at its 0.262 limit, "
+          "numerical IK residual 4e-5 m / 3e-3 rad)",
 }
 ZMP_XFAIL = {
     "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
