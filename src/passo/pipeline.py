@@ -487,7 +487,8 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
 
     The footstep search stops at ARA*'s first solution (ε = 8), so the demo is the same on
     every machine, however loaded (an anytime search cut by a time limit is not); the soles
-    keep 4 cm from obstacles, so arms and thighs clear the doorway's jambs. The
+    keep the robot's own body clearance (:func:`body_clearance`) from obstacles, so arms and
+    thighs clear the doorway's jambs. The
     simulation runs with the DCM stabilizer (Englsberger et al. 2015) of
     :mod:`passo.simulation`.
     """
@@ -500,7 +501,7 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
         raise UnknownName("built-in world", world, BUILTIN_WORLDS)
     start, goal = builtin_world_route(world)
     return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
-                    {"until_first_solution": True, "time_limit": 20.0, "clearance": 0.04},
+                    {"until_first_solution": True, "time_limit": 20.0, "clearance": "auto"},
                     WalkingParams(generator=generator),
                     {"stabilizer": "dcm"} if simulate else None, OutputOptions(out_dir), 0,
                     f"demo-{world}-{robot}")

@@ -81,3 +81,12 @@ def test_demo_writes_the_world_stages(tmp_path: Path, capsys) -> None:
         assert (out / name).is_file(), name
     assert "floor map" in stdout and "pictures" in stdout
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    # the demo is the whole pipeline: its walk passes every check and the robot stays up
+    import json
+
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "ok", summary["checks"]
+    assert summary["collision_free"] is True and summary["zmp_margin_min_m"] >= 0.005
+    assert summary["simulation"]["fell"] is False and summary["simulation"]["goal_error_m"] < 0.05
+    for name in ("report.html", "footsteps.json", "trajectory.csv", "com_zmp.csv", "sim.json"):
+        assert (out / name).is_file(), name
