@@ -12,6 +12,7 @@ printed and in ``summary.json``), 2 on bad input.
 from __future__ import annotations
 
 import argparse
+import sys
 
 from passo.commands._common import add_seed
 
@@ -57,4 +58,8 @@ def run(args: argparse.Namespace) -> int:
           + f"; joint limits: {s['checks']['joint_limits_ok']}"
           + (f"; simulation: {'fell' if sim.get('fell') else 'stayed up'}" if isinstance(sim, dict) else ""))
     print(f"wrote {outcome.out_dir}/ in {time.perf_counter() - t0:.1f} s (open report.html)")
+    fell = isinstance(sim, dict) and bool(sim.get("fell"))
+    if s["status"] != "ok" or fell:
+        print("passo demo: a check failed; see summary.json and report.html", file=sys.stderr)
+        return 1
     return 0
