@@ -19,7 +19,8 @@ import pinocchio as pin
 from passo.collision.checker import RobotCollisionChecker
 from passo.collision.report import CollisionReport
 from passo.collision.world_geometry import WorldGeometry
-from passo.errors import InvalidArgument, NotAHumanoid
+from passo.errors import NotAHumanoid
+from passo.poses import pose2d
 
 
 @dataclass(frozen=True)
@@ -49,16 +50,6 @@ class PoseCheck:
     def links(self) -> tuple[str, ...]:
         """The colliding links."""
         return self.report.links
-
-
-def _validate_pose(pose: Any) -> tuple[float, float, float]:
-    try:
-        x, y, yaw = (float(v) for v in pose)
-    except (TypeError, ValueError) as e:
-        raise InvalidArgument(f"pose must be three numbers x, y, yaw, got {pose!r}") from e
-    if not all(np.isfinite(v) for v in (x, y, yaw)):
-        raise InvalidArgument(f"pose must be finite numbers, got {(x, y, yaw)}")
-    return x, y, yaw
 
 
 def sole_corners(robot: Any, q: np.ndarray) -> dict[str, np.ndarray]:
@@ -104,7 +95,7 @@ def support_height(world: WorldGeometry, xy: np.ndarray, max_step: float) -> flo
 def standing_configuration(robot: Any, world: WorldGeometry, pose: Any, *, max_step: float | None = None
                            ) -> tuple[np.ndarray, float, dict[str, np.ndarray]]:
     """The robot standing at ``pose`` on the world's floor: ``(q, floor_z, soles)``."""
-    x, y, yaw = _validate_pose(pose)
+    x, y, yaw = pose2d(pose)
     q = np.asarray(robot.q_from((x, y, yaw)), dtype=float).copy()
     soles = sole_corners(robot, q)
     if max_step is None:
@@ -135,11 +126,11 @@ def check_pose(robot: Any, world: Any, pose: Any, *, acm: Any = None,
         InvalidArgument: a pose that is not three finite numbers.
         NotAHumanoid: a robot without legs.
     """
-    x, y, _ = _validate_pose(pose)
+    x, y, _ = pose2d(pose)
     reach = 2.0 * float(getattr(getattr(robot, "humanoid", None), "height", 1.0) or 1.0)
     wg = WorldGeometry.from_world(world)
     wg = wg.within(np.array([x - reach, y - reach, -np.inf]), np.array([x + reach, y + reach, np.inf]))
     q, z, soles = standing_configuration(robot, wg, pose, max_step=max_step)
     checker = RobotCollisionChecker(robot, wg, acm, floor_z=z)
     report = checker.check(q)
-    return PoseCheck(_validate_pose(pose), q, z, report, soles)
+    return PoseCheck(pose2d(pose), q, z, report, soles)

@@ -45,6 +45,7 @@ from passo.footsteps.heuristics import (
 )
 from passo.footsteps.lattice import Lattice, StepTable, wrap_angle
 from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
+from passo.poses import pose2d
 
 
 @dataclass(frozen=True)
@@ -112,16 +113,6 @@ class FootstepPlannerParams:
         """The ARA* options these parameters imply."""
         return ARAStarOptions(self.initial_epsilon, self.epsilon_decrease, self.final_epsilon,
                               self.time_limit, self.until_first_solution)
-
-
-def _pose3(pose: Any, what: str) -> tuple[float, float, float]:
-    try:
-        x, y, t = (float(v) for v in pose)
-    except (TypeError, ValueError) as e:
-        raise InvalidArgument(f"{what} must be (x, y, yaw), got {pose!r}") from e
-    if not all(math.isfinite(v) for v in (x, y, t)):
-        raise InvalidArgument(f"{what} must be finite numbers (x, y, yaw), got {pose!r}")
-    return x, y, t
 
 
 class FootstepPlanner:
@@ -222,8 +213,8 @@ class FootstepPlanner:
 
     def build(self, start_pose: Any, goal_pose: Any) -> FootstepGraph:
         """The search graph between two robot poses (inspect it before solving)."""
-        s3 = _pose3(start_pose, "start")
-        g3 = _pose3(goal_pose, "goal")
+        s3 = pose2d(start_pose, "start")
+        g3 = pose2d(goal_pose, "goal")
         if not self.spec.has_yaw:
             turn = float(wrap_angle(g3[2] - s3[2]))
             if abs(turn) > 1e-6:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from passo.poses import pose2d
 from passo.viewer import displays as D
 from passo.viewer.config import DisplayConfig
 from passo.viewer.server import check_port_free, warn_if_public
@@ -42,7 +43,7 @@ class PoseCheck:
 
 
 def _pose3(p: Any) -> tuple[float, float, float] | None:
-    return None if p is None else (float(p[0]), float(p[1]), float(p[2]))
+    return None if p is None else pose2d(p)
 
 
 def ray_floor_hit(origin: np.ndarray, direction: np.ndarray, z_floor: float = 0.0) -> np.ndarray | None:
@@ -194,24 +195,12 @@ class Viewer:
         return self.trajectory
 
     def _q_at_time(self, traj: Any, t: float) -> np.ndarray:
-        import pinocchio as pin
-
         i = int(np.clip(np.searchsorted(traj.time, t), 0, len(traj) - 1))
-        q = np.array(self.robot.q_standing, dtype=float, copy=True)
-        q[:7] = traj.base[i]
-        joints = traj.reorder(list(self.robot.joint_names))[i]
-        # joint positions go where pinocchio keeps them (continuous joints take cos/sin)
-        model = self.robot.model
-        for name, value in zip(self.robot.joint_names, joints):
-            jid = model.getJointId(name)
-            j = model.joints[jid]
-            if j.nq == 1:
-                q[j.idx_q] = value
-            elif j.nq == 2:
-                q[j.idx_q:j.idx_q + 2] = (np.cos(value), np.sin(value))
-        q[3:7] /= np.linalg.norm(q[3:7])
-        pin.normalize(model, q)
-        return q
+        cached = getattr(self, "_reordered", None)
+        if cached is None or cached[0] is not traj:  # reorder the columns once per trajectory
+            cached = (traj, traj.reorder(list(self.robot.joint_names)))
+            self._reordered = cached
+        return np.asarray(self.robot.q_from(traj.base[i], cached[1][i]))
 
     def standing_q(self, pose: tuple[float, float, float]) -> np.ndarray:
         """The standing configuration with the robot's stance centred at ``(x, y, yaw)``."""
