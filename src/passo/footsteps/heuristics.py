@@ -153,6 +153,7 @@ class Heuristic:
         if stance is not None:
             self.factor = float(stance[0])
         self.grid: NDArray[np.float64] | None = None
+        self.abstract: Any = None  # an optional heading-aware table (see passo.footsteps.heading_table)
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
@@ -238,6 +239,7 @@ class Heuristic:
         (``min_k |p - t_k| ≥ |p - m| - ρ``, a slightly weaker but cheaper bound).
         """
         self._lx, self._ly = np.asarray(x_centres, float), np.asarray(y_centres, float)
+        self._nbins = 1 if bin_yaws is None else len(bin_yaws)
         self._m = self.targets.mean(axis=0)
         self._turn = None if bin_yaws is None or self.target_yaw is None or self.max_turn <= 0 \
             else self.turn_bound(bin_yaws)
@@ -355,6 +357,43 @@ class Heuristic:
         if self._turn is not None:
             e = np.maximum(e, self._turn[b])
         return e
+
+    def kernel_pack(self) -> tuple[Any, ...]:
+        """The arrays of :func:`passo.footsteps.search_kernel.heuristic` (after :meth:`bind` and
+        :meth:`calibrate`): the same ``h`` as :meth:`at_cells`, one state at a time."""
+        B = self._nbins
+        f64 = np.float64
+        sx = np.zeros(2 * B) if self._sx is None else np.ascontiguousarray(self._sx, f64)
+        sy = np.zeros(2 * B) if self._sy is None else np.ascontiguousarray(self._sy, f64)
+        has_grid = self.grid is not None
+        if has_grid and self._sx is not None:
+            G, W, FX, FY = self._spG, self._spW, self._spFX, self._spFY
+            SXc, SYc = self._spSX, self._spSY
+        elif has_grid:
+            assert self.grid is not None
+            pad = 2
+            H, Wg = self.grid.shape
+            gp = np.where(np.isfinite(self.grid), self.grid, -1e9)
+            gp = np.where(gp > -1e9, gp, ndimage.grey_dilation(gp, size=3)) - 0.5 * self.cell * math.sqrt(2)
+            G, W = np.pad(gp, pad, mode="edge").ravel(), Wg + 2 * pad
+            FX = (self._lx - self.origin[0]) / self.cell - 0.5 + pad
+            FY = (self._ly - self.origin[1]) / self.cell - 0.5 + pad
+            SXc, SYc = np.zeros(2 * B), np.zeros(2 * B)
+        else:
+            G, W, FX, FY = np.zeros(4), 2, np.zeros(len(self._lx)), np.zeros(len(self._ly))
+            SXc, SYc = np.zeros(2 * B), np.zeros(2 * B)
+        ha = np.array([a for a, _ in self.heading], f64)
+        hb = np.array([be for _, be in self.heading], f64)
+        hk = np.asarray(self.heading_offsets, f64)[:len(ha)].copy()
+        dth = np.ascontiguousarray(getattr(self, "_dth", np.zeros(B)), f64) if len(ha) else np.zeros(B)
+        turn = np.zeros(B) if self._turn is None else np.ascontiguousarray(self._turn, f64)
+        ab = self.abstract
+        abs_pack = (np.zeros(2), 1, 1, 1, 1, False) if ab is None else ab.kernel_pack()
+        return (np.ascontiguousarray(self._lx, f64), np.ascontiguousarray(self._ly, f64), sx, sy,
+                float(self._m[0]), float(self._m[1]), float(self._rho), float(self.factor), float(self.offset),
+                bool(has_grid), np.ascontiguousarray(G, f64), int(W), np.ascontiguousarray(FX, f64),
+                np.ascontiguousarray(FY, f64), np.ascontiguousarray(SXc, f64), np.ascontiguousarray(SYc, f64),
+                ha, hb, hk, dth, turn, bool(self._turn is not None), *abs_pack)
 
     def calibrate(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: NDArray[np.int64],
                   side: NDArray[np.int64], cost: NDArray[np.float64]) -> None:

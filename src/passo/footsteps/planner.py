@@ -31,6 +31,7 @@ from passo.errors import (
     Unreachable,
 )
 from passo.footsteps.ara_star import ARAStarOptions, SearchResult, ara_star
+from passo.footsteps.compiled_search import compiled_ara_star, warm_up
 from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
@@ -149,6 +150,14 @@ class FootstepPlanner:
         self.last_resumed = False
         self._tree: Any = None
         self._tree_root: Any = None
+        # 2D searches run in the compiled kernel (passo.footsteps.search_kernel); False: the
+        # Python reference loop of passo.footsteps.ara_star (same graph, same results)
+        self.compiled = True
+        self._stance: Any = None
+        if p.heuristic in STANCE_HEURISTICS:
+            self._stance_factors()
+        if not p.three_d:
+            warm_up()
 
     # --- inputs ------------------------------------------------------------------------------
 
@@ -195,9 +204,7 @@ class FootstepPlanner:
             heading = None
             pts = np.array([t[:2] for t in targets])
             if p.heuristic in STANCE_HEURISTICS:
-                stance = stance_factor(self.table, self.spec.separation)
-                if p.heuristic == "stance_heading" and self.spec.has_yaw:
-                    heading = heading_factors(self.table, stance[1])
+                stance, heading = self._stance_factors()
                 ox, oy = stance_offsets(np.array([t[2] for t in targets]), np.arange(len(targets)), stance[1])
                 pts = pts + np.stack([ox, oy], -1)  # the target feet's stance centres
             h = Heuristic(p.heuristic, pts, step_cost=p.step_cost, stance=stance, heading=heading,
@@ -208,6 +215,16 @@ class FootstepPlanner:
                           min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)
             self._heuristic_cache = {key: h}
         return h
+
+    def _stance_factors(self) -> tuple[tuple[float, float], list[tuple[float, float]] | None]:
+        """``(α, w)`` and the heading terms of the stance bounds: properties of the step table,
+        computed once per planner (the first call; :meth:`__init__` makes it for the stance kinds)."""
+        if self._stance is None:
+            stance = stance_factor(self.table, self.spec.separation)
+            heading = heading_factors(self.table, stance[1]) if self.spec.has_yaw else None
+            self._stance = (stance, heading)
+        st, hd = self._stance
+        return st, (hd if self.params.heuristic == "stance_heading" else None)
 
     # --- planning ----------------------------------------------------------------------------
 
@@ -269,7 +286,8 @@ class FootstepPlanner:
                 steps = [f.to_dict() for f in self._footsteps(graph, sol.path)]
                 object.__setattr__(sol, "footsteps", steps)  # Solution is frozen; this is extra
                 on_solution(sol)
-        result = ara_star(graph, opts, callback, resume=tree)
+        search = ara_star if self.params.three_d or not self.compiled else compiled_ara_star
+        result = search(graph, opts, callback, resume=tree)
         self._tree, self._tree_root = result.tree, root_feet
         # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.
         result.time_s += t_build

@@ -1,0 +1,205 @@
+"""ARA* on a :class:`~passo.footsteps.environment.FootstepGraph` with the compiled kernel.
+
+The driver of :mod:`passo.footsteps.search_kernel`: it packs the graph (step table, distance
+field, split tree, links to the virtual root and target) and the heuristic into arrays, runs
+the ε schedule of :func:`passo.footsteps.ara_star.ara_star` — the same options, solutions,
+statuses and resumption after a target move — and calls the kernel in chunks of expansions so
+that the wall-clock limit is checked every few milliseconds. 2D mode only (the 3D mode's
+heights stay in :class:`FootstepGraph`'s Python path).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from passo.footsteps import search_kernel as K
+from passo.footsteps.ara_star import ARAStarOptions, SearchResult, Solution
+from passo.footsteps.environment import START
+
+CHUNK = 4096  # expansions between two clock checks
+
+
+@dataclass
+class CompiledTree:
+    """What a compiled search leaves behind (the counterpart of :class:`SearchTree`)."""
+
+    tab: tuple[np.ndarray, ...]
+    heap: tuple[np.ndarray, ...]
+    ctr: np.ndarray
+    incons: np.ndarray
+    stamp: int
+    n_states: int
+
+
+def _new_table(cap: int) -> tuple[np.ndarray, ...]:
+    return (np.full(cap, -1, dtype=np.int64), np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64),
+            np.zeros(cap, dtype=np.uint8), np.zeros(cap, dtype=np.int64))
+
+
+def _new_heap(cap: int) -> tuple[np.ndarray, ...]:
+    return (np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64))
+
+
+def pack_graph(graph: Any) -> tuple[Any, ...]:
+    """The kernel's view of a 2D :class:`FootstepGraph` (see :func:`search_kernel.improve`)."""
+    lat, ck, tab = graph.lattice, graph.checker, graph.table
+    B = lat.bins
+    N = lat.nx * lat.ny * B * 2
+    groups = tab.forward if graph.forward else tab.backward
+    lens = np.array([len(t[0]) for t in groups], dtype=np.int64)
+    tstart = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+    cat = [np.concatenate([t[k] for t in groups]) for k in range(5)]
+    vmap = {graph.root: N, graph.target: N + 1}
+    edges = graph.start_edges if graph.root == START else graph.goal_edges
+    root_ids = [int(s) for s in edges]
+    root_cost = [float(c) for c in edges.values()]
+    if graph.direct is not None:
+        root_ids.append(N + 1)
+        root_cost.append(float(graph.direct[0]))
+    link = graph.goal_edges if graph.forward else graph.start_edges
+    lid = np.array(sorted(link), dtype=np.int64)
+    lcost = np.array([link[int(s)] for s in lid], dtype=float)
+    max_succ = int(max(lens.max(initial=0) + 1, len(root_ids))) + 1
+    Gr = (int(lat.nx), int(lat.ny), int(B), bool(graph.forward), int(N), tstart,
+          cat[0].astype(np.int64), cat[1].astype(np.int64), cat[2].astype(np.int64), cat[3].astype(float),
+          cat[4].astype(np.int64), np.ascontiguousarray(graph._Dflat, dtype=float),
+          np.ascontiguousarray(graph._flat_my_w, dtype=np.int64), np.ascontiguousarray(graph._mx, dtype=np.int64),
+          float(graph._t_free), float(graph._t_maybe), np.ascontiguousarray(graph._x, dtype=float),
+          np.ascontiguousarray(graph._y, dtype=float), float(lat.angle_step), np.ascontiguousarray(ck._Dp, dtype=float),
+          int(ck.pad), float(ck.origin[0]), float(ck.origin[1]), float(ck.res), float(ck.half_cell_diag),
+          np.ascontiguousarray(ck._tree_c, dtype=float), np.ascontiguousarray(ck._tree_rc, dtype=float),
+          np.ascontiguousarray(ck._tree_ri, dtype=float), int(ck._tree_levels[-1][0]),
+          np.array(root_ids, dtype=np.int64), np.array(root_cost, dtype=float), lid, lcost, max_succ)
+    return Gr, vmap
+
+
+def compiled_ara_star(graph: Any, options: ARAStarOptions,
+                      on_solution: Callable[[Solution], None] | None = None, *,
+                      resume: CompiledTree | None = None) -> SearchResult:
+    """ARA* as :func:`passo.footsteps.ara_star.ara_star`, on a 2D footstep graph, compiled.
+
+    Returns:
+        :class:`SearchResult` (``tree`` a :class:`CompiledTree`), status ``"exact"``,
+        ``"timeout"`` or ``"infeasible"``.
+    """
+    t0 = time.perf_counter()
+    deadline = t0 + options.time_limit
+    Gr, vmap = pack_graph(graph)
+    H = graph.heuristic.kernel_pack()
+    N = Gr[4]
+    root, target = N, N + 1
+    back = {N: graph.root, N + 1: graph.target}
+    eps = float(options.initial_epsilon)
+    h_root = float(graph.heuristic_of_root())
+    if resume is None or resume.n_states != N:
+        tab, heap = _new_table(1 << 16), _new_heap(1 << 15)
+        ctr = np.zeros(4, dtype=np.int64)
+        incons = np.zeros(1 << 12, dtype=np.int64)
+        stamp = 0
+        i = K.insert(tab, ctr, root)
+        tab[1][i] = 0.0
+        tab[2][i] = h_root
+        tab[4][i] = K.OPEN
+        K.insert(tab, ctr, target)
+        K.push(heap, ctr, eps * h_root, h_root, 0.0, root)
+    else:
+        tab, heap, ctr, incons, stamp = resume.tab, resume.heap, resume.ctr, resume.incons, resume.stamp
+        links = graph.target_links()
+        lid = np.array([vmap.get(s, s) for s in links], dtype=np.int64)
+        lc = np.array(list(links.values()), dtype=float)
+        K.relink_target(tab, ctr, lid, lc, target)
+        K.rekey(tab, heap, ctr, incons, eps, True, h_root, N, H)
+    ctr[K.C_EXP] = 0
+    solutions: list[Solution] = []
+    status = "timeout"
+    perf = time.perf_counter
+
+    def g_target() -> float:
+        i = K.find(tab[0], target)
+        return float(tab[1][i]) if i >= 0 else math.inf
+
+    def path() -> list[int]:
+        return [back.get(int(s), int(s)) for s in K.trace(tab, root, target)]
+
+    while True:
+        stamp += 1
+        reopen = eps <= 1.0
+        timed_out = exhausted = False
+        while True:
+            code = K.improve(tab, heap, ctr, incons, eps, stamp, reopen, CHUNK, Gr, H)
+            if code == K.DONE:
+                break
+            if code == K.EXHAUSTED:
+                exhausted = True
+                break
+            if code == K.BUDGET:
+                if perf() > deadline:
+                    timed_out = True
+                    break
+            elif code == K.GROW_TABLE:
+                new = _new_table(2 * len(tab[0]))
+                K.rehash(tab, new)
+                tab = new
+            elif code == K.GROW_HEAP:
+                n = 2 * len(heap[0])
+                heap = tuple(np.concatenate([a, np.zeros(n - len(a), a.dtype)]) for a in heap)
+            elif code == K.GROW_INCONS:
+                incons = np.concatenate([incons, np.zeros(len(incons), np.int64)])
+        gt = g_target()
+        found = gt < math.inf
+        if found and not timed_out and (not solutions or gt < solutions[-1].cost - 1e-12
+                                        or eps < solutions[-1].epsilon):
+            sol = Solution(eps, gt, perf() - t0, int(ctr[K.C_EXP]), path() if on_solution is not None else [])
+            solutions.append(sol)
+            if on_solution is not None:
+                on_solution(sol)
+        if timed_out:
+            break
+        if exhausted and not found:
+            status = "infeasible"
+            break
+        if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
+            break
+        eps = max(options.final_epsilon, eps - options.epsilon_decrease)
+        if ctr[K.C_HEAP] + ctr[K.C_INCONS] > len(heap[0]):
+            n = int(ctr[K.C_HEAP] + ctr[K.C_INCONS])
+            heap = tuple(np.concatenate([a, np.zeros(n - len(a), a.dtype)]) for a in heap)
+        K.rekey(tab, heap, ctr, incons, eps, False, h_root, N, H)
+    tree = CompiledTree(tab, heap, ctr, incons, stamp, N)
+    exp = int(ctr[K.C_EXP])
+    gt = g_target()
+    if gt < math.inf:
+        last = solutions[-1] if solutions else Solution(eps, gt, perf() - t0, exp)
+        return SearchResult("exact", path(), gt, last.epsilon, exp, perf() - t0, solutions, tree)
+    return SearchResult(status, [], math.inf, eps, exp, perf() - t0, solutions, tree)
+
+
+_WARM: list[bool] = []
+
+
+def warm_up() -> None:
+    """Load (or compile, the first time on a machine) every kernel once, on a tiny map: plan,
+    anytime steps and a resumed replan, so that no later search times the loading."""
+    if _WARM:
+        return
+    _WARM.append(True)
+    from passo.footsteps.foot_spec import FootSpec
+    from passo.footsteps.planner import FootstepPlanner, FootstepPlannerParams
+    from passo.world.floor_map import FloorMap
+
+    occ = np.zeros((30, 50), dtype=bool)
+    occ[:, 24:26] = True
+    occ[12:18, 24:26] = False
+    fm = FloorMap.from_occupancy(occ, 0.02, (0.0, 0.0))
+    for kind in ("path_cost", "stance_heading"):
+        pl = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(
+            cell_size=0.02, num_angle_bins=16, heuristic=kind, initial_epsilon=2.0, epsilon_decrease=1.0,
+            time_limit=5.0))
+        pl.plan((0.2, 0.3, 0.0), (0.8, 0.3, 0.0))
+        pl.replan(start_pose=(0.22, 0.3, 0.0))

@@ -1,0 +1,420 @@
+"""Compiled inner loop of ARA* on the footstep lattice (numba).
+
+Why compiled: the Python loop of :mod:`passo.footsteps.ara_star` spends ~80 µs per expansion,
+most of it in per-call overhead (a dozen small numpy calls per state for successors, sole
+thresholds and the heuristic, tuples in :mod:`heapq`, dict look-ups), so it expands ~12 000
+states per second; ARA* down to ε = 1 on the built-in room needs far more. Here one
+``ImprovePath`` call of ARA* (Likhachev, Gordon & Thrun 2003) runs in machine code: the
+successors from the step table, the sole test on the distance field (thresholds, then the
+recursive split of Sprunk et al. for the undecided soles, depth first with early exit), the
+heuristic, the binary heap and an open-addressing hash table of the states reached.
+
+Semantics are those of :func:`passo.footsteps.ara_star._ara_star` (the same keys
+``(g + ε·h, h, g, id)``, lazy deletion, INCONS, re-opening at ε = 1); the graph is the one
+:meth:`passo.footsteps.environment.FootstepGraph.expand` defines (2D mode), which the tests
+use as the independent reference. The driver (:mod:`passo.footsteps.compiled_search`) calls
+:func:`improve` in chunks of expansions, checks the clock between them, and grows the arrays
+when a kernel asks for it (codes ``GROW_*``). Written by hand: no library offers a
+lattice-specific anytime search.
+
+State table (parallel arrays over slots): ``keys`` (state id, -1 empty), ``g``, ``h``, ``bp``
+(the parent's state id), ``flags`` (``OPEN``, ``INCONS``, ``MARK``), ``closed`` (the stamp of
+the search that closed the state). Virtual ids: the root is ``N``, the target ``N + 1``, with
+``N`` the number of lattice states. Heap: parallel arrays ``(f, h, g, id)``, lexicographic.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+DONE, EXHAUSTED, BUDGET, GROW_TABLE, GROW_HEAP, GROW_INCONS = 0, 1, 2, 3, 4, 5
+OPEN, INCONS, MARK = 1, 2, 4
+# counters (an int64 array the kernels update in place)
+C_HEAP, C_COUNT, C_EXP, C_INCONS = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, inline="always")
+def _slot_hash(key, mask):
+    x = np.uint64(key)
+    x ^= x >> np.uint64(33)
+    x *= np.uint64(0xFF51AFD7ED558CCD)
+    x ^= x >> np.uint64(29)
+    return np.int64(x & np.uint64(mask))
+
+
+@numba.njit(cache=True)
+def find(keys, key):
+    """Slot of ``key``, or ``-1 - slot`` of the empty slot where it would go."""
+    mask = len(keys) - 1
+    i = _slot_hash(key, mask)
+    while True:
+        k = keys[i]
+        if k == key:
+            return i
+        if k == -1:
+            return -1 - i
+        i = (i + 1) & mask
+
+
+@numba.njit(cache=True)
+def insert(tab, ctr, key):
+    """Slot of ``key``, inserted (``g = ∞``) if new."""
+    keys, g, h, bp, flags, closed = tab
+    i = find(keys, key)
+    if i >= 0:
+        return i
+    i = -1 - i
+    keys[i] = key
+    g[i] = math.inf
+    h[i] = 0.0
+    bp[i] = -1
+    flags[i] = 0
+    closed[i] = 0
+    ctr[C_COUNT] += 1
+    return i
+
+
+@numba.njit(cache=True)
+def rehash(tab, new_tab):
+    """Move every state of ``tab`` into the (larger, empty) ``new_tab``."""
+    keys, g, h, bp, flags, closed = tab
+    nk, ng, nh, nbp, nfl, ncl = new_tab
+    for i in range(len(keys)):
+        if keys[i] != -1:
+            j = -1 - find(nk, keys[i])
+            nk[j], ng[j], nh[j], nbp[j], nfl[j], ncl[j] = keys[i], g[i], h[i], bp[i], flags[i], closed[i]
+
+
+@numba.njit(cache=True, inline="always")
+def _less(hf, hh, hg, hs, i, j):
+    if hf[i] != hf[j]:
+        return hf[i] < hf[j]
+    if hh[i] != hh[j]:
+        return hh[i] < hh[j]
+    if hg[i] != hg[j]:
+        return hg[i] < hg[j]
+    return hs[i] < hs[j]
+
+
+@numba.njit(cache=True, inline="always")
+def _swap(hf, hh, hg, hs, i, j):
+    hf[i], hf[j] = hf[j], hf[i]
+    hh[i], hh[j] = hh[j], hh[i]
+    hg[i], hg[j] = hg[j], hg[i]
+    hs[i], hs[j] = hs[j], hs[i]
+
+
+@numba.njit(cache=True)
+def _sift_down(heap, n, i):
+    hf, hh, hg, hs = heap
+    while True:
+        left = 2 * i + 1
+        if left >= n:
+            return
+        m = left
+        if left + 1 < n and _less(hf, hh, hg, hs, left + 1, left):
+            m = left + 1
+        if _less(hf, hh, hg, hs, m, i):
+            _swap(hf, hh, hg, hs, m, i)
+            i = m
+        else:
+            return
+
+
+@numba.njit(cache=True)
+def push(heap, ctr, f, hv, gv, s):
+    hf, hh, hg, hs = heap
+    i = ctr[C_HEAP]
+    ctr[C_HEAP] += 1
+    hf[i], hh[i], hg[i], hs[i] = f, hv, gv, s
+    while i > 0:
+        p = (i - 1) >> 1
+        if _less(hf, hh, hg, hs, i, p):
+            _swap(hf, hh, hg, hs, i, p)
+            i = p
+        else:
+            return
+
+
+@numba.njit(cache=True)
+def _pop(heap, ctr):
+    n = ctr[C_HEAP] - 1
+    ctr[C_HEAP] = n
+    if n > 0:
+        _swap(heap[0], heap[1], heap[2], heap[3], 0, n)
+        _sift_down(heap, n, 0)
+
+
+# --- the footstep graph ----------------------------------------------------------------------
+
+@numba.njit(cache=True)
+def sole_free(x, y, yaw, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, stack):
+    """The recursive sole test (:meth:`SoleChecker.free`, mode ``"recursive"``) of one sole.
+
+    A node is free if its circumcircle test passes, or if its incircle test finds no obstacle,
+    it is no leaf and both halves are free: depth first over the split tree, stopping at the
+    first node that is neither.
+    """
+    c, s = math.cos(yaw), math.sin(yaw)
+    hp, wp = Dp.shape
+    top = 0
+    stack[0] = 0
+    top = 1
+    while top > 0:
+        top -= 1
+        i = stack[top]
+        px = x + c * tc[i, 0] - s * tc[i, 1]
+        py = y + s * tc[i, 0] + c * tc[i, 1]
+        fx = (px - ox) / res
+        fy = (py - oy) / res
+        ix = math.floor(fx)
+        iy = math.floor(fy)
+        off = res * math.hypot(fx - ix - 0.5, fy - iy - 0.5)
+        jx = int(ix) + P
+        jy = int(iy) + P
+        d = -math.inf
+        if 0 <= jx < wp and 0 <= jy < hp:
+            d = Dp[jy, jx]
+        if d - off - hcd >= trc[i]:
+            continue
+        if d + off < tri[i] or i >= first_leaf:
+            return False
+        stack[top] = 2 * i + 1
+        stack[top + 1] = 2 * i + 2
+        top += 2
+    return True
+
+
+@numba.njit(cache=True)
+def heuristic(ix, iy, b, side, H):
+    """``h`` of a lattice state (:meth:`Heuristic.at_cells`, from :meth:`Heuristic.kernel_pack`)."""
+    (lx, ly, sx, sy, mx0, my0, rho, factor, offset, has_grid, G, W, FX, FY, SXc, SYc,
+     ha, hb, hk, dth, turn, has_turn, abs_h, abs_k, abs_nx, abs_div, abs_bins, has_abs) = H
+    k = 2 * b + side
+    x = lx[ix] + sx[k]
+    y = ly[iy] + sy[k]
+    e = math.hypot(x - mx0, y - my0) - rho
+    if has_grid:
+        fx = FX[ix] + SXc[k]
+        fy = FY[iy] + SYc[k]
+        i0 = int(fx)
+        j0 = int(fy)
+        wx = fx - i0
+        wy = fy - j0
+        a = j0 * W + i0
+        g00, g10, g01, g11 = G[a], G[a + 1], G[a + W], G[a + W + 1]
+        bot = g00 + wx * (g10 - g00)
+        v = bot + wy * (g01 + wx * (g11 - g01) - bot)
+        if v > e:
+            e = v
+    d = max(e, 0.0)
+    out = max(d * factor - offset, 0.0)
+    for j in range(len(ha)):
+        v = ha[j] * d + hb[j] * dth[b] - hk[j]
+        if v > out:
+            out = v
+    if has_turn and turn[b] > out:
+        out = turn[b]
+    if has_abs:
+        v = abs_h[(((iy // abs_k) * abs_nx + ix // abs_k) * abs_bins + b // abs_div) * 2 + side]
+        if v > out:
+            out = v
+    return out
+
+
+@numba.njit(cache=True)
+def _link_cost(link_ids, link_cost, s):
+    """Cost of the edge ``s → target``, or -1 (binary search in the sorted ``link_ids``)."""
+    lo, hi = 0, len(link_ids)
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if link_ids[mid] < s:
+            lo = mid + 1
+        else:
+            hi = mid
+    if lo < len(link_ids) and link_ids[lo] == s:
+        return link_cost[lo]
+    return -1.0
+
+
+@numba.njit(cache=True)
+def _relax(tab, heap, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
+    keys, g, h, bp, flags, closed = tab
+    j = insert(tab, ctr, ns_id)
+    if ng < g[j]:
+        g[j] = ng
+        bp[j] = s
+        h[j] = hv
+        if closed[j] == stamp and not reopen:
+            if not flags[j] & INCONS:
+                flags[j] |= INCONS
+                incons[ctr[C_INCONS]] = ns_id
+                ctr[C_INCONS] += 1
+        else:
+            closed[j] = 0
+            flags[j] |= OPEN
+            push(heap, ctr, ng + eps * hv, hv, ng, ns_id)
+
+
+@numba.njit(cache=True)
+def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
+    """One ImprovePath of ARA*, for at most ``budget`` expansions: returns a code."""
+    (nx, ny, B, forward, N, tstart, tdix, tdiy, tnb, tcost, tdid, Dflat, myw, mxc, t_free, t_maybe,
+     xs, ys, astep, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, root_ids, root_cost,
+     link_ids, link_cost, max_succ) = Gr
+    keys, g, h, bp, flags, closed = tab
+    stack = np.empty(64, dtype=np.int64)
+    root, target = N, N + 1
+    n_exp = 0
+    while True:
+        if ctr[C_HEAP] == 0:
+            return EXHAUSTED
+        f = heap[0][0]
+        gs = heap[2][0]
+        s = heap[3][0]
+        i = find(keys, s)
+        if gs > g[i] or closed[i] == stamp:
+            _pop(heap, ctr)
+            continue
+        t = find(keys, target)
+        if t >= 0 and g[t] <= f:
+            return DONE
+        if n_exp >= budget:
+            return BUDGET
+        if 2 * (ctr[C_COUNT] + max_succ + 2) > len(keys):
+            return GROW_TABLE
+        if ctr[C_HEAP] + max_succ + 2 > len(heap[0]):
+            return GROW_HEAP
+        if ctr[C_INCONS] + max_succ + 2 > len(incons):
+            return GROW_INCONS
+        _pop(heap, ctr)
+        closed[i] = stamp
+        flags[i] &= ~OPEN
+        ctr[C_EXP] += 1
+        n_exp += 1
+        if s == root:
+            for j in range(len(root_ids)):
+                n = root_ids[j]
+                if n == target:
+                    hv = 0.0
+                else:
+                    side = n & 1
+                    rest = n >> 1
+                    cell = rest // B
+                    hv = heuristic(cell % nx, cell // nx, rest % B, side, H)
+                _relax(tab, heap, ctr, incons, n, s, gs + root_cost[j], eps, stamp, reopen, hv)
+            continue
+        if s == target:
+            continue
+        side = s & 1
+        rest = s >> 1
+        b = rest % B
+        cell = rest // B
+        iy = cell // nx
+        ix = cell - iy * nx
+        new_side = 1 - side
+        key = 2 * b + (new_side if forward else side)
+        base = cell * (2 * B) + new_side
+        for j in range(tstart[key], tstart[key + 1]):
+            nix = ix + tdix[j]
+            niy = iy + tdiy[j]
+            if nix < 0 or nix >= nx or niy < 0 or niy >= ny:
+                continue
+            d = Dflat[myw[niy] + mxc[nix]]
+            if d < t_free:
+                if d < t_maybe:
+                    continue
+                if not sole_free(xs[nix], ys[niy], tnb[j] * astep, Dp, P, ox, oy, res, hcd, tc, trc, tri,
+                                 first_leaf, stack):
+                    continue
+            n = base + tdid[j]
+            ng = gs + tcost[j]
+            jn = find(keys, n)
+            if jn >= 0 and ng >= g[jn]:
+                continue
+            _relax(tab, heap, ctr, incons, n, s, ng, eps, stamp, reopen,
+                   heuristic(nix, niy, tnb[j], new_side, H))
+        c = _link_cost(link_ids, link_cost, s)
+        if c >= 0:
+            _relax(tab, heap, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
+
+
+@numba.njit(cache=True)
+def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
+    """OPEN ∪ INCONS as a new heap keyed ``g + ε·h`` (INCONS emptied into OPEN).
+
+    ``recompute``: evaluate ``h`` anew (after the search target moved), the root's being ``h_root``.
+    """
+    keys, g, h, bp, flags, closed = tab
+    hf, hh, hg, hs = heap
+    n_old = ctr[C_HEAP]
+    ids = np.empty(n_old + ctr[C_INCONS], dtype=np.int64)
+    n = 0
+    for k in range(n_old):
+        s = hs[k]
+        i = find(keys, s)
+        if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and hg[k] == g[i] and s != N + 1:
+            flags[i] |= MARK
+            ids[n] = s
+            n += 1
+    for k in range(ctr[C_INCONS]):
+        s = incons[k]
+        i = find(keys, s)
+        flags[i] &= ~INCONS
+        if not flags[i] & MARK and s != N + 1:
+            flags[i] |= MARK | OPEN
+            ids[n] = s
+            n += 1
+    ctr[C_INCONS] = 0
+    for k in range(n):
+        s = ids[k]
+        i = find(keys, s)
+        flags[i] &= ~MARK
+        if recompute:
+            h[i] = h_root if s == N else _h_of_id(s, H)
+        hf[k], hh[k], hg[k], hs[k] = g[i] + eps * h[i], h[i], g[i], s
+    ctr[C_HEAP] = n
+    for k in range(n // 2 - 1, -1, -1):
+        _sift_down(heap, n, k)
+
+
+@numba.njit(cache=True)
+def _h_of_id(s, H):
+    nx = len(H[0])
+    B = len(H[19])
+    side = s & 1
+    rest = s >> 1
+    cell = rest // B
+    return heuristic(cell % nx, cell // nx, rest % B, side, H)
+
+
+@numba.njit(cache=True)
+def relink_target(tab, ctr, link_ids, link_cost, target):
+    """After the target moved: ``g(target)`` from the states already reached that link to it."""
+    keys, g, h, bp, flags, closed = tab
+    t = insert(tab, ctr, target)
+    g[t] = math.inf
+    bp[t] = -1
+    for k in range(len(link_ids)):
+        i = find(keys, link_ids[k])
+        if i >= 0 and g[i] + link_cost[k] < g[t]:
+            g[t] = g[i] + link_cost[k]
+            bp[t] = link_ids[k]
+
+
+@numba.njit(cache=True)
+def trace(tab, root, target):
+    """State ids from the root to the target along the back pointers."""
+    keys, g, h, bp, flags, closed = tab
+    out = [target]
+    s = target
+    while s != root:
+        s = bp[find(keys, s)]
+        out.append(s)
+    res = np.empty(len(out), dtype=np.int64)
+    for k in range(len(out)):
+        res[k] = out[len(out) - 1 - k]
+    return res
