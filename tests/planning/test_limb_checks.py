@@ -37,15 +37,17 @@ def test_group_spheres_miss_nothing_and_recheck_is_exact(setup) -> None:
     truth = setup.valid_exact_no_margin(x)
     assert truth.any() and (~truth).any()
     # in one batch and in the small batches the planners make
-    maybe = np.concatenate([setup.spheres.check_batch(x[:1000])] +
-                           [setup.spheres.check_batch(x[i:i + 4]) for i in range(1000, 2000, 4)])
+    def check(y):
+        return setup.check_batch_touching(y)[0]
+
+    maybe = np.concatenate([check(x[:1000])] + [check(x[i:i + 4]) for i in range(1000, 2000, 4)])
     assert not np.any(~truth & ~maybe), "the sphere check called a colliding state free"
     assert (~maybe).sum() > 0.5 * truth.sum()  # and it does call most free states free
     assert np.array_equal(setup.valid_recheck(x), truth)
     # the planning check (spheres, exact with the margin on flagged states) never accepts a
     # state the exact check with the margin rejects
-    maybe2, touching = setup.spheres.check_batch_touching(x)
-    assert np.array_equal(maybe2, setup.spheres.check_batch(x)) and not np.any(touching & ~maybe2)
+    maybe2, touching = setup.check_batch_touching(x)
+    assert np.array_equal(maybe2, check(x)) and not np.any(touching & ~maybe2)
     # touching: within 0.1 mm, so the exact check with the 5 mm planning margin rejects it
     assert touching.any() and not np.any(touching & setup.valid_exact(x))
     plan = setup.valid_spheres(x)

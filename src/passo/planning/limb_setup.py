@@ -23,6 +23,7 @@ from passo.errors import (
     StartInCollision,
     UnknownName,
 )
+from passo.planning.pair_grid import PairDistanceGrid
 from passo.planning.problem import MotionProblem
 from passo.planning.spaces.joint_group import JointGroupSpace
 
@@ -218,7 +219,16 @@ class LimbSetup:
         # links that stay still cannot meet the world while the group moves (the start is
         # checked exactly), so only the moving ones are tested against it
         moving = moving_links(robot, self.joint_names)
-        self.spheres = SphereCollisionChecker(self.reduced, world, self.plan_acm, spheres=model,
+        # pairs whose relative pose depends on one or two group joints (a shoulder against the
+        # torso): their distances tabulated once, certificates instead of coal for most states
+        disabled = {frozenset(p) for p in self.plan_acm}
+        names = model.link_names
+        candidates = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]
+                      if frozenset((a, b)) not in disabled]
+        self.pair_grid = PairDistanceGrid(self.reduced.model, self.reduced.collision_model, model,
+                                          candidates, margin=self.margin)
+        sphere_acm = self.plan_acm + [tuple(p) for p in self.pair_grid.pairs]
+        self.spheres = SphereCollisionChecker(self.reduced, world, sphere_acm, spheres=model,
                                               floor_z=floor_z, region=region,
                                               world_links=moving, refine_exact=True,
                                               refine_margin=self.margin)
@@ -246,6 +256,16 @@ class LimbSetup:
 
     # --- validity ---------------------------------------------------------------------------
 
+    def check_batch_touching(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(maybe, touching)`` of group states: the sphere check of every planning pair
+        but the tabulated ones (:class:`~passo.planning.pair_grid.PairDistanceGrid`), and
+        those through their distance certificates (coal where a certificate falls short).
+        ``maybe`` False: free of every planning pair with the margin; ``touching``: found
+        within the margin exactly (coal or two boxes)."""
+        maybe, touching = self.spheres.check_batch_touching(states)
+        near = self.pair_grid.check(states)  # coal found a tabulated pair within the margin
+        return maybe | near, touching | near
+
     def valid_spheres(self, states: np.ndarray) -> np.ndarray:
         """passo's planning check: the batched sphere check, and the exact check (with the
         margin) only for the states the spheres flag and do not find touching. Spheres cover
@@ -256,7 +276,7 @@ class LimbSetup:
         q = self.to_q(x)
         if len(q) < self.sphere_min_batch:
             return np.fromiter((self.exact_margin.is_free(c) for c in q), dtype=bool, count=len(q))
-        maybe, touching = self.spheres.check_batch_touching(x)
+        maybe, touching = self.check_batch_touching(x)
         free = ~maybe
         if self.margin >= self.spheres.touch_distance:  # touching fails the margin
             maybe &= ~touching
@@ -284,7 +304,7 @@ class LimbSetup:
         overlap were settled by coal), so only the flagged states go through the whole exact
         check. Same answer as :meth:`valid_exact_no_margin` for every state."""
         x = np.atleast_2d(states)
-        free = ~self.spheres.check_batch(x)
+        free = ~self.check_batch_touching(x)[0]
         flagged = np.flatnonzero(~free)
         if len(flagged):
             free[flagged] = self.valid_exact_no_margin(x[flagged])

@@ -1,0 +1,219 @@
+"""Distance certificates for the link pairs of a limb whose relative pose depends on one or two
+of the group's joints (a shoulder against the torso, a forearm against the upper arm).
+
+Their covering spheres overlap in nearly every configuration (neighbouring concave meshes), so
+the sphere check sends them to coal almost every time. Their relative pose, though, is a
+function of only the joints on the kinematic path between the two links,
+``J = supp(a) Δ supp(b)``; when ``|J| ≤ 2`` the exact distance is tabulated once on a grid over
+those joints' limits, and a *Lipschitz certificate* settles most states without coal:
+
+    d(q) ≥ D(g) − Σ_{k∈J} ρ_k |q_k − g_k|
+
+where ``g`` is the grid point nearest to ``q``, ``D(g)`` a lower bound of the distance of the
+two links' geometries at ``g`` (coal's distance, or the covering spheres' gap when that is
+already large enough), and ``ρ_k`` bounds the distance of any point of the link on ``k``'s
+side of the path from the axis of joint ``k`` — rotating joint ``k`` by ``δ`` moves that
+link rigidly relative to the other by at most ``ρ_k |δ|`` (chord ≤ radius × angle); changing the
+joints one at a time adds the bounds. ``ρ_k`` is the chain's offset lengths from joint ``k``
+down to the link plus the link's farthest covering sphere (rotations keep every offset's
+length), so it holds in every configuration. A state whose certificate is above the margin is
+free of that pair under coal's check with the margin; the others are asked to coal at the state
+itself, so the answer stays exactly the check's.
+
+Written here because neither coal nor pinocchio tabulates distances over joint subspaces.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable
+from typing import Any
+
+import coal
+import numpy as np
+
+from passo.collision import BatchKinematics, SphereModel
+
+#: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
+EPS = 1e-5
+
+
+def _revolute(model: Any, j: int) -> bool:
+    jm = model.joints[j]
+    return jm.nq == 1 and jm.shortname().startswith("JointModelR")
+
+
+class PairDistanceGrid:
+    """Tabulated distances and certificates for the pairs of a reduced robot with ``|J| ≤ 2``.
+
+    Args:
+        model: the pinocchio model of the robot reduced to the group (every joint a group joint).
+        geom_model: its collision model.
+        spheres: a covering :class:`~passo.collision.SphereModel` of ``geom_model``.
+        pairs: candidate link pairs (names); those with ``1 ≤ |J| ≤ max_joints`` over revolute
+            joints are taken, see :attr:`pairs`.
+        margin: the clearance [m] the check demands (coal's security margin).
+        slack: target of ``ρ_k h_k / 2`` [m], the most a grid point's distance can drop to
+            the farthest state it answers for along one joint (sets the grid step ``h_k``).
+        max_points: grid points per joint subset at most (the step grows to fit).
+    """
+
+    def __init__(self, model: Any, geom_model: Any, spheres: SphereModel,
+                 pairs: Iterable[tuple[str, str]], *, margin: float, max_joints: int = 2,
+                 slack: float = 0.004, max_points: int = 16384) -> None:
+        self.model = model
+        self.geom_model = geom_model
+        self.margin = float(margin)
+        self.fk = BatchKinematics(model, np.float64)
+        names = list(spheres.link_names)
+        self._geoms: dict[int, list[tuple[Any, Any]]] = {li: [] for li in range(len(names))}
+        for go in geom_model.geometryObjects:
+            li = names.index(model.frames[go.parentFrame].name)
+            self._geoms[li].append((go.geometry, go.placement))
+        bj, _, _ = spheres.link_bounds()
+        supp = [set(int(k) for k in model.supports[int(j)]) - {0} for j in bj]
+        self._joint = bj
+        self._spheres = spheres
+        self.pairs: list[tuple[str, str]] = []
+        self._tables: list[dict[str, Any]] = []
+        self.build_coal_calls = 0
+        for na, nb in pairs:
+            if na not in names or nb not in names:
+                continue
+            a, b = names.index(na), names.index(nb)
+            J = tuple(sorted(supp[a] ^ supp[b]))
+            if not 1 <= len(J) <= max_joints or not all(_revolute(model, k) for k in J):
+                continue
+            rho = np.array([self._rho(k, b if k in supp[b] else a) for k in J])
+            self._tables.append(self._tabulate(J, a, b, rho, slack, max_points))
+            self.pairs.append((na, nb))
+        self._pack()
+        self.coal_calls = 0
+
+    # --- construction ---------------------------------------------------------------------
+
+    def _rho(self, k: int, link: int) -> float:
+        """Farthest any point of ``link`` can be from joint ``k``'s origin (an ancestor)."""
+        m, j = self.model, int(self._joint[link])
+        chain = [int(i) for i in m.supports[j]]
+        below = chain[chain.index(k) + 1:]
+        arm = sum(float(np.linalg.norm(m.jointPlacements[i].translation)) for i in below)
+        sel = self._spheres.link == link
+        far = np.linalg.norm(self._spheres.center_joint[sel], axis=1) + self._spheres.radius[sel]
+        return arm + float(far.max())
+
+    def _tabulate(self, J: tuple[int, ...], a: int, b: int, rho: np.ndarray, slack: float,
+                  max_points: int) -> dict[str, Any]:
+        """The grid of pair (a, b) over joints ``J``: at each point ``g`` a lower bound ``D(g)``
+        of the pair's distance that is either the spheres' gap, or — where that gap is below
+        ``level`` — ``level`` itself when coal finds the pair farther apart than ``level``
+        (its collision test with ``level`` as security margin, much cheaper than a distance)."""
+        m = self.model
+        iq = np.array([int(m.joints[k].idx_q) for k in J])
+        lo, hi = m.lowerPositionLimit[iq].astype(float), m.upperPositionLimit[iq].astype(float)
+        h = 2.0 * slack / np.maximum(rho, 1e-9)
+        while True:
+            n = np.floor((hi - lo) / h).astype(int) + 2
+            if int(np.prod(n)) <= max_points:
+                break
+            h *= 1.1
+        axes = [lo[i] + h[i] * np.arange(n[i]) for i in range(len(J))]
+        G = np.array(list(itertools.product(*axes)))  # (M, |J|), row-major over the axes
+        Q = np.tile(0.5 * (m.lowerPositionLimit + m.upperPositionLimit), (len(G), 1))
+        Q[:, iq] = G
+        R, p = self.fk.joint_placements(Q)
+        # a point free at `level` certifies every state of its cell (ρ·|q − g| ≤ ρ·h/2)
+        level = self.margin + 2 * EPS + float(rho @ (0.5 * h))
+        D = self._sphere_gap(a, b, R, p)
+        req, res = coal.CollisionRequest(), coal.CollisionResult()
+        req.security_margin = level
+        for g in np.flatnonzero(D < level).tolist():
+            self.build_coal_calls += 1
+            if not self._collide(a, b, R[..., g], p[..., g], req, res):
+                D[g] = level
+        strides = [*np.cumprod(n[::-1])[::-1][1:].tolist(), 1]
+        return {"iq": iq, "lo": lo, "h": h, "n": n, "strides": np.asarray(strides), "D": D,
+                "rho": rho, "pair": (a, b)}
+
+    def _sphere_gap(self, a: int, b: int, R: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """``(M,)`` lower bound of the distance of links a and b: their covering spheres' gap."""
+        sm = self._spheres
+        sa, sb = sm.link == a, sm.link == b
+        ja, jb = int(self._joint[a]), int(self._joint[b])
+        Xa = BatchKinematics.transform(R[ja], p[ja], sm.center_joint[sa])  # (3, Sa, M)
+        Xb = BatchKinematics.transform(R[jb], p[jb], sm.center_joint[sb])
+        d = np.sqrt(((Xa[:, :, None] - Xb[:, None]) ** 2).sum(axis=0))  # (Sa, Sb, M)
+        gap = d - sm.radius[sa][:, None, None] - sm.radius[sb][None, :, None]
+        return gap.min(axis=(0, 1))
+
+    def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
+        j = int(self._joint[li])
+        return [(g, coal.Transform3s(R[j] @ M.rotation, R[j] @ M.translation + p[j]))
+                for g, M in self._geoms[li]]
+
+    def _collide(self, a: int, b: int, R: np.ndarray, p: np.ndarray, req: Any, res: Any) -> bool:
+        """coal: are links a and b within ``req``'s security margin at one configuration?"""
+        for (ga, Ta), (gb, Tb) in itertools.product(self._transforms(a, R, p),
+                                                    self._transforms(b, R, p)):
+            res.clear()
+            if coal.collide(ga, Ta, gb, Tb, req, res) > 0:
+                return True
+        return False
+
+    # --- queries ---------------------------------------------------------------------------
+
+    def _pack(self) -> None:
+        """All tables as padded arrays (as many joints each as the largest; a missing joint has
+        one grid point and ``ρ = 0``), so that one set of array operations answers them all.
+        A pair certified at every grid point is far from the margin over its joints' whole
+        range — whatever the rest of the group does — and is dropped from the queries."""
+        keep = [t for t in self._tables if np.any(t["D"] - float(t["rho"] @ (0.5 * t["h"]))
+                                                  <= self.margin + EPS)]
+        kept = {id(t) for t in keep}
+        self.proven_free = [t["pair"] for t in self._tables if id(t) not in kept]
+        self._tables = keep
+        T, K = len(keep), max([len(t["iq"]) for t in keep], default=1)
+        self._iq = np.zeros((T, K), dtype=np.int64)
+        self._lo, self._h, self._rho = np.zeros((T, K)), np.ones((T, K)), np.zeros((T, K))
+        self._nmax, self._stride = np.zeros((T, K)), np.zeros((T, K), dtype=np.int64)
+        self._offset = np.zeros(T, dtype=np.int64)
+        self._pair = np.array([t["pair"] for t in keep], dtype=np.int64).reshape(T, 2)
+        start = 0
+        for r, t in enumerate(keep):
+            k = len(t["iq"])
+            self._iq[r, :k], self._iq[r, k:] = t["iq"], t["iq"][0]
+            self._lo[r, :k], self._h[r, :k], self._rho[r, :k] = t["lo"], t["h"], t["rho"]
+            self._nmax[r, :k], self._stride[r, :k] = t["n"] - 1, t["strides"]
+            self._offset[r] = start
+            start += len(t["D"])
+        self._D = np.concatenate([t["D"] for t in keep]) if keep else np.zeros(0)
+
+    def check(self, X: np.ndarray) -> np.ndarray:
+        """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
+        False where every tabulated pair is farther than the margin."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        hit = np.zeros(len(X), dtype=bool)
+        if len(self._D) == 0:
+            return hit
+        q = X[:, self._iq]  # (N, T, K)
+        i = np.clip(np.rint((q - self._lo) / self._h), 0, self._nmax)
+        dq = np.abs(q - (self._lo + i * self._h))
+        flat = (i.astype(np.int64) * self._stride).sum(axis=2) + self._offset
+        cert = self._D[flat] - (dq * self._rho).sum(axis=2)  # (N, T)
+        n_bad, t_bad = np.nonzero(cert <= self.margin + EPS)
+        if len(n_bad) == 0:
+            return hit
+        rows = np.unique(n_bad)
+        R, p = self.fk.joint_placements(X[rows])
+        where = np.full(len(X), -1)
+        where[rows] = np.arange(len(rows))
+        req, res = coal.CollisionRequest(), coal.CollisionResult()
+        req.security_margin = self.margin
+        for n, t in zip(n_bad.tolist(), t_bad.tolist()):
+            if hit[n]:
+                continue
+            k = where[n]
+            a, b = self._pair[t]
+            self.coal_calls += 1
+            hit[n] = self._collide(int(a), int(b), R[..., k], p[..., k], req, res)
+        return hit
