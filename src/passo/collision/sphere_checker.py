@@ -33,6 +33,7 @@ import pinocchio as pin
 from passo.collision.acm import disabled_link_pairs, robot_acm
 from passo.collision.batch_fk import BatchKinematics, apply_const, mul_const
 from passo.collision.batch_primitives import box_spheres_overlap, obb_overlap
+from passo.collision.compiled_sphere_check import CompiledSphereCheck, kinematic_plan
 from passo.collision.distance_field import VoxelDistanceField
 from passo.collision.sphere_model import SphereModel, SphereModelOptions
 from passo.collision.world_geometry import WorldGeometry
@@ -142,6 +143,9 @@ class SphereCollisionChecker:
         self._world_link = np.array([world_links is None or n in world_links for n in names])
         self._has_spheres = [any(g[0] == "spheres" for g in gs) for gs in self._geoms]
         self._prepare_parts()
+        plan = kinematic_plan(self.model)
+        #: the compiled evaluation (None: a joint kind it does not handle; numpy path then)
+        self.compiled = CompiledSphereCheck(self, plan, EPS) if plan is not None else None
 
     def _link_geometries(self, geom_model: Any, li: int, refine_boxes: bool) -> list[tuple[Any, ...]]:
         """Per geometry of link ``li``: ``("box", R_jg, p_jg, half)`` or ``("spheres", idx)``.
@@ -292,10 +296,18 @@ class SphereCollisionChecker:
         self._var_links = np.flatnonzero(~const_link & self._world_link)
         self._var_pairs = np.flatnonzero(~const_pair)
 
-    def _chunk(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _chunk(self, Q: np.ndarray, compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
         if self._const_hit:
             return np.ones(len(Q), dtype=bool), np.zeros(len(Q), dtype=bool)
+        if compiled and self.compiled is not None:
+            return self.compiled.evaluate(Q, self._var_links, self._var_pairs, self._joint_moves(Q))
         return self._evaluate(Q, self._var_links, self._var_pairs)
+
+    def check_batch_numpy(self, Q: Any) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`check_batch_touching` by the numpy path (the reference of the compiled one)."""
+        Qa = self._validate(Q)
+        parts = [self._chunk(Qa[s:s + CHUNK], compiled=False) for s in range(0, len(Qa), CHUNK)]
+        return np.concatenate([a for a, _ in parts]), np.concatenate([b for _, b in parts])
 
     def _evaluate(self, Q: np.ndarray, links: np.ndarray,
                   pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,521 @@
+"""Compiled inner loop of the batched sphere check: one configuration at a time, early exit.
+
+Why compiled: the numpy path (:meth:`SphereCollisionChecker._evaluate`) works on the whole
+batch at once, so it cannot stop testing a configuration once it is flagged, and each link or
+pair it looks at costs a few numpy calls (microseconds each) whatever the number of rows. Here
+(numba ``@njit(cache=True)``) each configuration is taken alone, in float64:
+
+1. forward kinematics, joint by joint in pinocchio's order (``oMᵢ = oM_parent · Xᵢ · Mᵢ(qᵢ)``,
+   the same plan as :class:`~passo.collision.batch_fk.BatchKinematics`);
+2. the tests in the order given (most often flagging first): a world test of a link is its
+   bounding sphere against the distance field, then its spheres; a self test of a link pair is
+   the two bounding spheres, then geometry against geometry — boxes exactly (the 15 separating
+   axes of Gottschalk, Lin & Manocha 1996), box against spheres by the box's closest point,
+   spheres against spheres;
+3. the configuration stops at its first flag (the answer is "may collide" either way).
+
+With ``defer`` (the checker's ``refine_exact``), an overlap that coal must settle is not a
+flag: it is written to an item list (the row, the test, the two geometries and the joint
+placements) for the caller to hand to ``coal.collide``, and the row goes on; a later exact
+flag (two boxes) drops its items.
+
+Row status: 0 free, 1 flagged by spheres, 2 flagged by the geometries' own shapes (boxes),
+3 items deferred to coal.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+#: Kinds of joints in the compiled plan.
+REVOLUTE, CONTINUOUS, PRISMATIC, FREE, TRANSLATION, SPHERICAL, PLANAR = range(7)
+
+#: Added to |C_ij| so that near-parallel edges do not separate (as in batch_primitives).
+SAT_EPS = 1e-6
+
+#: Configurations whose joint placements are computed together (the vectorized lanes).
+BLOCK = 64
+
+#: Floats stored per deferred item: two joint placements (R row-major, p).
+ITEM_FLOATS = 24
+
+
+@nb.njit(cache=True, inline="always")
+def _rot_mul(A: np.ndarray, B: np.ndarray, out: np.ndarray) -> None:
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = A[i, 0] * B[0, j] + A[i, 1] * B[1, j] + A[i, 2] * B[2, j]
+
+
+@nb.njit(cache=True, inline="always")
+def _quat(x: float, y: float, z: float, w: float, out: np.ndarray) -> None:
+    n = np.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    out[0, 0] = 1 - 2 * (y * y + z * z)
+    out[0, 1] = 2 * (x * y - z * w)
+    out[0, 2] = 2 * (x * z + y * w)
+    out[1, 0] = 2 * (x * y + z * w)
+    out[1, 1] = 1 - 2 * (x * x + z * z)
+    out[1, 2] = 2 * (y * z - x * w)
+    out[2, 0] = 2 * (x * z - y * w)
+    out[2, 1] = 2 * (y * z + x * w)
+    out[2, 2] = 1 - 2 * (x * x + y * y)
+
+
+@nb.njit(cache=True, inline="always")
+def _sincos(x: float) -> tuple[float, float]:
+    """``(sin x, cos x)``: Cody–Waite reduction to ``|r| ≤ π/4``, Taylor to ``r¹⁵`` / ``r¹⁶``
+    (error < 1e-15 for joint angles, far inside ``EPS``), the quadrant picked without
+    branches so that a loop over a block of configurations vectorizes (libm's calls do not)."""
+    k = np.floor(x * 0.6366197723675814 + 0.5)
+    r = (x - k * 1.5707963267341256) - k * 6.077100506506192e-11
+    r2 = r * r
+    s = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (
+        1.0 / 362880 + r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800
+                                                    - r2 / 1307674368000.0)))))))
+    c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (
+        -1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0
+                                                       + r2 / 20922789888000.0)))))))
+    m = np.int64(k) & 3
+    sw = np.float64(m & 1)  # odd quadrant: sin and cos swap
+    sg = np.float64(1 - (m & 2))  # third and fourth: both change sign
+    return sg * (s + sw * (c - s)), sg * (c - sw * (c + s))
+
+
+@nb.njit(cache=True, inline="always")
+def place_joint(i: int, q: np.ndarray, parent: np.ndarray, kind: np.ndarray, axis: np.ndarray,
+                aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray, Mp: np.ndarray,
+                ident: np.ndarray, R: np.ndarray, p: np.ndarray, R0: np.ndarray,
+                M: np.ndarray) -> None:
+    """World placement ``R[i]``, ``p[i]`` of joint ``i`` at ``q`` from its parent's
+    (``oMᵢ = oM_parent · Xᵢ · Mᵢ(qᵢ)``). ``R0``, ``M`` are 3×3 scratch."""
+    pr = parent[i]
+    for r in range(3):
+        p[i, r] = p[pr, r] + R[pr, r, 0] * Mp[i, 0] + R[pr, r, 1] * Mp[i, 1] + R[pr, r, 2] * Mp[i, 2]
+    if ident[i]:
+        for r in range(3):
+            for k in range(3):
+                R0[r, k] = R[pr, r, k]
+    else:
+        for r in range(3):
+            for k in range(3):
+                R0[r, k] = R[pr, r, 0] * MR[i, 0, k] + R[pr, r, 1] * MR[i, 1, k] + R[pr, r, 2] * MR[i, 2, k]
+    k = kind[i]
+    j = iq[i]
+    if k == REVOLUTE or k == CONTINUOUS or k == PLANAR:
+        if k == REVOLUTE:
+            s, c = _sincos(q[j])
+        elif k == CONTINUOUS:
+            n = np.sqrt(q[j] ** 2 + q[j + 1] ** 2)
+            c, s = q[j] / n, q[j + 1] / n
+        else:
+            n = np.sqrt(q[j + 2] ** 2 + q[j + 3] ** 2)
+            c, s = q[j + 2] / n, q[j + 3] / n
+            for r in range(3):
+                p[i, r] += R0[r, 0] * q[j] + R0[r, 1] * q[j + 1]
+        a = aligned[i]
+        if a >= 0:  # about a coordinate axis: R0·Rq(θ) mixes two columns of R0
+            u, v = (a + 1) % 3, (a + 2) % 3
+            sg = s if axis[i, a] > 0 else -s
+            for r in range(3):
+                R[i, r, a] = R0[r, a]
+                R[i, r, u] = R0[r, u] * c + R0[r, v] * sg
+                R[i, r, v] = R0[r, v] * c - R0[r, u] * sg
+        else:  # Rodrigues: aaᵀ + c (I − aaᵀ) + s K
+            ax, ay, az = axis[i, 0], axis[i, 1], axis[i, 2]
+            t = 1.0 - c
+            M[0, 0] = c + t * ax * ax
+            M[0, 1] = t * ax * ay - s * az
+            M[0, 2] = t * ax * az + s * ay
+            M[1, 0] = t * ax * ay + s * az
+            M[1, 1] = c + t * ay * ay
+            M[1, 2] = t * ay * az - s * ax
+            M[2, 0] = t * ax * az - s * ay
+            M[2, 1] = t * ay * az + s * ax
+            M[2, 2] = c + t * az * az
+            _rot_mul(R0, M, R[i])
+        return
+    if k == FREE or k == TRANSLATION:
+        for r in range(3):
+            p[i, r] += R0[r, 0] * q[j] + R0[r, 1] * q[j + 1] + R0[r, 2] * q[j + 2]
+    elif k == PRISMATIC:
+        for r in range(3):
+            p[i, r] += (R0[r, 0] * axis[i, 0] + R0[r, 1] * axis[i, 1] + R0[r, 2] * axis[i, 2]) * q[j]
+    if k == FREE or k == SPHERICAL:
+        o = j + 3 if k == FREE else j
+        _quat(q[o], q[o + 1], q[o + 2], q[o + 3], M)
+        _rot_mul(R0, M, R[i])
+    else:
+        for r in range(3):
+            for kk in range(3):
+                R[i, r, kk] = R0[r, kk]
+
+
+@nb.njit(cache=True, inline="always")
+def fk_block(Qt: np.ndarray, b0: int, nb: int, joints: np.ndarray, parent: np.ndarray,
+             kind: np.ndarray, axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray,
+             MR: np.ndarray, Mp: np.ndarray, ident: np.ndarray, RB: np.ndarray, T: np.ndarray,
+             cs: np.ndarray, R0: np.ndarray, M: np.ndarray, R1: np.ndarray, p1: np.ndarray) -> None:
+    """Placements ``RB (nj, 12, B)`` (R row-major, then p; lane = configuration) of
+    ``joints`` (parents first) for configurations ``b0 … b0 + nb − 1`` of ``Qt (nq, N)``.
+
+    The loops over the lanes are innermost and branch-free for the common joint (a revolute
+    about a coordinate axis), so they vectorize; other kinds go lane by lane through
+    :func:`place_joint`. ``T (9, B)``, ``cs (2, B)`` are scratch.
+    """
+    for i in joints:
+        pr = parent[i]
+        k = kind[i]
+        j = iq[i]
+        a = aligned[i]
+        if (k == REVOLUTE or k == CONTINUOUS) and a >= 0:
+            if ident[i]:
+                for e in range(9):
+                    for n in range(nb):
+                        T[e, n] = RB[pr, e, n]
+            else:
+                for r in range(3):
+                    for kk in range(3):
+                        m0, m1, m2 = MR[i, 0, kk], MR[i, 1, kk], MR[i, 2, kk]
+                        for n in range(nb):
+                            T[3 * r + kk, n] = (RB[pr, 3 * r, n] * m0 + RB[pr, 3 * r + 1, n] * m1
+                                                + RB[pr, 3 * r + 2, n] * m2)
+            t0, t1, t2 = Mp[i, 0], Mp[i, 1], Mp[i, 2]
+            for r in range(3):
+                for n in range(nb):
+                    RB[i, 9 + r, n] = (RB[pr, 9 + r, n] + RB[pr, 3 * r, n] * t0
+                                       + RB[pr, 3 * r + 1, n] * t1 + RB[pr, 3 * r + 2, n] * t2)
+            sg = 1.0 if axis[i, a] > 0 else -1.0
+            if k == REVOLUTE:
+                for n in range(nb):
+                    sn, cn = _sincos(Qt[j, b0 + n])
+                    cs[0, n] = sg * sn
+                    cs[1, n] = cn
+            else:
+                for n in range(nb):
+                    h = np.sqrt(Qt[j, b0 + n] ** 2 + Qt[j + 1, b0 + n] ** 2)
+                    cs[0, n] = sg * Qt[j + 1, b0 + n] / h
+                    cs[1, n] = Qt[j, b0 + n] / h
+            u, v = (a + 1) % 3, (a + 2) % 3
+            for r in range(3):
+                for n in range(nb):
+                    sn, cn = cs[0, n], cs[1, n]
+                    RB[i, 3 * r + a, n] = T[3 * r + a, n]
+                    RB[i, 3 * r + u, n] = T[3 * r + u, n] * cn + T[3 * r + v, n] * sn
+                    RB[i, 3 * r + v, n] = T[3 * r + v, n] * cn - T[3 * r + u, n] * sn
+            continue
+        for n in range(nb):
+            for e in range(9):
+                R1[pr, e // 3, e % 3] = RB[pr, e, n]
+            for r in range(3):
+                p1[pr, r] = RB[pr, 9 + r, n]
+            place_joint(i, Qt[:, b0 + n], parent, kind, axis, aligned, iq, MR, Mp, ident, R1, p1,
+                        R0, M)
+            for e in range(9):
+                RB[i, e, n] = R1[i, e // 3, e % 3]
+            for r in range(3):
+                RB[i, 9 + r, n] = p1[i, r]
+
+
+@nb.njit(cache=True, inline="always")
+def _load(j: int, row: int, n: int, RB: np.ndarray, R: np.ndarray, p: np.ndarray,
+          jstamp: np.ndarray) -> None:
+    """Joint ``j``'s placement of lane ``n`` into ``R[j]``, ``p[j]`` (once a row)."""
+    if jstamp[j] == row:
+        return
+    for r in range(3):
+        for k in range(3):
+            R[j, r, k] = RB[j, 3 * r + k, n]
+        p[j, r] = RB[j, 9 + r, n]
+    jstamp[j] = row
+
+
+def forward_kinematics_py(q: np.ndarray, plan: tuple[np.ndarray, ...]) -> np.ndarray:
+    """Every joint's placement ``(nj, 12)`` (R row-major, p) at ``q`` by the block kernel."""
+    nj = plan[0].shape[0]
+    RB = np.zeros((nj, 12, 1))
+    RB[0, [0, 4, 8], 0] = 1.0
+    R1, p1 = np.zeros((nj, 3, 3)), np.zeros((nj, 3))
+    fk_block_py(np.asarray(q, dtype=float).reshape(-1, 1).copy(), np.arange(1, nj), *plan, RB, R1, p1)
+    return RB[:, :, 0]
+
+
+@nb.njit(cache=True)
+def fk_block_py(Qt: np.ndarray, joints: np.ndarray, parent: np.ndarray, kind: np.ndarray,
+                axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray,
+                Mp: np.ndarray, ident: np.ndarray, RB: np.ndarray, R1: np.ndarray,
+                p1: np.ndarray) -> None:
+    B = RB.shape[2]
+    fk_block(Qt, 0, B, joints, parent, kind, axis, aligned, iq, MR, Mp, ident, RB,
+             np.empty((9, B)), np.empty((2, B)), np.empty((3, 3)), np.empty((3, 3)), R1, p1)
+
+
+@nb.njit(cache=True, inline="always")
+def _field_bound(x: float, y: float, z: float, origin: np.ndarray, cell: float,
+                 shape: np.ndarray, flat: np.ndarray, outside: float) -> float:
+    """:meth:`VoxelDistanceField.lower_bound` of one point."""
+    ux, uy, uz = (x - origin[0]) / cell, (y - origin[1]) / cell, (z - origin[2]) / cell
+    fx, fy, fz = np.floor(ux), np.floor(uy), np.floor(uz)
+    ix, iy, iz = int(fx), int(fy), int(fz)
+    if ix < 0 or iy < 0 or iz < 0 or ix >= shape[0] or iy >= shape[1] or iz >= shape[2]:
+        return outside
+    ox, oy, oz = (ux - fx - 0.5) * cell, (uy - fy - 0.5) * cell, (uz - fz - 0.5) * cell
+    return flat[(ix * shape[1] + iy) * shape[2] + iz] - np.sqrt(ox * ox + oy * oy + oz * oz)
+
+
+@nb.njit(cache=True, inline="always")
+def _place(R: np.ndarray, p: np.ndarray, j: int, c: np.ndarray, out: np.ndarray, k: int) -> None:
+    for r in range(3):
+        out[k, r] = R[j, r, 0] * c[0] + R[j, r, 1] * c[1] + R[j, r, 2] * c[2] + p[j, r]
+
+
+@nb.njit(cache=True, inline="always")
+def _box_world(R: np.ndarray, p: np.ndarray, j: int, gR: np.ndarray, gp: np.ndarray,
+               Rw: np.ndarray, cw: np.ndarray) -> None:
+    _rot_mul(R[j], gR, Rw)
+    for r in range(3):
+        cw[r] = R[j, r, 0] * gp[0] + R[j, r, 1] * gp[1] + R[j, r, 2] * gp[2] + p[j, r]
+
+
+@nb.njit(cache=True, inline="always")
+def obb_overlap_one(Ra: np.ndarray, ca: np.ndarray, ha: np.ndarray, Rb: np.ndarray,
+                    cb: np.ndarray, hb: np.ndarray, C: np.ndarray, A: np.ndarray,
+                    t: np.ndarray) -> bool:
+    """Separating-axis test of two boxes (as :func:`batch_primitives.obb_overlap`); ``C``,
+    ``A`` (3×3) and ``t`` (3) are scratch."""
+    for i in range(3):
+        t0 = 0.0
+        for k in range(3):
+            t0 += Ra[k, i] * (cb[k] - ca[k])
+        t[i] = t0
+        for j in range(3):
+            C[i, j] = Ra[0, i] * Rb[0, j] + Ra[1, i] * Rb[1, j] + Ra[2, i] * Rb[2, j]
+            A[i, j] = abs(C[i, j]) + SAT_EPS
+    for i in range(3):
+        if abs(t[i]) > ha[i] + A[i, 0] * hb[0] + A[i, 1] * hb[1] + A[i, 2] * hb[2]:
+            return False
+    for j in range(3):
+        tb = C[0, j] * t[0] + C[1, j] * t[1] + C[2, j] * t[2]
+        if abs(tb) > A[0, j] * ha[0] + A[1, j] * ha[1] + A[2, j] * ha[2] + hb[j]:
+            return False
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            lhs = abs(t[i2] * C[i1, j] - t[i1] * C[i2, j])
+            rhs = ha[i1] * A[i2, j] + ha[i2] * A[i1, j] + hb[j1] * A[i, j2] + hb[j2] * A[i, j1]
+            if lhs > rhs:
+                return False
+    return True
+
+
+@nb.njit(cache=True)
+def check_rows(Qt: np.ndarray, row0: int,
+               parent: np.ndarray, kind: np.ndarray, axis: np.ndarray, aligned: np.ndarray,
+               iq: np.ndarray, MR: np.ndarray, Mp: np.ndarray, ident: np.ndarray,
+               joints_all: np.ndarray, joints_moving: np.ndarray,
+               lj: np.ndarray, lbc: np.ndarray, lbr: np.ndarray, ls0: np.ndarray, ls1: np.ndarray,
+               lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
+               gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
+               gp: np.ndarray, gh: np.ndarray, pa: np.ndarray, pb: np.ndarray, pr2: np.ndarray,
+               origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
+               outside: float, defer_world: bool, defer_pairs: bool, order: np.ndarray,
+               status: np.ndarray, flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray,
+               row_items: int) -> tuple[int, int]:
+    """Test configurations ``row0 …`` (columns of ``Qt (nq, N)``); see the module doc.
+
+    Joint placements come by blocks of :data:`BLOCK` configurations (:func:`fk_block`): every
+    joint for the first block, then only ``joints_moving`` (the others are the same in the
+    whole batch). Tests ``t < L`` are the world test of link ``t``; ``t ≥ L`` the self test of
+    pair ``t − L``. ``status``/``flag`` (the flagging test, −1) are written per row; deferred
+    items go to ``items_i (cap, 4)`` = (row, test, geometry a, geometry b; −1 for the world)
+    and ``items_f (cap, 24)``. Stops before a row that might not fit in the item buffer.
+
+    Returns:
+        ``(next row, number of items)``.
+    """
+    N = Qt.shape[1]
+    nj = parent.shape[0]
+    L = lj.shape[0]
+    B = BLOCK
+    RB = np.zeros((nj, 12, B))
+    for n in range(B):
+        RB[0, 0, n] = RB[0, 4, n] = RB[0, 8, n] = 1.0
+    T = np.empty((9, B))
+    cs = np.empty((2, B))
+    BC = np.empty((L, 3, B))  # link bounding-sphere centres, per lane
+    R = np.zeros((nj, 3, 3))
+    p = np.zeros((nj, 3))
+    R1 = np.zeros((nj, 3, 3))
+    p1 = np.zeros((nj, 3))
+    R0 = np.empty((3, 3))
+    M = np.empty((3, 3))
+    X = np.empty((sc.shape[0], 3))
+    stamp = np.full(L, -1, dtype=np.int64)
+    jstamp = np.full(nj, -1, dtype=np.int64)
+    Rw = np.empty((3, 3))
+    cw = np.empty(3)
+    Rw2 = np.empty((3, 3))
+    cw2 = np.empty(3)
+    C = np.empty((3, 3))
+    A = np.empty((3, 3))
+    tt = np.empty(3)
+    n_items = 0
+    for b0 in range(row0, N, B):
+        nb = min(B, N - b0)
+        fk_block(Qt, b0, nb, joints_all if b0 == row0 else joints_moving, parent, kind, axis,
+                 aligned, iq, MR, Mp, ident, RB, T, cs, R0, M, R1, p1)
+        for li in range(L):
+            j = lj[li]
+            c0, c1, c2 = lbc[li, 0], lbc[li, 1], lbc[li, 2]
+            for r in range(3):
+                for n in range(nb):
+                    BC[li, r, n] = (RB[j, 3 * r, n] * c0 + RB[j, 3 * r + 1, n] * c1
+                                    + RB[j, 3 * r + 2, n] * c2 + RB[j, 9 + r, n])
+        row, n_items = _test_block(b0, nb, order, L, RB, BC, R, p, X, stamp, jstamp, lj, lbr, ls0,
+                                   ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, pa, pb,
+                                   pr2, origin, cell, shape, flat, outside, defer_world,
+                                   defer_pairs, status, flag, items_i, items_f, n_items,
+                                   row_items, Rw, cw, Rw2, cw2, C, A, tt)
+        if row < b0 + nb:
+            return row, n_items
+    return N, n_items
+
+
+@nb.njit(cache=True)
+def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC: np.ndarray,
+                R: np.ndarray, p: np.ndarray, X: np.ndarray, stamp: np.ndarray,
+                jstamp: np.ndarray, lj: np.ndarray, lbr: np.ndarray, ls0: np.ndarray,
+                ls1: np.ndarray, lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
+                gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
+                gp: np.ndarray, gh: np.ndarray, pa: np.ndarray, pb: np.ndarray, pr2: np.ndarray,
+                origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
+                outside: float, defer_world: bool, defer_pairs: bool, status: np.ndarray,
+                flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray, n_items: int,
+                row_items: int, Rw: np.ndarray, cw: np.ndarray, Rw2: np.ndarray,
+                cw2: np.ndarray, C: np.ndarray, A: np.ndarray,
+                tt: np.ndarray) -> tuple[int, int]:
+    """The tests of one block's configurations (lanes ``0 … nb − 1``), each in ``order`` until
+    its first flag; ``(next row, items)``. One call a block (a call passes ~50 arrays)."""
+    cap = items_i.shape[0]
+    for n in range(nb):
+        row = b0 + n
+        if n_items + row_items > cap:
+            return row, n_items
+        st = 0
+        fl = -1
+        start = n_items
+        for t in order:
+            if t < L:
+                if _field_bound(BC[t, 0, n], BC[t, 1, n], BC[t, 2, n], origin, cell, shape, flat,
+                                outside) > lbr[t]:
+                    continue
+                j = lj[t]
+                _load(j, row, n, RB, R, p, jstamp)
+                if stamp[t] != row:
+                    for s in range(ls0[t], ls1[t]):
+                        _place(R, p, j, sc[s], X, s)
+                    stamp[t] = row
+                near = False
+                for s in range(ls0[t], ls1[t]):
+                    if _field_bound(X[s, 0], X[s, 1], X[s, 2], origin, cell, shape, flat,
+                                    outside) <= sr[s]:
+                        near = True
+                        break
+                if not near:
+                    continue
+                if defer_world:
+                    items_i[n_items, 0], items_i[n_items, 1] = row, t
+                    items_i[n_items, 2], items_i[n_items, 3] = -1, -1
+                    for r in range(3):
+                        for k in range(3):
+                            items_f[n_items, 3 * r + k] = R[j, r, k]
+                        items_f[n_items, 9 + r] = p[j, r]
+                    n_items += 1
+                    st = 3
+                    continue
+                st, fl = 1, t
+                break
+            k = t - L
+            a, b = pa[k], pb[k]
+            d2 = ((BC[a, 0, n] - BC[b, 0, n]) ** 2 + (BC[a, 1, n] - BC[b, 1, n]) ** 2
+                  + (BC[a, 2, n] - BC[b, 2, n]) ** 2)
+            if d2 >= pr2[k]:
+                continue
+            ja, jb = lj[a], lj[b]
+            _load(ja, row, n, RB, R, p, jstamp)
+            _load(jb, row, n, RB, R, p, jstamp)
+            own = 0  # 1 covering spheres overlap, 2 shapes overlap
+            for ga in range(lg0[a], lg1[a]):
+                for gb_ in range(lg0[b], lg1[b]):
+                    ov = False
+                    if gbox[ga] and gbox[gb_]:
+                        _box_world(R, p, ja, gR[ga], gp[ga], Rw, cw)
+                        _box_world(R, p, jb, gR[gb_], gp[gb_], Rw2, cw2)
+                        if obb_overlap_one(Rw, cw, gh[ga], Rw2, cw2, gh[gb_], C, A, tt):
+                            own = 2
+                            break
+                        continue
+                    if gbox[ga] or gbox[gb_]:
+                        gx, gs, jx, js, ls = (ga, gb_, ja, jb, b) if gbox[ga] else (gb_, ga, jb, ja, a)
+                        _box_world(R, p, jx, gR[gx], gp[gx], Rw, cw)
+                        if stamp[ls] != row:
+                            for s in range(ls0[ls], ls1[ls]):
+                                _place(R, p, js, sc[s], X, s)
+                            stamp[ls] = row
+                        h = gh[gx]
+                        for s in range(gs0[gs], gs1[gs]):
+                            e2 = 0.0
+                            for r in range(3):
+                                loc = (Rw[0, r] * (X[s, 0] - cw[0]) + Rw[1, r] * (X[s, 1] - cw[1])
+                                       + Rw[2, r] * (X[s, 2] - cw[2]))
+                                ex = abs(loc) - h[r]
+                                if ex > 0:
+                                    e2 += ex * ex
+                            if e2 <= sr[s] * sr[s]:
+                                ov = True
+                                break
+                    else:
+                        for ls, js in ((a, ja), (b, jb)):
+                            if stamp[ls] != row:
+                                for s in range(ls0[ls], ls1[ls]):
+                                    _place(R, p, js, sc[s], X, s)
+                                stamp[ls] = row
+                        for s in range(gs0[ga], gs1[ga]):
+                            for u in range(gs0[gb_], gs1[gb_]):
+                                lim = sr[s] + sr[u]
+                                if ((X[s, 0] - X[u, 0]) ** 2 + (X[s, 1] - X[u, 1]) ** 2
+                                        + (X[s, 2] - X[u, 2]) ** 2) < lim * lim:
+                                    ov = True
+                                    break
+                            if ov:
+                                break
+                    if not ov:
+                        continue
+                    if defer_pairs:
+                        items_i[n_items, 0], items_i[n_items, 1] = row, t
+                        items_i[n_items, 2], items_i[n_items, 3] = ga, gb_
+                        for r in range(3):
+                            for kk in range(3):
+                                items_f[n_items, 3 * r + kk] = R[ja, r, kk]
+                                items_f[n_items, 12 + 3 * r + kk] = R[jb, r, kk]
+                            items_f[n_items, 9 + r] = p[ja, r]
+                            items_f[n_items, 21 + r] = p[jb, r]
+                        n_items += 1
+                        st = 3
+                        continue
+                    own = 1
+                    break
+                if own:
+                    break
+            if own:
+                st, fl = own, t
+                break
+        if st == 1 or st == 2:
+            n_items = start
+        status[row] = st
+        flag[row] = fl
+    return b0 + nb, n_items
+
+

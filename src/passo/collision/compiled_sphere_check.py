@@ -1,0 +1,254 @@
+"""The sphere checker's tests packed for the compiled kernel, run in the learned order.
+
+:class:`CompiledSphereCheck` takes a built :class:`~passo.collision.sphere_checker.SphereCollisionChecker`
+and lays its model out as flat float64 arrays (the kinematic plan, per link the bounding
+sphere, spheres and geometries, the tested pairs, the distance field) for
+:func:`passo.collision._sphere_kernels.check_rows`, which tests one configuration at a time and
+stops at its first flag. It answers exactly what the numpy path answers — the same tests, each
+as conservative — up to round-off (float64 here, float32 there, both inside the ``EPS`` the
+radii were grown by).
+
+Order: a configuration stops at the first test that flags it, so the tests that flag most
+often go first. Each test's count of first flags is kept over every call (and a warm-up batch
+of random configurations at construction); the order is re-sorted by it after each call (a
+greedy set cover: a test whose rows another test already catches stays behind it). The answer
+does not depend on the order.
+
+What the kernel cannot do (``coal.collide`` for ``refine_exact``) it defers: the items it lists
+are settled here, row by row, until one collides.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import coal
+import numpy as np
+
+from passo.collision import _sphere_kernels as K
+from passo.collision.batch_fk import BatchKinematics
+
+_KINDS = {"revolute": K.REVOLUTE, "continuous": K.CONTINUOUS, "prismatic": K.PRISMATIC,
+          "free": K.FREE, "translation": K.TRANSLATION, "spherical": K.SPHERICAL,
+          "planar": K.PLANAR}
+
+#: Random configurations of the warm-up batch (compiles or loads the kernel, seeds the order).
+WARM_UP = 512
+
+
+def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
+    """The kernel's joint plan of a pinocchio model, ``None`` when a joint kind is not handled."""
+    nj = model.njoints
+    parent = np.zeros(nj, dtype=np.int64)
+    kind = np.zeros(nj, dtype=np.int64)
+    axis = np.zeros((nj, 3))
+    aligned = np.full(nj, -1, dtype=np.int64)
+    iq = np.zeros(nj, dtype=np.int64)
+    MR = np.tile(np.eye(3), (nj, 1, 1))
+    Mp = np.zeros((nj, 3))
+    ident = np.ones(nj, dtype=np.bool_)
+    for i in range(1, nj):
+        j = model.joints[i]
+        name, ax = BatchKinematics._kind(j)
+        if name not in _KINDS:
+            return None
+        n = float(np.linalg.norm(ax))
+        if name in ("revolute", "continuous") and n > 0:
+            ax = ax / n
+        parent[i], kind[i], iq[i] = int(model.parents[i]), _KINDS[name], int(j.idx_q)
+        axis[i] = ax
+        hits = np.flatnonzero(np.abs(ax) > 1 - 1e-12)
+        aligned[i] = int(hits[0]) if len(hits) == 1 and name in ("revolute", "continuous") else -1
+        M = model.jointPlacements[i]
+        MR[i], Mp[i] = M.rotation, M.translation
+        ident[i] = bool(np.allclose(M.rotation, np.eye(3)))
+    return parent, kind, axis, aligned, iq, MR, Mp, ident
+
+
+class CompiledSphereCheck:
+    """The compiled evaluation of a :class:`SphereCollisionChecker` (see the module doc).
+
+    Args:
+        checker: the built checker (its sphere model, geometries, pairs, field, options).
+        plan: :func:`kinematic_plan` of its model.
+    """
+
+    def __init__(self, checker: Any, plan: tuple[np.ndarray, ...], eps: float) -> None:
+        # eps: the radius margin of the numpy path (its float32 round-off); kept here too
+        self.checker = checker
+        sm = checker.spheres
+        L = len(sm.link_names)
+        bj, bc, br = sm.link_bounds()
+        order_s: list[int] = []
+        ls0, ls1, lg0, lg1 = (np.zeros(L, dtype=np.int64) for _ in range(4))
+        gbox: list[bool] = []
+        gs0: list[int] = []
+        gs1: list[int] = []
+        gR: list[np.ndarray] = []
+        gp: list[np.ndarray] = []
+        gh: list[np.ndarray] = []
+        self._coal_geoms: list[tuple[Any, np.ndarray, np.ndarray]] = []
+        for li in range(L):
+            mine = np.flatnonzero(sm.link == li)
+            ls0[li], lg0[li] = len(order_s), len(gbox)
+            for gi, g in zip(np.unique(sm.geometry[mine]), checker._geoms[li], strict=True):
+                sel = mine[sm.geometry[mine] == gi]
+                gs0.append(len(order_s))
+                order_s.extend(sel.tolist())
+                gs1.append(len(order_s))
+                is_box = g[0] == "box"
+                gbox.append(is_box)
+                gR.append(g[-2])
+                gp.append(g[-1])
+                gh.append(np.asarray(g[-3].halfSide, dtype=float) + eps if is_box else np.zeros(3))
+                self._coal_geoms.append((g[-3], g[-2], g[-1]))
+            ls1[li], lg1[li] = len(order_s), len(gbox)
+        idx = np.asarray(order_s, dtype=np.int64)
+        pa, pb = checker._pa, checker._pb
+        r = br + eps
+        f = checker.field
+        if f is not None:
+            field = (np.asarray(f.origin, dtype=float), float(f.cell),
+                     np.asarray(f.shape, dtype=np.int64), f._flat, float(f.outside))
+        else:
+            field = (np.zeros(3), 1.0, np.ones(3, dtype=np.int64), np.zeros(1, np.float32), np.inf)
+        m = checker.model
+        self._supports = np.zeros((m.njoints, m.njoints), dtype=bool)
+        for j in range(m.njoints):
+            self._supports[j, [int(k) for k in m.supports[j]]] = True
+        self._plan = plan
+        self._joints_all = np.arange(1, m.njoints, dtype=np.int64)
+        self._args = (
+            bj.astype(np.int64), bc, r, ls0, ls1, lg0, lg1,
+            np.ascontiguousarray(sm.center_joint[idx]), sm.radius[idx] + eps,
+            np.asarray(gbox, dtype=np.bool_), np.asarray(gs0, dtype=np.int64),
+            np.asarray(gs1, dtype=np.int64), np.asarray(gR, dtype=float).reshape(-1, 3, 3),
+            np.asarray(gp, dtype=float).reshape(-1, 3), np.asarray(gh, dtype=float).reshape(-1, 3),
+            pa, pb, (r[pa] + r[pb]) ** 2, *field,
+            checker._octree is not None, bool(checker._refine_exact),
+        )
+        self.L = L
+        self._lg0, self._lg1 = lg0, lg1
+        n_geo = lg1 - lg0
+        self._row_items = int(L + np.sum(n_geo[pa] * n_geo[pb]))
+        cap = max(4096, 4 * self._row_items)
+        self._items_i = np.empty((cap, 4), dtype=np.int64)
+        self._items_f = np.empty((cap, K.ITEM_FLOATS))
+        self._counts = np.zeros(L + len(pa))
+        self._order = np.arange(L + len(pa), dtype=np.int64)
+        self._warm_up()
+
+    # ------------------------------------------------------------------------------------
+
+    def _warm_up(self) -> None:
+        """Compile (or load) the kernel and seed the order on random configurations in the
+        joint limits (the floating base, if any, at its neutral pose)."""
+        import pinocchio as pin
+
+        m = self.checker.model
+        rng = np.random.default_rng(0)
+        Q = np.tile(pin.neutral(m), (WARM_UP, 1))
+        lo, hi = m.lowerPositionLimit, m.upperPositionLimit
+        for j in range(1, m.njoints):
+            a, n = int(m.joints[j].idx_q), int(m.joints[j].nq)
+            if n == 1 and np.isfinite(lo[a]) and np.isfinite(hi[a]):
+                Q[:, a] = rng.uniform(lo[a], hi[a], WARM_UP)
+        everything = np.arange(len(self._order), dtype=np.int64)
+        for _ in range(3):
+            status, flag = self._run(Q, self._active(everything))
+            self._learn(flag[(status == 1) | (status == 2)])
+
+    def _active(self, tests: np.ndarray) -> np.ndarray:
+        on = np.zeros(len(self._order), dtype=bool)
+        on[tests] = True
+        return self._order[on[self._order]]
+
+    def _learn(self, flagged_tests: np.ndarray) -> None:
+        if len(flagged_tests):
+            self._counts += np.bincount(flagged_tests, minlength=len(self._counts))
+            self._order = np.argsort(-self._counts, kind="stable").astype(np.int64)
+
+    def _run(self, Q: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One kernel pass over ``Q`` with the tests ``order``, deferred rows left at 3."""
+        status = np.zeros(len(Q), dtype=np.int64)
+        flag = np.full(len(Q), -1, dtype=np.int64)
+        K.check_rows(np.ascontiguousarray(Q.T, dtype=float), 0, *self._plan, self._joints_all,
+                     self._joints_all, *self._args, order, status, flag, self._items_i,
+                     self._items_f, self._row_items)
+        return status, flag
+
+    def evaluate(self, Q: np.ndarray, links: np.ndarray, pairs: np.ndarray,
+                 joint_moves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(maybe, touching)`` of ``Q`` for the world ``links`` and self ``pairs`` (as
+        :meth:`SphereCollisionChecker._evaluate`): tests whose links do not move within the
+        batch are run once, on its first row."""
+        c = self.checker
+        tests_l = np.asarray(links, dtype=np.int64)
+        tests_p = np.asarray(pairs, dtype=np.int64)
+        link_moves = (c._link_supp[tests_l] & joint_moves).any(axis=1)
+        pair_moves = (c._pair_only[tests_p] & joint_moves).any(axis=1)
+        jmov = (self._supports & joint_moves).any(axis=1)
+        moving = np.concatenate([tests_l[link_moves], self.L + tests_p[pair_moves]])
+        still = np.concatenate([tests_l[~link_moves], self.L + tests_p[~pair_moves]])
+        N = len(Q)
+        if len(still) and N > 1:
+            s, _ = self._evaluate_rows(Q[:1], self._active(still), jmov)
+            if s[0]:
+                return np.ones(N, dtype=bool), np.full(N, s[0] == 2)
+        else:
+            moving = np.concatenate([moving, still])
+        s, _ = self._evaluate_rows(Q, self._active(moving), jmov)
+        return s > 0, s == 2
+
+    def _evaluate_rows(self, Q: np.ndarray, order: np.ndarray,
+                       jmov: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per row 0 free, 1 flagged by spheres, 2 by own shapes (deferred items settled);
+        ``jmov``: the joints whose placement varies within ``Q``."""
+        N = len(Q)
+        status = np.zeros(N, dtype=np.int64)
+        flag = np.full(N, -1, dtype=np.int64)
+        Qt = np.ascontiguousarray(Q.T, dtype=float)
+        moving = self._joints_all[jmov[1:]]
+        row = 0
+        while row < N:
+            row, n = K.check_rows(Qt, row, *self._plan, self._joints_all, moving, *self._args,
+                                  order, status, flag, self._items_i, self._items_f,
+                                  self._row_items)
+            self._settle(status, flag, n)
+        self._learn(flag[status > 0])
+        return status, flag
+
+    def _settle(self, status: np.ndarray, flag: np.ndarray, n: int) -> None:
+        """Settle the deferred rows with coal: a row collides at its first colliding item."""
+        c = self.checker
+        items, F = self._items_i[:n], self._items_f[:n]
+        req, res = c._coal_req, c._coal_res
+        i = 0
+        while i < n:
+            row = int(items[i, 0])
+            hit = False
+            while i < n and items[i, 0] == row:
+                if not hit and self._collides(items[i], F[i], req, res):
+                    hit = True
+                    flag[row] = items[i, 1]
+                i += 1
+            status[row] = 2 if hit else 0
+
+    def _collides(self, item: np.ndarray, f: np.ndarray, req: Any, res: Any) -> bool:
+        Ra, pa = f[:9].reshape(3, 3), f[9:12]
+        c = self.checker
+        if item[2] < 0:  # the link's geometries against the world's octree
+            for g in range(int(self._lg0[item[1]]), int(self._lg1[item[1]])):
+                geom, R, p = self._coal_geoms[g]
+                res.clear()
+                T = coal.Transform3s(Ra @ R, Ra @ p + pa)
+                if coal.collide(geom, T, c._octree, c._octree_tf, req, res) > 0:
+                    return True
+            return False
+        Rb, pb = f[12:21].reshape(3, 3), f[21:24]
+        ga, Rga, pga = self._coal_geoms[int(item[2])]
+        gb, Rgb, pgb = self._coal_geoms[int(item[3])]
+        res.clear()
+        Ta = coal.Transform3s(Ra @ Rga, Ra @ pga + pa)
+        Tb = coal.Transform3s(Rb @ Rgb, Rb @ pgb + pb)
+        return coal.collide(ga, Ta, gb, Tb, req, res) > 0
