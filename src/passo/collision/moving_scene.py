@@ -31,6 +31,7 @@ import coal
 import numpy as np
 
 from passo.collision import _convex_kernels as kern
+from passo.collision._gjk import AMBIGUOUS, APART, COLLIDE
 from passo.errors import InvalidArgument
 
 # coal 3.0.3's DynamicAABBTreeArrayCollisionManager missed colliding pairs among 1,000 moving
@@ -161,22 +162,23 @@ class MovingObjectsScene:
     # --- the coherent method --------------------------------------------------------------
 
     def _coherent(self, R: np.ndarray, p: np.ndarray) -> None:
-        ok, codes, status, ns, idx = kern.scene_frame(
+        ok, codes, status, ns, idx, support_calls = kern.scene_frame(
             R, p, self._V, self._nV, self.radius, self._convex, self._cell, TOL_ABS, TOL_REL,
-            self._order, self._codes, self._ns, self._idx, kern.FACES)
+            self._order, self._codes, self._ns, self._idx)
         if not ok:
             raise InvalidArgument("object poses hold NaN or infinite values")
         self.R, self.p = R, p
         self._codes, self._ns, self._idx = codes, ns, idx
-        ambiguous = np.flatnonzero(status == kern.AMBIGUOUS)
+        ambiguous = np.flatnonzero(status == AMBIGUOUS)
         for k in ambiguous.tolist():
             a, b = divmod(int(codes[k]), self.n)
             hit = coal.collide(self.shapes[a], coal.Transform3s(R[a], p[a]),
                                self.shapes[b], coal.Transform3s(R[b], p[b]),
                                self._req, coal.CollisionResult())
-            status[k] = kern.COLLIDE if hit else kern.APART
-        self.stats = {"candidates": len(codes), "coal_calls": len(ambiguous)}
-        hit_codes = codes[status == kern.COLLIDE]
+            status[k] = COLLIDE if hit else APART
+        self.stats = {"candidates": len(codes), "coal_calls": len(ambiguous),
+                      "support_calls": int(support_calls)}
+        hit_codes = codes[status == COLLIDE]
         self._pairs = np.column_stack(np.divmod(hit_codes, self.n))
 
 
@@ -195,7 +197,7 @@ def _warm_up() -> None:
         p = np.array([[0.0, 0.0, 0.0], [2.0 + gap, 0.1, 0.2]])
         kern.scene_frame(R, p, V, np.array([8, 8]), np.full(2, np.sqrt(3.0)), np.array([True, True]),
                          2.0 * np.sqrt(3.0), TOL_ABS, TOL_REL, np.arange(2), np.zeros(0, dtype=np.int64),
-                         np.zeros(0, dtype=np.int64), np.zeros((0, 8), dtype=np.int64), kern.FACES)
+                         np.zeros(0, dtype=np.int64), np.zeros((0, 8), dtype=np.int64))
     _WARM = True
 
 
