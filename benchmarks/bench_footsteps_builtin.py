@@ -50,8 +50,9 @@ def run(fm, spec, start, goal, params):
     first = (sols[0].time_s, cpu[0]) if sols else (float("inf"), float("inf"))
     within_1s = [s.epsilon for s, c in zip(sols, cpu) if c <= 1.0]
     eps1 = next((c for s, c in zip(sols, cpu) if s.epsilon <= 1.0), float("inf"))
+    eps1_wall = next((s.time_s for s in sols if s.epsilon <= 1.0), float("inf"))
     rate = plan.expansions / max(c_total, 1e-9)
-    return first, min(within_1s, default=float("inf")), eps1, rate, plan
+    return first, min(within_1s, default=float("inf")), eps1, rate, plan, eps1_wall
 
 
 def main() -> None:
@@ -71,7 +72,10 @@ def bench_robot(fm, spec, name, start, goal) -> None:
     print(f"room floor map {fm.shape[1]}×{fm.shape[0]} cells at 0.02 m; {robot_name}; {start} → {goal}")
     rows = {}
     for label, params in (
-        ("passo (anchor config defaults)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
+        ("passo (anchor config defaults: heuristic path_cost)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="path_cost")),
+        ("passo, heading lattice bound (heuristic heading_lattice, admissible)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="heading_lattice")),
         ("passo, stance-centre bound (heuristic stance_path)",
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_path")),
         ("passo, stance + heading bound (heuristic stance_heading)",
@@ -87,15 +91,19 @@ def bench_robot(fm, spec, name, start, goal) -> None:
         eps_1s = statistics.median(r[1] for r in res)
         eps1 = statistics.median(r[2] for r in res)
         rate = statistics.median(r[3] for r in res)
+        rate_wall = statistics.median(r[4].expansions / max(r[4].planning_time_s, 1e-9) for r in res)
+        eps1_wall = statistics.median(r[5] for r in res)
         p = res[-1][4]
         rows[label] = first_cpu
         print(f"{label}: first solution {first * 1e3:.1f} ms wall / {first_cpu * 1e3:.1f} ms CPU, "
-              f"smallest ε within 1 s CPU {eps_1s:g}, ε = 1 at {eps1:.2f} s CPU, "
-              f"{rate:,.0f} expansions per CPU second, final: {p.status} ε {p.epsilon:g} "
+              f"smallest ε within 1 s CPU {eps_1s:g}, ε = 1 at {eps1:.2f} s CPU / {eps1_wall:.2f} s wall, "
+              f"{rate:,.0f} expansions per CPU second ({rate_wall:,.0f} per wall second), final: {p.status} ε {p.epsilon:g} "
               f"cost {p.cost:.3f} ({p.steps} steps, {p.expansions} expansions)")
-    first = rows["passo (anchor config defaults)"]
-    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {first * 1e3:.1f} ms CPU "
-          f"(ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
+    first = rows["passo (anchor config defaults: heuristic path_cost)"]
+    new = rows["passo, heading lattice bound (heuristic heading_lattice, admissible)"]
+    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {new * 1e3:.1f} ms CPU with the default "
+          f"heading_lattice (ratio {new / FIRST_TARGET_S:.2f}), {first * 1e3:.1f} ms CPU with the anchor's "
+          f"path_cost (ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
     print(f"ratio first solution / anchor default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.4f}; "
           f"vs anchor code defaults (same run): "
           + (f"{first / rows['anchor code defaults (euclidean, ε₀=3)']:.2f}"

@@ -40,7 +40,7 @@ def test_factor_beats_the_sole_centre_bound(tiny_map, nao, nao_set, small_params
     assert alpha > 1.5 * (1 + small_params.step_cost / planner.table.max_step)
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading", "heading_lattice"])
 def test_admissible_at_every_state(kind, nao, nao_set, small_params, exact_to_start):
     # backward search: h estimates the cost to the start stance, the exact one is known
     name, fm, exact_of = exact_to_start
@@ -54,16 +54,17 @@ def test_admissible_at_every_state(kind, nao, nao_set, small_params, exact_to_st
     if name != "box":
         return  # the thin wall checks admissibility only; tightness is compared on the box
     # and tighter than the sole-centre bound of the same kind
-    weak = {"stance": "euclidean_step", "stance_path": "path_cost", "stance_heading": "stance_path"}[kind]
+    weak = {"stance": "euclidean_step", "stance_path": "path_cost", "stance_heading": "stance_path",
+            "heading_lattice": "stance_path"}[kind]
     ref = FootstepPlanner(fm, nao, replace(params, heuristic=weak), footstep_set=nao_set)
     h_weak = np.array(ref.build(START, GOAL).heuristic_of(ids))
-    if kind == "stance_heading":  # never below the stance bound, strictly above somewhere
+    if kind in ("stance_heading", "heading_lattice"):  # never below the stance bound, strictly above somewhere
         assert np.all(h >= h_weak - 1e-12) and float(np.mean(h)) > 1.02 * float(np.mean(h_weak))
     else:
         assert float(np.mean(h)) > 1.2 * float(np.mean(h_weak))
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading", "heading_lattice"])
 @pytest.mark.parametrize("forward", [True, False])
 def test_consistent_on_sampled_edges(kind, forward, tiny_map, nao, nao_set, small_params):
     """``stance`` is consistent by construction. ``stance_path`` interpolates a grid Dijkstra,
@@ -88,7 +89,7 @@ def test_consistent_on_sampled_edges(kind, forward, tiny_map, nao, nao_set, smal
     assert checked > 2000
 
 
-@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading"])
+@pytest.mark.parametrize("kind", ["stance", "stance_path", "stance_heading", "heading_lattice"])
 def test_eps_one_is_the_dijkstra_optimum(kind, tiny_map, nao, nao_set, small_params, reference_dijkstra):
     params = replace(small_params, heuristic=kind, initial_epsilon=1.0, forward_search=False)
     planner = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)

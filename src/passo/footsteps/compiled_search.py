@@ -37,13 +37,27 @@ class CompiledTree:
     n_states: int
 
 
+# One 64-byte record per slot (and 32 bytes per heap entry): the kernels take the fields as
+# strided 1-D views, so that a state's key, g, h, back pointer and flags share a cache line.
+_SLOT = np.dtype({"names": ["key", "g", "h", "bp", "flags", "closed"],
+                  "formats": ["<i8", "<f8", "<f8", "<i8", "u1", "<i8"],
+                  "offsets": [0, 8, 16, 24, 32, 40], "itemsize": 64})
+_ENTRY = np.dtype({"names": ["f", "h", "g", "s"], "formats": ["<f8", "<f8", "<f8", "<i8"]})
+
+
 def _new_table(cap: int) -> tuple[np.ndarray, ...]:
-    return (np.full(cap, -1, dtype=np.int64), np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64),
-            np.zeros(cap, dtype=np.uint8), np.zeros(cap, dtype=np.int64))
+    rec = np.zeros(cap, dtype=_SLOT)
+    rec["key"] = -1
+    return tuple(rec[name] for name in _SLOT.names)
 
 
-def _new_heap(cap: int) -> tuple[np.ndarray, ...]:
-    return (np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap, dtype=np.int64))
+def _new_heap(cap: int, old: tuple[np.ndarray, ...] | None = None, n: int = 0) -> tuple[np.ndarray, ...]:
+    rec = np.zeros(cap, dtype=_ENTRY)
+    views = tuple(rec[name] for name in _ENTRY.names)
+    if old is not None:
+        for v, o in zip(views, old):
+            v[:n] = o[:n]
+    return views
 
 
 def pack_graph(graph: Any) -> tuple[Any, ...]:
@@ -147,8 +161,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                 K.rehash(tab, new)
                 tab = new
             elif code == K.GROW_HEAP:
-                n = 2 * len(heap[0])
-                heap = tuple(np.concatenate([a, np.zeros(n - len(a), a.dtype)]) for a in heap)
+                heap = _new_heap(2 * len(heap[0]), heap, int(ctr[K.C_HEAP]))
             elif code == K.GROW_INCONS:
                 incons = np.concatenate([incons, np.zeros(len(incons), np.int64)])
         gt = g_target()
@@ -168,8 +181,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
         if ctr[K.C_HEAP] + ctr[K.C_INCONS] > len(heap[0]):
-            n = int(ctr[K.C_HEAP] + ctr[K.C_INCONS])
-            heap = tuple(np.concatenate([a, np.zeros(n - len(a), a.dtype)]) for a in heap)
+            heap = _new_heap(int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1024, heap, int(ctr[K.C_HEAP]))
         K.rekey(tab, heap, ctr, incons, eps, False, h_root, N, H)
     tree = CompiledTree(tab, heap, ctr, incons, stamp, N)
     exp = int(ctr[K.C_EXP])
@@ -197,7 +209,7 @@ def warm_up() -> None:
     occ[:, 24:26] = True
     occ[12:18, 24:26] = False
     fm = FloorMap.from_occupancy(occ, 0.02, (0.0, 0.0))
-    for kind in ("path_cost", "stance_heading"):
+    for kind in ("path_cost", "heading_lattice"):
         pl = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(
             cell_size=0.02, num_angle_bins=16, heuristic=kind, initial_epsilon=2.0, epsilon_decrease=1.0,
             time_limit=5.0))

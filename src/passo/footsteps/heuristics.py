@@ -58,8 +58,9 @@ from scipy.sparse.csgraph import dijkstra
 
 from passo.errors import UnknownName
 
-HEURISTICS = ("euclidean", "euclidean_step", "path_cost", "stance", "stance_path", "stance_heading")
-STANCE_HEURISTICS = ("stance", "stance_path", "stance_heading")  # the stance-centre bound (see stance_factor)
+HEURISTICS = ("euclidean", "euclidean_step", "path_cost", "stance", "stance_path", "stance_heading",
+              "heading_lattice")
+STANCE_HEURISTICS = ("stance", "stance_path", "stance_heading", "heading_lattice")  # the stance-centre bound (see stance_factor)
 
 
 def _pair_slices(d: int, n: int) -> tuple[slice, slice]:
@@ -153,11 +154,12 @@ class Heuristic:
         if stance is not None:
             self.factor = float(stance[0])
         self.grid: NDArray[np.float64] | None = None
-        self.abstract: Any = None  # an optional heading-aware table (see passo.footsteps.heading_table)
+        # "heading_lattice": the HeadingLattice bound (passo.footsteps.heading_lattice), set by the planner
+        self.abstract: Any = None
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
-        if kind in ("path_cost", "stance_path", "stance_heading"):
+        if kind in ("path_cost", "stance_path", "stance_heading", "heading_lattice"):
             self._dijkstra(floor_map, inradius, cell, root)
 
     def covers(self, xy: Any) -> bool:
@@ -356,6 +358,8 @@ class Heuristic:
                 e = np.maximum(e, a * d + be * dth - kap)
         if self._turn is not None:
             e = np.maximum(e, self._turn[b])
+        if self.abstract is not None:
+            e = np.maximum(e, self.abstract.at(x, y, k))
         return e
 
     def kernel_pack(self) -> tuple[Any, ...]:
@@ -372,7 +376,7 @@ class Heuristic:
         elif has_grid:
             assert self.grid is not None
             pad = 2
-            H, Wg = self.grid.shape
+            _H, Wg = self.grid.shape
             gp = np.where(np.isfinite(self.grid), self.grid, -1e9)
             gp = np.where(gp > -1e9, gp, ndimage.grey_dilation(gp, size=3)) - 0.5 * self.cell * math.sqrt(2)
             G, W = np.pad(gp, pad, mode="edge").ravel(), Wg + 2 * pad
@@ -388,7 +392,7 @@ class Heuristic:
         dth = np.ascontiguousarray(getattr(self, "_dth", np.zeros(B)), f64) if len(ha) else np.zeros(B)
         turn = np.zeros(B) if self._turn is None else np.ascontiguousarray(self._turn, f64)
         ab = self.abstract
-        abs_pack = (np.zeros(2), 1, 1, 1, 1, False) if ab is None else ab.kernel_pack()
+        abs_pack = (np.zeros(1), np.zeros(1), np.zeros(1), 0.0, 0.0, 0.0, False) if ab is None else ab.kernel_pack()
         return (np.ascontiguousarray(self._lx, f64), np.ascontiguousarray(self._ly, f64), sx, sy,
                 float(self._m[0]), float(self._m[1]), float(self._rho), float(self.factor), float(self.offset),
                 bool(has_grid), np.ascontiguousarray(G, f64), int(W), np.ascontiguousarray(FX, f64),
@@ -407,8 +411,11 @@ class Heuristic:
         """
         if self._sx is None or not len(ix):
             return
-        d = self._distance(*self._stance_points(np.asarray(ix), np.asarray(iy), b, side))
+        mx, my = self._stance_points(np.asarray(ix), np.asarray(iy), b, side)
+        d = self._distance(mx, my)
         cost = np.asarray(cost, float)
+        if self.abstract is not None:
+            self.abstract.calibrate(mx, my, 2 * np.asarray(b) + np.asarray(side), cost, self._m)
         self.offset = max(0.0, float(np.max(d * self.factor - cost)) + 1e-12)
         if self.heading:
             dth = self._dth[np.asarray(b)]

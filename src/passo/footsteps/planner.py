@@ -4,8 +4,11 @@ Hornung, Dornbush, Likhachev & Bennewitz (2012), "Anytime search-based footstep 
 suboptimality bounds": ARA* on a lattice of footholds with a footstep set, sole collision
 checks on a distance map (Sprunk et al.'s recursive split), and heuristics from the Euclidean
 distance or a 2D path. Defaults are the anchor's (``footstep_planner``'s planning_params:
-backward search, ε₀ = 8, 7 s, path-cost heuristic, recursive check, 0.01 m cells, 64 angle
-bins, step cost 0.05).
+backward search, ε₀ = 8, 7 s, recursive check, 0.01 m cells, 64 angle bins, step cost 0.05)
+except the heuristic: ``"heading_lattice"`` (admissible, so ARA*'s ε bounds hold) instead of
+the anchor's ``"path_cost"`` (still selectable). 2D searches run in the compiled kernel
+(:mod:`~passo.footsteps.compiled_search`), 3D ones in the Python loop of
+:mod:`~passo.footsteps.ara_star`.
 
 Replanning (:meth:`FootstepPlanner.replan`) keeps the lattice, the step tables and the
 sole-check cache; when only the search's target stance moved (the start under the default
@@ -37,6 +40,7 @@ from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
 from passo.footsteps.footstep_set import FootstepSet, footstep_set_from_limits
 from passo.footsteps.heading_bound import heading_factors
+from passo.footsteps.heading_lattice import HeadingLattice, relaxed_edges
 from passo.footsteps.heuristics import (
     HEURISTICS,
     STANCE_HEURISTICS,
@@ -57,8 +61,10 @@ class FootstepPlannerParams:
         cell_size: Lattice cell [m].
         num_angle_bins: Heading bins.
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
-        heuristic: ``"euclidean"``, ``"euclidean_step"``, ``"path_cost"``, ``"stance"``,
-            ``"stance_path"`` or ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
+        heuristic: ``"heading_lattice"`` (default: the stance-centre bound on the 2D path raised by
+            the heading-lattice bound, :mod:`~passo.footsteps.heading_lattice`), ``"euclidean"``,
+            ``"euclidean_step"``, ``"path_cost"`` (the anchor's), ``"stance"``, ``"stance_path"`` or
+            ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
@@ -76,7 +82,7 @@ class FootstepPlannerParams:
     cell_size: float = 0.01
     num_angle_bins: int = 64
     collision_check: str = "recursive"
-    heuristic: str = "path_cost"
+    heuristic: str = "heading_lattice"
     heuristic_cell: float | None = None
     step_cost: float = 0.05
     turn_cost: float = 0.0
@@ -213,6 +219,9 @@ class FootstepPlanner:
                           root=root_xy, target_yaw=targets[0][2],
                           max_turn=max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0,
                           min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)
+            if p.heuristic == "heading_lattice" and self.spec.has_yaw:  # without turns it adds nothing
+                assert stance is not None
+                h.abstract = HeadingLattice(relaxed_edges(self.table, p.forward_search, stance[1]), stance[0])
             self._heuristic_cache = {key: h}
         return h
 

@@ -192,7 +192,7 @@ def sole_free(x, y, yaw, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, stac
 def heuristic(ix, iy, b, side, H):
     """``h`` of a lattice state (:meth:`Heuristic.at_cells`, from :meth:`Heuristic.kernel_pack`)."""
     (lx, ly, sx, sy, mx0, my0, rho, factor, offset, has_grid, G, W, FX, FY, SXc, SYc,
-     ha, hb, hk, dth, turn, has_turn, abs_h, abs_k, abs_nx, abs_div, abs_bins, has_abs) = H
+     ha, hb, hk, dth, turn, has_turn, dir_ux, dir_uy, dir_L, dir_alpha, dir_rx, dir_ry, has_dir) = H
     k = 2 * b + side
     x = lx[ix] + sx[k]
     y = ly[iy] + sy[k]
@@ -218,10 +218,14 @@ def heuristic(ix, iy, b, side, H):
             out = v
     if has_turn and turn[b] > out:
         out = turn[b]
-    if has_abs:
-        v = abs_h[(((iy // abs_k) * abs_nx + ix // abs_k) * abs_bins + b // abs_div) * 2 + side]
-        if v > out:
-            out = v
+    if has_dir:  # passo.footsteps.heading_lattice: max_j α·u_j·(m - m*) + L_j(b, side)
+        nn = len(dir_L) // len(dir_ux)
+        px = x - dir_rx
+        py = y - dir_ry
+        for j in range(len(dir_ux)):
+            v = dir_alpha * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k]
+            if v > out:
+                out = v
     return out
 
 
@@ -242,7 +246,7 @@ def _link_cost(link_ids, link_cost, s):
 
 @numba.njit(cache=True)
 def _relax(tab, heap, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
-    keys, g, h, bp, flags, closed = tab
+    _keys, g, h, bp, flags, closed = tab
     j = insert(tab, ctr, ns_id)
     if ng < g[j]:
         g[j] = ng
@@ -265,7 +269,7 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
     (nx, ny, B, forward, N, tstart, tdix, tdiy, tnb, tcost, tdid, Dflat, myw, mxc, t_free, t_maybe,
      xs, ys, astep, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, root_ids, root_cost,
      link_ids, link_cost, max_succ) = Gr
-    keys, g, h, bp, flags, closed = tab
+    keys, g, _h, _bp, flags, closed = tab
     stack = np.empty(64, dtype=np.int64)
     root, target = N, N + 1
     n_exp = 0
@@ -348,7 +352,7 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
 
     ``recompute``: evaluate ``h`` anew (after the search target moved), the root's being ``h_root``.
     """
-    keys, g, h, bp, flags, closed = tab
+    keys, g, h, _bp, flags, _closed = tab
     hf, hh, hg, hs = heap
     n_old = ctr[C_HEAP]
     ids = np.empty(n_old + ctr[C_INCONS], dtype=np.int64)
@@ -394,7 +398,7 @@ def _h_of_id(s, H):
 @numba.njit(cache=True)
 def relink_target(tab, ctr, link_ids, link_cost, target):
     """After the target moved: ``g(target)`` from the states already reached that link to it."""
-    keys, g, h, bp, flags, closed = tab
+    keys, g, _h, bp, _flags, _closed = tab
     t = insert(tab, ctr, target)
     g[t] = math.inf
     bp[t] = -1
@@ -408,7 +412,7 @@ def relink_target(tab, ctr, link_ids, link_cost, target):
 @numba.njit(cache=True)
 def trace(tab, root, target):
     """State ids from the root to the target along the back pointers."""
-    keys, g, h, bp, flags, closed = tab
+    keys, _g, _h, bp, _flags, _closed = tab
     out = [target]
     s = target
     while s != root:

@@ -1,0 +1,57 @@
+"""The compiled ARA* (passo.footsteps.search_kernel) against the Python loop of ara_star on the
+same footstep graphs: the same solutions (ε, cost, expansions), paths, statuses, resumption."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from passo.footsteps import FootstepPlanner
+
+START, GOAL = (0.16, 0.30, 0.0), (0.66, 0.26, 0.6)
+BOX = ((0.36, 0.18, 0.44, 0.40),)
+
+
+@pytest.fixture(scope="module")
+def tiny_map(map_factory):
+    return map_factory(0.84, 0.56, 0.02, BOX)
+
+
+def _both(fm, nao, nao_set, params, start=START, goal=GOAL):
+    out = []
+    for compiled in (True, False):
+        planner = FootstepPlanner(fm, nao, params, footstep_set=nao_set)
+        planner.compiled = compiled
+        out.append((planner, planner.plan(start, goal)))
+    return out
+
+
+@pytest.mark.parametrize("kind,forward", [("heading_lattice", False), ("path_cost", True),
+                                          ("stance_heading", False), ("euclidean", True)])
+def test_same_solutions_as_the_python_loop(kind, forward, tiny_map, nao, nao_set, small_params):
+    params = replace(small_params, heuristic=kind, forward_search=forward, initial_epsilon=3.0,
+                     epsilon_decrease=0.5, collision_check="recursive")
+    (_, a), (_, b) = _both(tiny_map, nao, nao_set, params)
+    assert a.status == b.status == "exact"
+    key = [(s.epsilon, round(s.cost, 9), s.expansions) for s in a.solutions]
+    assert key == [(s.epsilon, round(s.cost, 9), s.expansions) for s in b.solutions]
+    assert [f.to_dict() for f in a.footsteps] == [f.to_dict() for f in b.footsteps]
+
+
+def test_infeasible_and_timeout_like_the_python_loop(map_factory, nao, nao_set, small_params):
+    wall = map_factory(0.84, 0.56, 0.02, ((0.40, 0.0, 0.46, 0.56),))
+    (_, a), (_, b) = _both(wall, nao, nao_set, small_params)
+    assert a.status == b.status == "infeasible" and a.expansions == b.expansions
+
+
+def test_resumed_search_like_the_python_loop(tiny_map, nao, nao_set, small_params):
+    params = replace(small_params, heuristic="heading_lattice", forward_search=False, initial_epsilon=1.0)
+    res = []
+    for planner, _ in _both(tiny_map, nao, nao_set, params):
+        again = planner.replan(start_pose=(0.2, 0.32, 0.1))
+        assert planner.last_resumed
+        res.append(again)
+    a, b = res
+    assert a.status == b.status == "exact"
+    assert a.cost == pytest.approx(b.cost, rel=1e-12) and a.expansions == b.expansions
