@@ -4,6 +4,7 @@ tighter than the stance bound where headings differ; ε = 1 with it is the Dijks
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 
 import numpy as np
@@ -28,7 +29,7 @@ def test_reduced_costs_are_non_negative_and_exact(forward, tiny_map, nao, nao_se
     alpha, w = stance_factor(table, nao.separation)
     edges = relaxed_edges(table, forward, w)
     hl = HeadingLattice(edges, alpha, n_dirs=12)
-    src, dst, dmx, dmy, cost = edges
+    src, _dst, dmx, dmy, cost = edges
     assert len(src) == sum(len(t[3]) for t in table.forward)  # one relaxed edge per lattice step
     raw = cost[None] + alpha * (hl.ux[:, None] * dmx + hl.uy[:, None] * dmy)
     assert raw.min() >= -1e-9
@@ -93,5 +94,5 @@ def test_eps_one_and_anytime_bound(forward, tiny_map, nao, nao_set, small_params
     assert plan.status == "exact" and plan.epsilon == 1.0
     assert plan.cost == pytest.approx(opt, rel=1e-9)
     costs = [s.cost for s in plan.solutions]
-    assert all(b <= a + 1e-12 for a, b in zip(costs, costs[1:]))
+    assert all(b <= a + 1e-12 for a, b in itertools.pairwise(costs))
     assert all(s.cost <= s.epsilon * opt + 1e-9 for s in plan.solutions)
