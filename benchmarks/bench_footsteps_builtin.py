@@ -2,9 +2,11 @@
 
 The built-in ``room`` (a partition with a 0.45 m doorway, a table, boxes) from
 :func:`passo.world.load_world`, its floor map at 0.02 m, the built-in ``passo-mini`` robot, the
-world's demo route (through the doorway). Planner: passo's defaults, which are the anchor's
-(Hornung's ``footstep_planner`` planning_params.yaml: ARA*, ε₀ = 8, backward search, path-cost
-heuristic, recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget). Measured: time of
+world's demo route (through the doorway). Planner: the anchor's configuration (Hornung's
+``footstep_planner`` planning_params.yaml: ARA*, ε₀ = 8, backward search, path-cost heuristic,
+recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget), and passo's defaults, which
+are the same except the heuristic (``heading_lattice``, admissible: see
+:mod:`passo.footsteps.heading_lattice`). Measured: time of
 the first solution (heuristic set-up included), the smallest ε reached within 1 s and the
 time at which ε = 1 is reached (if it is, within the 7 s budget), expansions per second.
 Also in the same run: passo's stance-centre bounds (heuristics ``stance_path``, the
