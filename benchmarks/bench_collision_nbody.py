@@ -7,9 +7,12 @@ a unit box, moving and tumbling with bounces off the walls. The scene's pairs ar
 a brute-force all-pairs coal check on every frame of a verification run (bounding-sphere
 culled: exact) and on a few frames without culling (all 499,500 pairs), then timed.
 
-Figures printed: frames/s of ``MovingObjectsScene`` (method "coherent") against the target
-(1,000 frames/s), the 1995 figure (20 frames/s) and coal's broad-phase managers measured in the
-same run (the anchor: coal does broad and narrow phase in C++, objects moved from Python).
+Figures printed: frames/s of ``MovingObjectsScene`` (method "coherent", wall and CPU time; the
+poses are computed before the timed loop) against the target (1,000 frames/s), the 1995 figure
+(20 frames/s) and coal's broad-phase managers measured in the same run (the anchor: coal does
+broad and narrow phase in C++, objects moved from Python). Every 20th of the timed frames is
+checked against brute force afterwards too. ``--n``, ``--speed``, ``--spin`` and ``--density``
+change the set-up.
 """
 
 from __future__ import annotations
@@ -93,47 +96,64 @@ class _ManagerScene:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=1000)
-    ap.add_argument("--frames", type=int, default=500)
+    ap.add_argument("--frames", type=int, default=1000)
     ap.add_argument("--verify-frames", type=int, default=40)
+    ap.add_argument("--full-frames", type=int, default=2,
+                    help="verification frames checked on all n(n-1)/2 pairs (the rest culled)")
+    ap.add_argument("--speed", type=float, default=0.08,
+                    help="velocity per frame, in bounding radii (per axis, standard deviation)")
+    ap.add_argument("--spin", type=float, default=0.03, help="rotation per frame [rad] (per axis)")
+    ap.add_argument("--density", type=float, default=0.05, help="fraction of the box filled")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
-    shapes, scale = make_scene(args.n, 0.05, rng)
+    shapes, scale = make_scene(args.n, args.density, rng)
     faces = int(np.mean([s.num_normals_and_offsets for s in shapes]))
     fill = sum(s.computeVolume() for s in shapes)
-    speed, spin = 0.08 * scale, 0.03
+    speed, spin = args.speed * scale, args.spin
     print(f"{args.n} polytopes, {faces} faces each on average, filling {100 * fill:.2f} % of the box "
           f"(bounding radius {scale:.4f} m); per frame each moves ~{speed * np.sqrt(3):.4f} m and "
           f"turns ~{spin * np.sqrt(3):.3f} rad")
 
     # verification: every frame against the brute-force all-pairs answer
-    scene = MovingObjectsScene(shapes)
+    t0 = time.perf_counter()
+    scene = MovingObjectsScene(shapes)  # compiles (or loads numba's cache): not timed below
+    print(f"scene built in {time.perf_counter() - t0:.1f} s (kernel compilation or cache load)")
     frames = motion(args.n, np.random.default_rng(args.seed + 1), speed, spin)
     total = 0
     for f in range(args.verify_frames):
         R, p = next(frames)
         scene.update(R, p)
-        want = brute_force_pairs(shapes, R, p, cull=f >= 2)  # frames 0, 1: all 499,500 pairs
+        want = brute_force_pairs(shapes, R, p, cull=f >= args.full_frames)
         assert np.array_equal(scene.colliding_pairs(), want), f"frame {f}: pairs differ"
         total += len(want)
-    print(f"verified {args.verify_frames} frames against brute force (2 of them on all "
-          f"{args.n * (args.n - 1) // 2} pairs): equal; {total / args.verify_frames:.0f} colliding "
-          "pairs per frame")
+    print(f"verified {args.verify_frames} frames against brute force ({args.full_frames} of them on all "
+          f"{args.n * (args.n - 1) // 2} pairs): equal; {total / max(args.verify_frames, 1):.0f} "
+          "colliding pairs per frame")
 
-    # timing: the coherent scene
-    t0 = time.perf_counter()
-    calls = 0
-    for _ in range(args.frames):
-        R, p = next(frames)
+    # timing: the coherent scene on precomputed poses (the motion itself is not the scene's work)
+    seq = [next(frames) for _ in range(args.frames)]
+    got = []
+    calls = candidates = supports = 0
+    t0, c0 = time.perf_counter(), time.process_time()
+    for R, p in seq:
         scene.update(R, p)
+        got.append(scene.colliding_pairs())
         calls += scene.stats["coal_calls"]
-    fps = args.frames / (time.perf_counter() - t0)
-    print(f"coherent: {fps:.0f} frames/s ({calls / args.frames:.0f} pairs per frame left to coal)")
+        candidates += scene.stats["candidates"]
+        supports += scene.stats["support_calls"]
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    fps, cpu_fps = args.frames / wall, args.frames / cpu
+    checked = list(range(0, args.frames, max(1, args.frames // 20)))
+    for f in checked:
+        assert np.array_equal(got[f], brute_force_pairs(shapes, *seq[f])), f"timed frame {f}: pairs differ"
+    print(f"coherent: {fps:.0f} frames/s wall, {cpu_fps:.0f} frames/s CPU ({1e6 / cpu_fps:.0f} us CPU "
+          f"a frame); {candidates / args.frames:.0f} candidate pairs, {calls / args.frames:.2f} left to "
+          f"coal, {supports / max(candidates, 1):.2f} support calls a pair; {len(checked)} of the "
+          "timed frames checked against brute force afterwards: equal")
 
-    # anchor: coal's managers, same motion, a shorter run each, checked against the scene
+    # anchor: coal's managers, same motion, a shorter run each, checked against brute force
     best = 0.0
-    import coal as _coal
-
     # coal's SaP manager is left out: with every object moving its frame time grows steeply
     # (measured: 100 objects 16 ms, 200: 0.22 s, 400: 5.4 s a frame); 1,000 did not finish a frame
     # in minutes.
@@ -141,24 +161,24 @@ def main() -> None:
         if method in METHODS:
             mgr = MovingObjectsScene(shapes, method=method)
         else:  # not offered by the scene (it misses pairs): measured here for the record
-            mgr = _ManagerScene(shapes, getattr(_coal, method + "CollisionManager")())
+            mgr = _ManagerScene(shapes, getattr(coal, method + "CollisionManager")())
         nf = 20
-        seq = [next(frames) for _ in range(nf)]
-        t0 = time.perf_counter()
-        for R, p in seq:
+        mseq = [next(frames) for _ in range(nf)]
+        t0, c0 = time.perf_counter(), time.process_time()
+        for R, p in mseq:
             mgr.update(R, p)
-        mfps = nf / (time.perf_counter() - t0)
-        want = brute_force_pairs(shapes, *seq[-1])
-        got = {tuple(x) for x in mgr.colliding_pairs().tolist()}
+        mfps, mcpu = nf / (time.perf_counter() - t0), nf / (time.process_time() - c0)
+        want = brute_force_pairs(shapes, *mseq[-1])
+        mine = {tuple(x) for x in mgr.colliding_pairs().tolist()}
         truth = {tuple(x) for x in want.tolist()}
-        note = "pairs equal brute force" if got == truth else (
-            f"WRONG: {len(truth - got)} pairs missed, {len(got - truth)} extra vs brute force")
-        if got == truth:
+        note = "pairs equal brute force" if mine == truth else (
+            f"WRONG: {len(truth - mine)} pairs missed, {len(mine - truth)} extra vs brute force")
+        if mine == truth:
             best = max(best, mfps)
-        print(f"coal {method}: {mfps:.0f} frames/s ({note} on its last frame)")
-    print(f"RESULT frames/s {fps:.0f}; target {TARGET_FPS:.0f} (ratio {fps / TARGET_FPS:.2f}); "
-          f"I-COLLIDE 1995 {ICOLLIDE_1995_FPS:.0f} (x{fps / ICOLLIDE_1995_FPS:.1f}); "
-          f"best coal manager {best:.0f} (x{fps / best:.2f})")
+        print(f"coal {method}: {mfps:.0f} frames/s wall, {mcpu:.0f} CPU ({note} on its last frame)")
+    print(f"RESULT frames/s {fps:.0f} (CPU {cpu_fps:.0f}); target {TARGET_FPS:.0f} "
+          f"(ratio {fps / TARGET_FPS:.2f}); I-COLLIDE 1995 {ICOLLIDE_1995_FPS:.0f} "
+          f"(x{fps / ICOLLIDE_1995_FPS:.0f}); best coal manager {best:.0f} (x{fps / best:.1f})")
 
 
 if __name__ == "__main__":

@@ -45,7 +45,7 @@ def _cell_keys(p, cell, keys):
 
 @nb.njit(cache=True)
 def _resort(order, keys):
-    """Insertion sort of ``order`` by ``keys`` (nearly sorted: O(n + moves)); argsort if not."""
+    """Insertion sort of ``order`` by ``keys`` (nearly sorted: O(n + moves)); heap sort if not."""
     n = order.shape[0]
     moves = 0
     limit = 16 * n + 64
@@ -59,8 +59,34 @@ def _resort(order, keys):
             moves += 1
         order[t + 1] = o
         if moves > limit:
-            order[:] = np.argsort(keys, kind="mergesort")
+            _heap_sort(order, keys)
             return
+
+
+@nb.njit(cache=True)
+def _heap_sort(order, keys):
+    """Sort ``order`` by ``keys[order]`` in ``O(n log n)`` (hand-written: numba's own sorts are
+    slow to compile)."""
+    n = order.shape[0]
+    for start in range(n // 2 - 1, -1, -1):
+        _sift(order, keys, start, n)
+    for end in range(n - 1, 0, -1):
+        order[0], order[end] = order[end], order[0]
+        _sift(order, keys, 0, end)
+
+
+@nb.njit(cache=True)
+def _sift(order, keys, root, end):
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and keys[order[child + 1]] > keys[order[child]]:
+            child += 1
+        if keys[order[root]] >= keys[order[child]]:
+            return
+        order[root], order[child] = order[child], order[root]
+        root = child
 
 
 @nb.njit(cache=True)
@@ -97,7 +123,8 @@ def broad_phase(p, radius, cell, order):
         lo[s, 0], lo[s, 1], lo[s, 2], lo[s, 3], lo[s, 4] = s + 1, a1, a2, a3, a4
         hi[s, 0], hi[s, 1], hi[s, 2], hi[s, 3], hi[s, 4] = b0, b1, b2, b3, b4
         total += (b0 - s - 1) + (b1 - a1) + (b2 - a2) + (b3 - a3) + (b4 - a4)
-    codes = np.empty(total, dtype=np.int64)
+    first = np.empty(total, dtype=np.int64)  # candidate pairs (first < second)
+    second = np.empty(total, dtype=np.int64)
     m = 0
     for s in range(n):
         i = order[s]
@@ -109,12 +136,37 @@ def broad_phase(p, radius, cell, order):
                 dz = p[j, 2] - p[i, 2]
                 rr = radius[i] + radius[j]
                 if dx * dx + dy * dy + dz * dz <= rr * rr:
-                    codes[m] = min(i, j) * n + max(i, j)
+                    first[m], second[m] = min(i, j), max(i, j)
                     m += 1
-    return np.sort(codes[:m])
+    return _pair_codes(first, second, m, n)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
+def _pair_codes(first, second, m, n):
+    """The ``m`` pairs as sorted codes ``first * n + second``: a counting sort on ``first``, then
+    an insertion sort of each (short) run."""
+    start = np.zeros(n + 1, dtype=np.int64)
+    for k in range(m):
+        start[first[k] + 1] += 1
+    for i in range(n):
+        start[i + 1] += start[i]
+    codes = np.empty(m, dtype=np.int64)
+    fill = start[:n].copy()
+    for k in range(m):
+        codes[fill[first[k]]] = first[k] * n + second[k]
+        fill[first[k]] += 1
+    for i in range(n):
+        for s in range(start[i] + 1, start[i + 1]):
+            c = codes[s]
+            t = s - 1
+            while t >= start[i] and codes[t] > c:
+                codes[t + 1] = codes[t]
+                t -= 1
+            codes[t + 1] = c
+    return codes
+
+
+@nb.njit(cache=True)
 def _advance(sk, first, a, b):
     """Move the range [a, b) of sorted keys forward to the keys ``first … first + 2``."""
     n = sk.shape[0]

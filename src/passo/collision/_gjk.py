@@ -214,8 +214,11 @@ def _deepen(V, nV, R, p, i, j, W, T, IA, IB, tol):
         best, best_depth = -1, depth
         for q in range(3):
             r = _FACES[f, q]
-            T[:, :] = W
-            T[r, 0], T[r, 1], T[r, 2] = s0, s1, s2
+            for u in range(4):
+                if u == r:
+                    T[u, 0], T[u, 1], T[u, 2] = s0, s1, s2
+                else:
+                    T[u, 0], T[u, 1], T[u, 2] = W[u, 0], W[u, 1], W[u, 2]
             ok, d, _, _, _, _ = _margin(T)
             if ok and d > best_depth:
                 best, best_depth = r, d
