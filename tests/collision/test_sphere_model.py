@@ -112,3 +112,34 @@ def test_bad_options():
         SphereModelOptions(max_spheres=0)
     with pytest.raises(InvalidArgument):
         SphereModelOptions(margin=-0.1)
+
+
+def _bvh(mesh: trimesh.Trimesh) -> coal.BVHModelOBBRSS:
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(mesh.faces), len(mesh.vertices))
+    bvh.addVertices(np.asarray(mesh.vertices, dtype=float))
+    bvh.addTriangles(np.asarray(mesh.faces, dtype=np.int64))
+    bvh.endModel()
+    return bvh
+
+
+@pytest.mark.parametrize("surface_spheres", [1, 8, 48])
+def test_surface_cover_covers_every_triangle_and_hugs_concave_meshes(surface_spheres):
+    # an annulus (concave: its hull fills the hole) of large, coarse triangles
+    ring = trimesh.creation.annulus(r_min=0.08, r_max=0.1, height=0.03, sections=24)
+    geom = _bvh(ring)
+    opts = SphereModelOptions(mesh_cover="surface", surface_spheres=surface_spheres)
+    s = cover_shape(geom, opts)
+    pts = np.vstack([ring.vertices, ring.sample(6000, seed=1),
+                     ring.vertices[ring.edges].mean(axis=1)])
+    assert _covered(pts, s).all(), "a point of the mesh surface outside every sphere"
+    if surface_spheres == 48:  # tighter than the hull's cover: the hole stays free
+        assert not _covered(np.zeros((1, 3)), s).any()
+        assert _covered(np.zeros((1, 3)), cover_shape(geom, SphereModelOptions())).any()
+
+
+def test_surface_cover_options():
+    with pytest.raises(InvalidArgument, match="mesh_cover"):
+        SphereModelOptions(mesh_cover="volume")
+    with pytest.raises(InvalidArgument, match="surface_spheres"):
+        SphereModelOptions(surface_spheres=0)

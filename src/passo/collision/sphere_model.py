@@ -31,10 +31,12 @@ from typing import Any
 import coal
 import numpy as np
 import pinocchio as pin
-from scipy.cluster.vq import kmeans2
+from scipy.cluster.vq import kmeans2, vq
 from scipy.spatial import ConvexHull, QhullError
 
 from passo.errors import InvalidArgument, RobotError
+
+MESH_COVERS = ("hull", "surface")
 
 
 @dataclass(frozen=True)
@@ -46,14 +48,25 @@ class SphereModelOptions:
         mesh_cells: grid cells along a mesh's longest extent (finer: tighter, slower to build).
         margin: added to every radius [m] (extra clearance).
         seed: seed of the k-means initialization (same seed, same model).
+        mesh_cover: ``"hull"`` covers a mesh's convex hull (the solid and more);
+            ``"surface"`` covers its triangles (what coal's mesh tests see: a mesh is a
+            triangle surface to coal), much tighter around concave links.
+        surface_spheres: spheres per mesh with ``mesh_cover="surface"``.
     """
 
     max_spheres: int = 12
     mesh_cells: int = 12
     margin: float = 0.0
     seed: int = 0
+    mesh_cover: str = "hull"
+    surface_spheres: int = 48
 
     def __post_init__(self) -> None:
+        if self.mesh_cover not in MESH_COVERS:
+            raise InvalidArgument(f"mesh_cover must be one of {', '.join(MESH_COVERS)}, "
+                                  f"got {self.mesh_cover!r}")
+        if self.surface_spheres < 1:
+            raise InvalidArgument(f"surface_spheres must be ≥ 1, got {self.surface_spheres}")
         if self.max_spheres < 1:
             raise InvalidArgument(f"max_spheres must be ≥ 1, got {self.max_spheres}")
         if self.mesh_cells < 2:
@@ -136,6 +149,47 @@ def _hull_cells(points: np.ndarray, cells: int, max_spheres: int, seed: int) -> 
     return np.array(out)
 
 
+def _surface_cover(vertices: np.ndarray, faces: np.ndarray, cells: int, k: int,
+                   seed: int) -> np.ndarray:
+    """Cover the triangles of a mesh: split them until every edge is at most 1/cells of the
+    extent (trimesh), group them by k-means on their centroids; each group's sphere (centred
+    on its corners' mean) contains all its triangles' corners, hence, a ball being convex,
+    the triangles."""
+    import trimesh
+
+    ext = float(np.ptp(vertices, axis=0).max())
+    if ext <= 0 or len(faces) == 0:
+        return _hull_cells(vertices, cells, k, seed)
+    v, f = trimesh.remesh.subdivide_to_size(vertices, faces, max_edge=ext / cells, max_iter=40)
+    centroid = v[f].mean(axis=1)
+    k = int(min(k, len(centroid)))
+    if k == 1:
+        labels = np.zeros(len(f), dtype=int)
+    else:  # means from a subsample (speed); every triangle then joins its nearest mean
+        rng = np.random.default_rng(seed)
+        sub = centroid[rng.choice(len(centroid), min(len(centroid), 1500), replace=False)]
+        means, _ = kmeans2(sub, k, minit="++", seed=rng)
+        labels, _ = vq(centroid, means)
+    used = np.unique(labels)
+    lab = np.repeat(labels, 3)  # the group of each triangle corner
+    pts = v[f.reshape(-1)]
+    cnt = np.bincount(lab, minlength=k).astype(float)
+    c = np.stack([np.bincount(lab, pts[:, i], minlength=k) for i in range(3)], axis=1)
+    c /= np.maximum(cnt, 1)[:, None]
+    r = np.zeros(k)
+    np.maximum.at(r, lab, np.linalg.norm(pts - c[lab], axis=1))
+    return np.column_stack([c[used], r[used]])
+
+
+def shape_triangles(geom: Any) -> np.ndarray | None:
+    """``(T, 3)`` vertex indices of a mesh's (``BVHModel``) triangles, or ``None``."""
+    n = int(getattr(geom, "num_tris", 0) or 0)
+    if n == 0 or not hasattr(geom, "tri_indices"):
+        return None
+    t = geom.tri_indices
+    return np.array([[t(i)[0], t(i)[1], t(i)[2]] for i in range(n)], dtype=np.int64)
+
+
 def shape_vertices(geom: Any) -> np.ndarray | None:
     """Vertices of a mesh (``BVHModel``) or convex geometry in its frame, or ``None``.
 
@@ -173,7 +227,11 @@ def cover_shape(geom: Any, options: SphereModelOptions) -> np.ndarray:
                     "give the link a box, cylinder, sphere or mesh collision shape"
                 )
             v = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-        s = _hull_cells(v, options.mesh_cells, m, options.seed)
+        tri = shape_triangles(geom) if options.mesh_cover == "surface" else None
+        if tri is not None:
+            s = _surface_cover(v, tri, options.mesh_cells, options.surface_spheres, options.seed)
+        else:
+            s = _hull_cells(v, options.mesh_cells, m, options.seed)
     s = s.copy()
     s[:, 3] += swept + options.margin
     return s

@@ -214,7 +214,8 @@ class LimbSetup:
         self.reduced = reduced_robot(robot, self.joint_names, self.q_fixed)
         # spheres grown by the margin, coal asked for the margin: the planning check demands
         # the clearance the exact one with the margin demands
-        model = SphereModel.from_robot(self.reduced, SphereModelOptions(margin=self.margin))
+        model = SphereModel.from_robot(self.reduced, SphereModelOptions(
+            margin=self.margin, mesh_cover="surface"))
         region = group_region(self.reduced.model, model) or (p - reach, p + reach)
         # links that stay still cannot meet the world while the group moves (the start is
         # checked exactly), so only the moving ones are tested against it

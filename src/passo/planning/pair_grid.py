@@ -21,6 +21,9 @@ free of that pair under coal's check with the margin; the others are asked to co
 itself, so the answer stays exactly the check's.
 
 Written here because neither coal nor pinocchio tabulates distances over joint subspaces.
+The query (:func:`_uncertified`) is compiled with numba: the planners call the check with one
+to a few dozen states at a time, where numpy's cost per call (some microseconds per operation,
+a dozen operations) would exceed the check itself.
 """
 
 from __future__ import annotations
@@ -30,12 +33,42 @@ from collections.abc import Iterable
 from typing import Any
 
 import coal
+import numba as nb
 import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
 
 #: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
 EPS = 1e-5
+
+
+@nb.njit(cache=True)
+def _uncertified(X: np.ndarray, iq: np.ndarray, lo: np.ndarray, h: np.ndarray,
+                 nmax: np.ndarray, stride: np.ndarray, offset: np.ndarray, rho: np.ndarray,
+                 D: np.ndarray, limit: float) -> np.ndarray:
+    """``(N, T)`` True where table ``t``'s certificate at state ``n`` is not above ``limit``."""
+    N, T, K = X.shape[0], iq.shape[0], iq.shape[1]
+    out = np.zeros((N, T), dtype=np.bool_)
+    for n in range(N):
+        for t in range(T):
+            flat = offset[t]
+            slack = 0.0
+            for k in range(K):
+                q = X[n, iq[t, k]]
+                i = min(max(np.rint((q - lo[t, k]) / h[t, k]), 0.0), nmax[t, k])
+                flat += int(i) * stride[t, k]
+                slack += rho[t, k] * abs(q - (lo[t, k] + i * h[t, k]))
+            out[n, t] = D[flat] - slack <= limit
+    return out
+
+
+def _axis(model: Any, j: int) -> np.ndarray:
+    """Unit rotation axis of revolute joint ``j`` in its own frame."""
+    name = model.joints[j].shortname()
+    if name[-1] in "XYZ" and name.startswith(("JointModelRX", "JointModelRY", "JointModelRZ")):
+        return np.eye(3)["XYZ".index(name[-1])]
+    a = np.asarray(model.joints[j].extract().axis, dtype=float)
+    return a / np.linalg.norm(a)
 
 
 def _revolute(model: Any, j: int) -> bool:
@@ -70,37 +103,46 @@ class PairDistanceGrid:
         for go in geom_model.geometryObjects:
             li = names.index(model.frames[go.parentFrame].name)
             self._geoms[li].append((go.geometry, go.placement))
-        bj, _, _ = spheres.link_bounds()
+        bj, self._bound_c, self._bound_r = spheres.link_bounds()
         supp = [set(int(k) for k in model.supports[int(j)]) - {0} for j in bj]
         self._joint = bj
         self._spheres = spheres
         self.pairs: list[tuple[str, str]] = []
         self._tables: list[dict[str, Any]] = []
         self.build_coal_calls = 0
-        for na, nb in pairs:
-            if na not in names or nb not in names:
+        for name_a, name_b in pairs:
+            if name_a not in names or name_b not in names:
                 continue
-            a, b = names.index(na), names.index(nb)
+            a, b = names.index(name_a), names.index(name_b)
             J = tuple(sorted(supp[a] ^ supp[b]))
             if not 1 <= len(J) <= max_joints or not all(_revolute(model, k) for k in J):
                 continue
             rho = np.array([self._rho(k, b if k in supp[b] else a) for k in J])
             self._tables.append(self._tabulate(J, a, b, rho, slack, max_points))
-            self.pairs.append((na, nb))
+            self.pairs.append((name_a, name_b))
         self._pack()
         self.coal_calls = 0
 
     # --- construction ---------------------------------------------------------------------
 
     def _rho(self, k: int, link: int) -> float:
-        """Farthest any point of ``link`` can be from joint ``k``'s origin (an ancestor)."""
+        """Farthest any point of ``link`` can be from the axis of joint ``k`` (an ancestor on
+        the path): the link's own joint — its covering spheres' distance from the axis;
+        otherwise the next joint's origin's distance from the axis plus the offsets further
+        down the chain plus the link's farthest sphere from its joint (distance to a line is
+        1-Lipschitz, rotations keep lengths)."""
         m, j = self.model, int(self._joint[link])
         chain = [int(i) for i in m.supports[j]]
         below = chain[chain.index(k) + 1:]
-        arm = sum(float(np.linalg.norm(m.jointPlacements[i].translation)) for i in below)
+        axis = _axis(m, k)
         sel = self._spheres.link == link
-        far = np.linalg.norm(self._spheres.center_joint[sel], axis=1) + self._spheres.radius[sel]
-        return arm + float(far.max())
+        c, r = self._spheres.center_joint[sel], self._spheres.radius[sel]
+        if not below:
+            return float(np.max(np.linalg.norm(c - np.outer(c @ axis, axis), axis=1) + r))
+        t = m.jointPlacements[below[0]].translation
+        off = float(np.linalg.norm(t - (t @ axis) * axis))
+        arm = sum(float(np.linalg.norm(m.jointPlacements[i].translation)) for i in below[1:])
+        return off + arm + float(np.max(np.linalg.norm(c, axis=1) + r))
 
     def _tabulate(self, J: tuple[int, ...], a: int, b: int, rho: np.ndarray, slack: float,
                   max_points: int) -> dict[str, Any]:
@@ -124,7 +166,7 @@ class PairDistanceGrid:
         R, p = self.fk.joint_placements(Q)
         # a point free at `level` certifies every state of its cell (ρ·|q − g| ≤ ρ·h/2)
         level = self.margin + 2 * EPS + float(rho @ (0.5 * h))
-        D = self._sphere_gap(a, b, R, p)
+        D = self._sphere_gap(a, b, R, p, level)
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         req.security_margin = level
         for g in np.flatnonzero(D < level).tolist():
@@ -135,16 +177,25 @@ class PairDistanceGrid:
         return {"iq": iq, "lo": lo, "h": h, "n": n, "strides": np.asarray(strides), "D": D,
                 "rho": rho, "pair": (a, b)}
 
-    def _sphere_gap(self, a: int, b: int, R: np.ndarray, p: np.ndarray) -> np.ndarray:
-        """``(M,)`` lower bound of the distance of links a and b: their covering spheres' gap."""
+    def _sphere_gap(self, a: int, b: int, R: np.ndarray, p: np.ndarray,
+                    enough: float) -> np.ndarray:
+        """``(M,)`` lower bound of the distance of links a and b: the gap of their bounding
+        spheres, and where that is below ``enough`` the gap of their covering spheres."""
         sm = self._spheres
-        sa, sb = sm.link == a, sm.link == b
         ja, jb = int(self._joint[a]), int(self._joint[b])
-        Xa = BatchKinematics.transform(R[ja], p[ja], sm.center_joint[sa])  # (3, Sa, M)
-        Xb = BatchKinematics.transform(R[jb], p[jb], sm.center_joint[sb])
-        d = np.sqrt(((Xa[:, :, None] - Xb[:, None]) ** 2).sum(axis=0))  # (Sa, Sb, M)
-        gap = d - sm.radius[sa][:, None, None] - sm.radius[sb][None, :, None]
-        return gap.min(axis=(0, 1))
+        ca = BatchKinematics.transform(R[ja], p[ja], self._bound_c[a][None])[:, 0]  # (3, M)
+        cb = BatchKinematics.transform(R[jb], p[jb], self._bound_c[b][None])[:, 0]
+        gap = np.linalg.norm(ca - cb, axis=0) - self._bound_r[a] - self._bound_r[b]
+        near = np.flatnonzero(gap < enough)
+        sa, sb = sm.link == a, sm.link == b
+        ra, rb = sm.radius[sa][:, None, None], sm.radius[sb][None, :, None]
+        for s in range(0, len(near), 512):
+            g = near[s:s + 512]
+            Xa = BatchKinematics.transform(R[ja][..., g], p[ja][:, g], sm.center_joint[sa])
+            Xb = BatchKinematics.transform(R[jb][..., g], p[jb][:, g], sm.center_joint[sb])
+            d = np.sqrt(((Xa[:, :, None] - Xb[:, None]) ** 2).sum(axis=0))  # (Sa, Sb, m)
+            gap[g] = (d - ra - rb).min(axis=(0, 1))
+        return gap
 
     def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
         j = int(self._joint[li])
@@ -187,6 +238,9 @@ class PairDistanceGrid:
             self._offset[r] = start
             start += len(t["D"])
         self._D = np.concatenate([t["D"] for t in keep]) if keep else np.zeros(0)
+        if keep:  # compile (or load) the query once here, not in the first plan
+            _uncertified(np.zeros((1, self.model.nq)), self._iq, self._lo, self._h,
+                         self._nmax, self._stride, self._offset, self._rho, self._D, 0.0)
 
     def check(self, X: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
@@ -195,12 +249,9 @@ class PairDistanceGrid:
         hit = np.zeros(len(X), dtype=bool)
         if len(self._D) == 0:
             return hit
-        q = X[:, self._iq]  # (N, T, K)
-        i = np.clip(np.rint((q - self._lo) / self._h), 0, self._nmax)
-        dq = np.abs(q - (self._lo + i * self._h))
-        flat = (i.astype(np.int64) * self._stride).sum(axis=2) + self._offset
-        cert = self._D[flat] - (dq * self._rho).sum(axis=2)  # (N, T)
-        n_bad, t_bad = np.nonzero(cert <= self.margin + EPS)
+        bad = _uncertified(X, self._iq, self._lo, self._h, self._nmax, self._stride,
+                           self._offset, self._rho, self._D, self.margin + EPS)
+        n_bad, t_bad = np.nonzero(bad)
         if len(n_bad) == 0:
             return hit
         rows = np.unique(n_bad)
