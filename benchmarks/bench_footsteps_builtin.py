@@ -4,8 +4,8 @@ The built-in ``room`` (a partition with a 0.45 m doorway, a table, boxes) from
 :func:`passo.world.load_world`, its floor map at 0.02 m, the built-in ``passo-mini`` robot, the
 world's demo route (through the doorway). Planner: the anchor's configuration (Hornung's
 ``footstep_planner`` planning_params.yaml: ARA*, ε₀ = 8, backward search, path-cost heuristic,
-recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget), and passo's defaults, which
-are the same except the heuristic (``heading_lattice``, admissible: see
+recursive sole check, 0.01 m cells, 64 angle bins, 7 s budget), which are passo's defaults,
+and the same with passo's admissible ``heading_lattice`` heuristic (see
 :mod:`passo.footsteps.heading_lattice`). Measured: time of
 the first solution (heuristic set-up included), the smallest ε reached within 1 s and the
 time at which ε = 1 is reached (if it is, within the 7 s budget), expansions per second.
@@ -103,7 +103,7 @@ def bench_robot(fm, spec, name, start, goal) -> None:
               f"cost {p.cost:.3f} ({p.steps} steps, {p.expansions} expansions)")
     first = rows["passo (anchor config defaults: heuristic path_cost)"]
     new = rows["passo, heading lattice bound (heuristic heading_lattice, admissible)"]
-    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {new * 1e3:.1f} ms CPU with the default "
+    print(f"target first solution ≤ {FIRST_TARGET_S * 1e3:.0f} ms: {new * 1e3:.1f} ms CPU with "
           f"heading_lattice (ratio {new / FIRST_TARGET_S:.2f}), {first * 1e3:.1f} ms CPU with the anchor's "
           f"path_cost (ratio {first / FIRST_TARGET_S:.2f}); target ε = 1 ≤ {EPS1_TARGET_S:g} s (see above)")
     print(f"ratio first solution / anchor default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.4f}; "

@@ -4,8 +4,8 @@ The thesis' building: ``../shared/worlds/willowgarage/meshes/willowgarage_collis
 through :func:`passo.world.load_world` (voxels and floor map at 0.02 m), the anchor's NAO
 (sole 0.16 × 0.088 m, the NAO footstep set of ``footstep_planner/config/footsteps_nao.yaml``)
 and the anchor's planning_params.yaml (ARA*, ε₀ = 8, backward search, path-cost heuristic,
-recursive sole check, 0.01 m lattice, 64 angle bins, 7 s budget) — passo's defaults are the
-same except the heuristic (``heading_lattice``), both rows are printed.
+recursive sole check, 0.01 m lattice, 64 angle bins, 7 s budget), which are passo's defaults;
+also with passo's admissible ``heading_lattice`` heuristic.
 Route: from an office in the south row (13.8, 1.5) to an office in the east block (39.5, 10.0),
 27 m apart as the crow flies, about 30 m of corridor walking.
 
@@ -78,9 +78,9 @@ def main() -> None:
           f"{START} → {GOAL}")
     rows = {}
     for label, params in (
-        ("passo (anchor config defaults: heuristic path_cost)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="path_cost")),
-        ("passo defaults (heuristic heading_lattice)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
+        ("passo (anchor config defaults: heuristic path_cost)", FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S)),
+        ("passo, heading lattice bound (heuristic heading_lattice, admissible)",
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="heading_lattice")),
         ("passo, stance-centre bound (heuristic stance_path)",
          FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_path")),
         ("passo, stance-centre bound, Euclidean (heuristic stance, admissible)",
@@ -122,10 +122,10 @@ def main() -> None:
         print(f"start moved 1.5 m along the plan: resumed search {c_resumed:.2f} s CPU, "
               f"{again.expansions} expansions, cost {again.cost:.2f} (resumed: {planner.last_resumed}); "
               f"fresh search {c_fresh:.2f} s CPU, {ref.expansions} expansions, cost {ref.cost:.2f}")
-    first = rows["passo defaults (heuristic heading_lattice)"]
-    anchor_cfg = rows["passo (anchor config defaults: heuristic path_cost)"]
-    print(f"target first solution ≤ {TARGET_S:g} s: {first:.2f} s CPU with passo's defaults (ratio "
-          f"{first / TARGET_S:.2f}), {anchor_cfg:.2f} s CPU with the anchor's config (path_cost); "
+    first = rows["passo (anchor config defaults: heuristic path_cost)"]
+    hl = rows["passo, heading lattice bound (heuristic heading_lattice, admissible)"]
+    print(f"target first solution ≤ {TARGET_S:g} s: {first:.2f} s CPU with the defaults (ratio "
+          f"{first / TARGET_S:.2f}), {hl:.2f} s CPU with heading_lattice; "
           f"ratio to the anchor's default budget {ANCHOR_BUDGET_S:g} s: {first / ANCHOR_BUDGET_S:.3f}; "
           f"anchor code defaults (same run): "
           + (f"{rows['anchor code defaults (euclidean, ε₀=3)']:.2f} s CPU"

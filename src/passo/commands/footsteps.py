@@ -39,10 +39,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--first-solution", action="store_true",
                    help="stop at the first solution (weighted A* with ε = --initial-epsilon)")
     p.add_argument("--forward", action="store_true", help="search from the start (default: backward)")
-    p.add_argument("--heuristic", default="heading_lattice",
-                   choices=("heading_lattice", "euclidean", "euclidean_step", "path_cost", "stance", "stance_path",
-                            "stance_heading"),
-                   help="default heading_lattice; path_cost is the anchor's (see docs/footsteps.md)")
+    p.add_argument("--heuristic", default="path_cost",
+                   choices=("euclidean", "euclidean_step", "path_cost", "stance", "stance_path", "stance_heading",
+                            "heading_lattice"),
+                   help="default path_cost (see docs/footsteps.md)")
     p.add_argument("--collision-check", default="recursive",
                    choices=("recursive", "circumcircle", "incircle"), help="default recursive")
     p.add_argument("--cell-size", type=float, default=0.01, metavar="M", help="lattice cell [m] (0.01)")

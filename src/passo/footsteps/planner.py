@@ -4,9 +4,9 @@ Hornung, Dornbush, Likhachev & Bennewitz (2012), "Anytime search-based footstep 
 suboptimality bounds": ARA* on a lattice of footholds with a footstep set, sole collision
 checks on a distance map (Sprunk et al.'s recursive split), and heuristics from the Euclidean
 distance or a 2D path. Defaults are the anchor's (``footstep_planner``'s planning_params:
-backward search, ε₀ = 8, 7 s, recursive check, 0.01 m cells, 64 angle bins, step cost 0.05)
-except the heuristic: ``"heading_lattice"`` (admissible, so ARA*'s ε bounds hold) instead of
-the anchor's ``"path_cost"`` (still selectable). 2D searches run in the compiled kernel
+backward search, ε₀ = 8, 7 s, path-cost heuristic, recursive check, 0.01 m cells, 64 angle
+bins, step cost 0.05); ``heuristic="heading_lattice"`` is passo's admissible alternative (ARA*'s
+ε bounds hold with it; see docs/footsteps.md for why it is not the default). 2D searches run in the compiled kernel
 (:mod:`~passo.footsteps.compiled_search`), 3D ones in the Python loop of
 :mod:`~passo.footsteps.ara_star`.
 
@@ -61,9 +61,10 @@ class FootstepPlannerParams:
         cell_size: Lattice cell [m].
         num_angle_bins: Heading bins.
         collision_check: ``"recursive"``, ``"circumcircle"`` or ``"incircle"``.
-        heuristic: ``"heading_lattice"`` (default: the stance-centre bound on the 2D path raised by
-            the heading-lattice bound, :mod:`~passo.footsteps.heading_lattice`), ``"euclidean"``,
-            ``"euclidean_step"``, ``"path_cost"`` (the anchor's), ``"stance"``, ``"stance_path"`` or
+        heuristic: ``"path_cost"`` (default, the anchor's), ``"heading_lattice"`` (the
+            stance-centre bound on the 2D path raised by the heading-lattice bound,
+            :mod:`~passo.footsteps.heading_lattice`: admissible, the best ε within a second),
+            ``"euclidean"``, ``"euclidean_step"``, ``"stance"``, ``"stance_path"`` or
             ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
@@ -82,7 +83,7 @@ class FootstepPlannerParams:
     cell_size: float = 0.01
     num_angle_bins: int = 64
     collision_check: str = "recursive"
-    heuristic: str = "heading_lattice"
+    heuristic: str = "path_cost"
     heuristic_cell: float | None = None
     step_cost: float = 0.05
     turn_cost: float = 0.0
