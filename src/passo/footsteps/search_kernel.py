@@ -62,11 +62,16 @@ def find(keys, key):
 @numba.njit(cache=True)
 def insert(tab, ctr, key):
     """Slot of ``key``, inserted (``g = ∞``) if new."""
-    keys, g, h, bp, flags, closed = tab
-    i = find(keys, key)
+    i = find(tab[0], key)
     if i >= 0:
         return i
-    i = -1 - i
+    return _claim(tab, ctr, key, -1 - i)
+
+
+@numba.njit(cache=True, inline="always")
+def _claim(tab, ctr, key, i):
+    """Put the new ``key`` in the empty slot ``i`` (``g = ∞``)."""
+    keys, g, h, bp, flags, closed = tab
     keys[i] = key
     g[i] = math.inf
     h[i] = 0.0
@@ -246,8 +251,12 @@ def _link_cost(link_ids, link_cost, s):
 
 @numba.njit(cache=True)
 def _relax(tab, heap, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
+    _relax_slot(tab, heap, ctr, incons, insert(tab, ctr, ns_id), ns_id, s, ng, eps, stamp, reopen, hv)
+
+
+@numba.njit(cache=True, inline="always")
+def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv):
     _keys, g, h, bp, flags, closed = tab
-    j = insert(tab, ctr, ns_id)
     if ng < g[j]:
         g[j] = ng
         bp[j] = s
@@ -337,10 +346,13 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
             n = base + tdid[j]
             ng = gs + tcost[j]
             jn = find(keys, n)
-            if jn >= 0 and ng >= g[jn]:
-                continue
-            _relax(tab, heap, ctr, incons, n, s, ng, eps, stamp, reopen,
-                   heuristic(nix, niy, tnb[j], new_side, H))
+            if jn >= 0:
+                if ng >= g[jn]:
+                    continue
+            else:
+                jn = _claim(tab, ctr, n, -1 - jn)
+            _relax_slot(tab, heap, ctr, incons, jn, n, s, ng, eps, stamp, reopen,
+                        heuristic(nix, niy, tnb[j], new_side, H))
         c = _link_cost(link_ids, link_cost, s)
         if c >= 0:
             _relax(tab, heap, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
