@@ -159,6 +159,31 @@ def _margin(W):
 
 
 @nb.njit(cache=True)
+def _deep(W, tol):
+    """Whether tetrahedron W holds the origin at least ``tol`` from each face plane (the test of
+    :func:`_margin`, without its square roots)."""
+    for f in range(4):
+        h, nn2 = _plane2(W, f)
+        if not (h < 0.0 and h * h >= tol * tol * nn2):
+            return False
+    return True
+
+
+@nb.njit(cache=True)
+def _plane2(W, f):
+    """``(h, |n|²)`` of :func:`_plane`, ``h`` signed so that negative is the inner side."""
+    a, b, c, o = _FACES[f, 0], _FACES[f, 1], _FACES[f, 2], _FACES[f, 3]
+    ab0, ab1, ab2 = W[b, 0] - W[a, 0], W[b, 1] - W[a, 1], W[b, 2] - W[a, 2]
+    ac0, ac1, ac2 = W[c, 0] - W[a, 0], W[c, 1] - W[a, 1], W[c, 2] - W[a, 2]
+    n0 = ab1 * ac2 - ab2 * ac1
+    n1 = ab2 * ac0 - ab0 * ac2
+    n2 = ab0 * ac1 - ab1 * ac0
+    so = (W[o, 0] - W[a, 0]) * n0 + (W[o, 1] - W[a, 1]) * n1 + (W[o, 2] - W[a, 2]) * n2
+    h = -(W[a, 0] * n0 + W[a, 1] * n1 + W[a, 2] * n2)
+    return (-h if so > 0.0 else h), n0 * n0 + n1 * n1 + n2 * n2
+
+
+@nb.njit(cache=True)
 def _reduce(W, IA, IB, ns):
     """Closest point ``v`` of simplex W[:ns] to the origin; keeps the rows supporting it.
 
@@ -246,6 +271,8 @@ def gjk_pair(V, nV, R, p, i, j, IA, IB, ns, tol, W, T):
         IB[0] = support(V, nV, R, j, -d0, -d1, -d2)
         W[0, 0], W[0, 1], W[0, 2] = _diff(V, R, p, i, j, IA[0], IB[0])
         ns = 1
+    if ns == 4 and _deep(W, tol):  # last frame's tetrahedron still holds the origin deep
+        return COLLIDE, 4, 0
     ns, depth, v0, v1, v2 = _reduce(W, IA, IB, ns)
     for it in range(MAX_ITER):
         if ns == 4:
