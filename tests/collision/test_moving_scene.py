@@ -240,6 +240,11 @@ def test_one_object_and_shared_geometry():
     scene = MovingObjectsScene([s, s, s])  # the same geometry object three times
     scene.update(np.tile(np.eye(3), (3, 1, 1)), np.array([[0, 0, 0], [0.1, 0, 0], [0.5, 0, 0]], float))
     assert scene.colliding_pairs().tolist() == [[0, 1]]
+    # coincident objects (the same pose: no centre line to start GJK along), then apart again
+    scene.update(np.tile(np.eye(3), (3, 1, 1)), np.zeros((3, 3)))
+    assert scene.colliding_pairs().tolist() == [[0, 1], [0, 2], [1, 2]]
+    scene.update(np.tile(np.eye(3), (3, 1, 1)), np.array([[0, 0, 0], [0.3, 0, 0], [0.6, 0, 0]], float))
+    assert scene.colliding_pairs().shape == (0, 2)
 
 
 def test_bad_inputs():
