@@ -26,7 +26,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -94,7 +94,8 @@ class SearchResult:
     expansions: int
     time_s: float
     solutions: list[Solution] = field(default_factory=list)
-    tree: SearchTree | None = None
+    # a SearchTree, or a CompiledTree from passo.footsteps.compiled_search (the compiled search)
+    tree: SearchTree | Any = None
 
 
 @dataclass(frozen=True)

@@ -39,21 +39,23 @@ class CompiledTree:
 
 # One 64-byte record per slot (and 32 bytes per heap entry): the kernels take the fields as
 # strided 1-D views, so that a state's key, g, h, back pointer and flags share a cache line.
-_SLOT = np.dtype({"names": ["key", "g", "h", "bp", "flags", "closed"],
+_SLOT_FIELDS = ("key", "g", "h", "bp", "flags", "closed")
+_ENTRY_FIELDS = ("f", "h", "g", "s")
+_SLOT = np.dtype({"names": list(_SLOT_FIELDS),
                   "formats": ["<i8", "<f8", "<f8", "<i8", "u1", "<i8"],
                   "offsets": [0, 8, 16, 24, 32, 40], "itemsize": 64})
-_ENTRY = np.dtype({"names": ["f", "h", "g", "s"], "formats": ["<f8", "<f8", "<f8", "<i8"]})
+_ENTRY = np.dtype({"names": list(_ENTRY_FIELDS), "formats": ["<f8", "<f8", "<f8", "<i8"]})
 
 
 def _new_table(cap: int) -> tuple[np.ndarray, ...]:
     rec = np.zeros(cap, dtype=_SLOT)
     rec["key"] = -1
-    return tuple(rec[name] for name in _SLOT.names)
+    return tuple(rec[name] for name in _SLOT_FIELDS)
 
 
 def _new_heap(cap: int, old: tuple[np.ndarray, ...] | None = None, n: int = 0) -> tuple[np.ndarray, ...]:
     rec = np.zeros(cap, dtype=_ENTRY)
-    views = tuple(rec[name] for name in _ENTRY.names)
+    views = tuple(rec[name] for name in _ENTRY_FIELDS)
     if old is not None:
         for v, o in zip(views, old):
             v[:n] = o[:n]
