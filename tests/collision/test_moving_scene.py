@@ -240,6 +240,14 @@ def test_one_object_and_shared_geometry():
     scene = MovingObjectsScene([s, s, s])  # the same geometry object three times
     scene.update(np.tile(np.eye(3), (3, 1, 1)), np.array([[0, 0, 0], [0.1, 0, 0], [0.5, 0, 0]], float))
     assert scene.colliding_pairs().tolist() == [[0, 1]]
+    # read-only, float32 and integer poses are taken as they are
+    R3 = np.broadcast_to(np.eye(3, dtype=np.float32), (3, 3, 3))
+    scene.update(R3, np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]]))
+    assert scene.colliding_pairs().shape == (0, 2)
+    p_ro = np.array([[0, 0, 0], [0.1, 0, 0], [0.5, 0, 0]], float)
+    p_ro.flags.writeable = False
+    scene.update(np.tile(np.eye(3), (3, 1, 1)), p_ro)
+    assert scene.colliding_pairs().tolist() == [[0, 1]]
     # coincident objects (the same pose: no centre line to start GJK along), then apart again
     scene.update(np.tile(np.eye(3), (3, 1, 1)), np.zeros((3, 3)))
     assert scene.colliding_pairs().tolist() == [[0, 1], [0, 2], [1, 2]]

@@ -127,6 +127,8 @@ class MovingObjectsScene:
         """Move the objects: rotations ``(n, 3, 3)`` and positions ``(n, 3)`` in the world."""
         R = np.ascontiguousarray(R, dtype=float)
         p = np.ascontiguousarray(p, dtype=float)
+        if not (R.flags.writeable and p.flags.writeable):  # numba compiles read-only arrays anew
+            R, p = R.copy(), p.copy()
         if R.shape != (self.n, 3, 3) or p.shape != (self.n, 3):
             raise InvalidArgument(f"poses must be R ({self.n}, 3, 3) and p ({self.n}, 3); "
                                   f"got {R.shape} and {p.shape}")
