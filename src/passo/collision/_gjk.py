@@ -14,10 +14,10 @@ and the vertices supporting it (Johnson's sub-algorithm) are found with Ericson'
   the two vertex sets.
 * **colliding**: a tetrahedron of support points lies in ``A − B``; when it holds the origin
   ``≥ tol`` from each of its face planes, the origin is ``tol`` deep in ``A − B``. A tetrahedron
-  holding the origin less deep is *deepened*: one vertex of the nearest face is swapped for the support point along that face's outward normal ``n̂`` (EPA's
-  expansion step, Van den Bergen 2001, kept to a tetrahedron) while the depth grows; if the
-  support point is less than ``tol`` beyond the origin along ``n̂``, ``A − B`` ends within
-  ``tol`` of the origin: the pair is near-touching.
+  holding the origin less deep is *deepened*: one vertex of the nearest face is swapped for the
+  support point along that face's outward normal ``n̂`` (EPA's expansion step, Van den Bergen
+  2001, kept to a tetrahedron) while the depth grows; if the support point is less than ``tol``
+  beyond the origin along ``n̂``, ``A − B`` ends within ``tol`` of the origin: near-touching.
 
 Everything else (within ``tol`` of touching, flat simplices, no progress) is AMBIGUOUS: the
 caller asks coal. Simplices are kept as vertex *indices* ``(IA, IB)``, so a pair's simplex can
