@@ -6,8 +6,9 @@
 * :class:`SphereModel` — spheres that cover every link's collision geometry.
 * :class:`SphereCollisionChecker` — ``check_batch(Q)`` for many configurations at once, against a
   3D distance field of the world; never calls a colliding configuration free.
-* :class:`MovingObjectsScene` — many moving objects, all colliding pairs each frame (coal's
-  broad-phase managers).
+* :class:`MovingObjectsScene` — many moving objects, all colliding pairs each frame
+  (I-COLLIDE's N-body problem: a compiled coherent broad phase and warm-started GJK, coal for
+  near-touching pairs; coal's broad-phase managers selectable for comparison).
 * :func:`check_pose` — the robot standing at ``(x, y, yaw)`` on a world: free or which links.
 """
 
