@@ -55,3 +55,11 @@ def test_resumed_search_like_the_python_loop(tiny_map, nao, nao_set, small_param
     a, b = res
     assert a.status == b.status == "exact"
     assert a.cost == pytest.approx(b.cost, rel=1e-12) and a.expansions == b.expansions
+
+
+def test_switching_loops_does_not_resume_the_other_tree(tiny_map, nao, nao_set, small_params):
+    planner = FootstepPlanner(tiny_map, nao, replace(small_params, forward_search=False), footstep_set=nao_set)
+    first = planner.plan(START, GOAL)
+    planner.compiled = False
+    again = planner.replan(start_pose=(0.2, 0.32, 0.1))
+    assert not planner.last_resumed and first.status == again.status == "exact"

@@ -34,7 +34,7 @@ from passo.errors import (
     Unreachable,
 )
 from passo.footsteps.ara_star import ARAStarOptions, SearchResult, ara_star
-from passo.footsteps.compiled_search import compiled_ara_star, warm_up
+from passo.footsteps.compiled_search import CompiledTree, compiled_ara_star, warm_up
 from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
@@ -297,6 +297,9 @@ class FootstepPlanner:
                 object.__setattr__(sol, "footsteps", steps)  # Solution is frozen; this is extra
                 on_solution(sol)
         search = ara_star if self.params.three_d or not self.compiled else compiled_ara_star
+        if tree is not None and isinstance(tree, CompiledTree) != (search is compiled_ara_star):
+            tree = None  # `compiled` was switched since: the other loop's tree cannot be resumed
+            self.last_resumed = False
         result = search(graph, opts, callback, resume=tree)
         self._tree, self._tree_root = result.tree, root_feet
         # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.
