@@ -252,16 +252,24 @@ def fk_block_py(Qt: np.ndarray, joints: np.ndarray, parent: np.ndarray, kind: np
 
 
 @nb.njit(cache=True, inline="always")
-def _field_bound(x: float, y: float, z: float, origin: np.ndarray, cell: float,
-                 shape: np.ndarray, flat: np.ndarray, outside: float) -> float:
-    """:meth:`VoxelDistanceField.lower_bound` of one point."""
+def _field_clear(x: float, y: float, z: float, r: float, origin: np.ndarray, cell: float,
+                 shape: np.ndarray, flat: np.ndarray, outside: float, slack: float) -> bool:
+    """``lower_bound(x) > r`` (:meth:`VoxelDistanceField.lower_bound`: the value at the cell
+    centre ``q`` minus ``|x − q|``), without the square root where the cell's value alone
+    decides (``|x − q| ≤ slack``, half a cell's diagonal)."""
     ux, uy, uz = (x - origin[0]) / cell, (y - origin[1]) / cell, (z - origin[2]) / cell
-    fx, fy, fz = np.floor(ux), np.floor(uy), np.floor(uz)
-    ix, iy, iz = int(fx), int(fy), int(fz)
-    if ix < 0 or iy < 0 or iz < 0 or ix >= shape[0] or iy >= shape[1] or iz >= shape[2]:
-        return outside
-    ox, oy, oz = (ux - fx - 0.5) * cell, (uy - fy - 0.5) * cell, (uz - fz - 0.5) * cell
-    return flat[(ix * shape[1] + iy) * shape[2] + iz] - np.sqrt(ox * ox + oy * oy + oz * oz)
+    if not (ux >= 0 and uy >= 0 and uz >= 0):
+        return outside > r
+    ix, iy, iz = int(ux), int(uy), int(uz)
+    if ix >= shape[0] or iy >= shape[1] or iz >= shape[2]:
+        return outside > r
+    v = flat[(ix * shape[1] + iy) * shape[2] + iz] - r
+    if v > slack:
+        return True
+    if v <= 0:
+        return False
+    ox, oy, oz = (ux - ix - 0.5) * cell, (uy - iy - 0.5) * cell, (uz - iz - 0.5) * cell
+    return v * v > ox * ox + oy * oy + oz * oz
 
 
 @nb.njit(cache=True, inline="always")
@@ -279,51 +287,104 @@ def _box_world(R: np.ndarray, p: np.ndarray, j: int, gR: np.ndarray, gp: np.ndar
 
 
 @nb.njit(cache=True, inline="always")
-def obb_overlap_one(Ra: np.ndarray, ca: np.ndarray, ha: np.ndarray, Rb: np.ndarray,
-                    cb: np.ndarray, hb: np.ndarray, C: np.ndarray, A: np.ndarray,
-                    t: np.ndarray) -> bool:
-    """Separating-axis test of two boxes (as :func:`batch_primitives.obb_overlap`); ``C``,
-    ``A`` (3×3) and ``t`` (3) are scratch."""
-    for i in range(3):
-        t0 = 0.0
-        for k in range(3):
-            t0 += Ra[k, i] * (cb[k] - ca[k])
-        t[i] = t0
-        for j in range(3):
-            C[i, j] = Ra[0, i] * Rb[0, j] + Ra[1, i] * Rb[1, j] + Ra[2, i] * Rb[2, j]
-            A[i, j] = abs(C[i, j]) + SAT_EPS
-    for i in range(3):
-        if abs(t[i]) > ha[i] + A[i, 0] * hb[0] + A[i, 1] * hb[1] + A[i, 2] * hb[2]:
-            return False
-    for j in range(3):
-        tb = C[0, j] * t[0] + C[1, j] * t[1] + C[2, j] * t[2]
-        if abs(tb) > A[0, j] * ha[0] + A[1, j] * ha[1] + A[2, j] * ha[2] + hb[j]:
-            return False
-    for i in range(3):
-        i1, i2 = (i + 1) % 3, (i + 2) % 3
-        for j in range(3):
-            j1, j2 = (j + 1) % 3, (j + 2) % 3
-            lhs = abs(t[i2] * C[i1, j] - t[i1] * C[i2, j])
-            rhs = ha[i1] * A[i2, j] + ha[i2] * A[i1, j] + hb[j1] * A[i, j2] + hb[j2] * A[i, j1]
-            if lhs > rhs:
-                return False
-    return True
+def _box_pose(R: np.ndarray, p: np.ndarray, j: int, gR: np.ndarray, gp: np.ndarray,
+              ident: bool) -> tuple[float, float, float, float, float, float, float, float,
+                                    float, float, float, float]:
+    """A box's world rotation (row-major) and centre as twelve scalars (kept in registers);
+    ``ident``: the box is not rotated in its joint's frame."""
+    cx = R[j, 0, 0] * gp[0] + R[j, 0, 1] * gp[1] + R[j, 0, 2] * gp[2] + p[j, 0]
+    cy = R[j, 1, 0] * gp[0] + R[j, 1, 1] * gp[1] + R[j, 1, 2] * gp[2] + p[j, 1]
+    cz = R[j, 2, 0] * gp[0] + R[j, 2, 1] * gp[1] + R[j, 2, 2] * gp[2] + p[j, 2]
+    if ident:
+        return (R[j, 0, 0], R[j, 0, 1], R[j, 0, 2], R[j, 1, 0], R[j, 1, 1], R[j, 1, 2],
+                R[j, 2, 0], R[j, 2, 1], R[j, 2, 2], cx, cy, cz)
+    return (R[j, 0, 0] * gR[0, 0] + R[j, 0, 1] * gR[1, 0] + R[j, 0, 2] * gR[2, 0],
+            R[j, 0, 0] * gR[0, 1] + R[j, 0, 1] * gR[1, 1] + R[j, 0, 2] * gR[2, 1],
+            R[j, 0, 0] * gR[0, 2] + R[j, 0, 1] * gR[1, 2] + R[j, 0, 2] * gR[2, 2],
+            R[j, 1, 0] * gR[0, 0] + R[j, 1, 1] * gR[1, 0] + R[j, 1, 2] * gR[2, 0],
+            R[j, 1, 0] * gR[0, 1] + R[j, 1, 1] * gR[1, 1] + R[j, 1, 2] * gR[2, 1],
+            R[j, 1, 0] * gR[0, 2] + R[j, 1, 1] * gR[1, 2] + R[j, 1, 2] * gR[2, 2],
+            R[j, 2, 0] * gR[0, 0] + R[j, 2, 1] * gR[1, 0] + R[j, 2, 2] * gR[2, 0],
+            R[j, 2, 0] * gR[0, 1] + R[j, 2, 1] * gR[1, 1] + R[j, 2, 2] * gR[2, 1],
+            R[j, 2, 0] * gR[0, 2] + R[j, 2, 1] * gR[1, 2] + R[j, 2, 2] * gR[2, 2],
+            cx, cy, cz)
+
+
+@nb.njit(cache=True, inline="always")
+def boxes_overlap(R: np.ndarray, p: np.ndarray, ja: int, gRa: np.ndarray, gpa: np.ndarray,
+                  ha: np.ndarray, ia: bool, jb: int, gRb: np.ndarray, gpb: np.ndarray,
+                  hb: np.ndarray, ib: bool) -> bool:
+    """Separating-axis test of two boxes (as :func:`batch_primitives.obb_overlap`: A's and
+    B's face normals, then the nine edge cross products), on scalars: ``C = R_Aᵀ R_B``,
+    ``t = R_Aᵀ (c_B − c_A)``."""
+    a00, a01, a02, a10, a11, a12, a20, a21, a22, ax, ay, az = _box_pose(R, p, ja, gRa, gpa, ia)
+    b00, b01, b02, b10, b11, b12, b20, b21, b22, bx, by, bz = _box_pose(R, p, jb, gRb, gpb, ib)
+    dx, dy, dz = bx - ax, by - ay, bz - az
+    t0 = a00 * dx + a10 * dy + a20 * dz
+    t1 = a01 * dx + a11 * dy + a21 * dz
+    t2 = a02 * dx + a12 * dy + a22 * dz
+    h0, h1, h2 = ha[0], ha[1], ha[2]
+    k0, k1, k2 = hb[0], hb[1], hb[2]
+    c00 = a00 * b00 + a10 * b10 + a20 * b20
+    c01 = a00 * b01 + a10 * b11 + a20 * b21
+    c02 = a00 * b02 + a10 * b12 + a20 * b22
+    e00, e01, e02 = abs(c00) + SAT_EPS, abs(c01) + SAT_EPS, abs(c02) + SAT_EPS
+    if abs(t0) > h0 + e00 * k0 + e01 * k1 + e02 * k2:
+        return False
+    c10 = a01 * b00 + a11 * b10 + a21 * b20
+    c11 = a01 * b01 + a11 * b11 + a21 * b21
+    c12 = a01 * b02 + a11 * b12 + a21 * b22
+    e10, e11, e12 = abs(c10) + SAT_EPS, abs(c11) + SAT_EPS, abs(c12) + SAT_EPS
+    if abs(t1) > h1 + e10 * k0 + e11 * k1 + e12 * k2:
+        return False
+    c20 = a02 * b00 + a12 * b10 + a22 * b20
+    c21 = a02 * b01 + a12 * b11 + a22 * b21
+    c22 = a02 * b02 + a12 * b12 + a22 * b22
+    e20, e21, e22 = abs(c20) + SAT_EPS, abs(c21) + SAT_EPS, abs(c22) + SAT_EPS
+    if abs(t2) > h2 + e20 * k0 + e21 * k1 + e22 * k2:
+        return False
+    if abs(c00 * t0 + c10 * t1 + c20 * t2) > e00 * h0 + e10 * h1 + e20 * h2 + k0:
+        return False
+    if abs(c01 * t0 + c11 * t1 + c21 * t2) > e01 * h0 + e11 * h1 + e21 * h2 + k1:
+        return False
+    if abs(c02 * t0 + c12 * t1 + c22 * t2) > e02 * h0 + e12 * h1 + e22 * h2 + k2:
+        return False
+    # L = a_i × b_j: |t[i2] C[i1, j] − t[i1] C[i2, j]| against
+    # ha[i1] A[i2, j] + ha[i2] A[i1, j] + hb[j1] A[i, j2] + hb[j2] A[i, j1]
+    if abs(t2 * c10 - t1 * c20) > h1 * e20 + h2 * e10 + k1 * e02 + k2 * e01:
+        return False
+    if abs(t2 * c11 - t1 * c21) > h1 * e21 + h2 * e11 + k2 * e00 + k0 * e02:
+        return False
+    if abs(t2 * c12 - t1 * c22) > h1 * e22 + h2 * e12 + k0 * e01 + k1 * e00:
+        return False
+    if abs(t0 * c20 - t2 * c00) > h2 * e00 + h0 * e20 + k1 * e12 + k2 * e11:
+        return False
+    if abs(t0 * c21 - t2 * c01) > h2 * e01 + h0 * e21 + k2 * e10 + k0 * e12:
+        return False
+    if abs(t0 * c22 - t2 * c02) > h2 * e02 + h0 * e22 + k0 * e11 + k1 * e10:
+        return False
+    if abs(t1 * c00 - t0 * c10) > h0 * e10 + h1 * e00 + k1 * e22 + k2 * e21:
+        return False
+    if abs(t1 * c01 - t0 * c11) > h0 * e11 + h1 * e01 + k2 * e20 + k0 * e22:
+        return False
+    return not abs(t1 * c02 - t0 * c12) > h0 * e12 + h1 * e02 + k0 * e21 + k1 * e20
 
 
 @nb.njit(cache=True)
-def check_rows(Qt: np.ndarray, row0: int,
+def check_rows(Q: np.ndarray, row0: int,
                parent: np.ndarray, kind: np.ndarray, axis: np.ndarray, aligned: np.ndarray,
                iq: np.ndarray, MR: np.ndarray, Mp: np.ndarray, ident: np.ndarray,
                joints_all: np.ndarray, joints_moving: np.ndarray,
                lj: np.ndarray, lbc: np.ndarray, lbr: np.ndarray, ls0: np.ndarray, ls1: np.ndarray,
                lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
                gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
-               gp: np.ndarray, gh: np.ndarray, pa: np.ndarray, pb: np.ndarray, pr2: np.ndarray,
-               origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
-               outside: float, defer_world: bool, defer_pairs: bool, order: np.ndarray,
+               gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, pa: np.ndarray, pb: np.ndarray,
+               pr2: np.ndarray, origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
+               outside: float, slack: float, defer_world: bool, defer_pairs: bool,
+               order: np.ndarray,
                status: np.ndarray, flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray,
                row_items: int) -> tuple[int, int]:
-    """Test configurations ``row0 …`` (columns of ``Qt (nq, N)``); see the module doc.
+    """Test configurations ``row0 …`` (rows of ``Q (N, nq)``); see the module doc.
 
     Joint placements come by blocks of :data:`BLOCK` configurations (:func:`fk_block`): every
     joint for the first block, then only ``joints_moving`` (the others are the same in the
@@ -335,7 +396,7 @@ def check_rows(Qt: np.ndarray, row0: int,
     Returns:
         ``(next row, number of items)``.
     """
-    N = Qt.shape[1]
+    N, nq = Q.shape
     nj = parent.shape[0]
     L = lj.shape[0]
     B = BLOCK
@@ -344,6 +405,7 @@ def check_rows(Qt: np.ndarray, row0: int,
         RB[0, 0, n] = RB[0, 4, n] = RB[0, 8, n] = 1.0
     T = np.empty((9, B))
     cs = np.empty((2, B))
+    Qb = np.empty((nq, B))
     BC = np.empty((L, 3, B))  # link bounding-sphere centres, per lane
     R = np.zeros((nj, 3, 3))
     p = np.zeros((nj, 3))
@@ -356,15 +418,13 @@ def check_rows(Qt: np.ndarray, row0: int,
     jstamp = np.full(nj, -1, dtype=np.int64)
     Rw = np.empty((3, 3))
     cw = np.empty(3)
-    Rw2 = np.empty((3, 3))
-    cw2 = np.empty(3)
-    C = np.empty((3, 3))
-    A = np.empty((3, 3))
-    tt = np.empty(3)
     n_items = 0
     for b0 in range(row0, N, B):
         nb = min(B, N - b0)
-        fk_block(Qt, b0, nb, joints_all if b0 == row0 else joints_moving, parent, kind, axis,
+        for n in range(nb):  # the block transposed: lanes contiguous
+            for k in range(nq):
+                Qb[k, n] = Q[b0 + n, k]
+        fk_block(Qb, 0, nb, joints_all if b0 == row0 else joints_moving, parent, kind, axis,
                  aligned, iq, MR, Mp, ident, RB, T, cs, R0, M, R1, p1)
         for li in range(L):
             j = lj[li]
@@ -374,10 +434,10 @@ def check_rows(Qt: np.ndarray, row0: int,
                     BC[li, r, n] = (RB[j, 3 * r, n] * c0 + RB[j, 3 * r + 1, n] * c1
                                     + RB[j, 3 * r + 2, n] * c2 + RB[j, 9 + r, n])
         row, n_items = _test_block(b0, nb, order, L, RB, BC, R, p, X, stamp, jstamp, lj, lbr, ls0,
-                                   ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, pa, pb,
-                                   pr2, origin, cell, shape, flat, outside, defer_world,
+                                   ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, gid, pa, pb,
+                                   pr2, origin, cell, shape, flat, outside, slack, defer_world,
                                    defer_pairs, status, flag, items_i, items_f, n_items,
-                                   row_items, Rw, cw, Rw2, cw2, C, A, tt)
+                                   row_items, Rw, cw)
         if row < b0 + nb:
             return row, n_items
     return N, n_items
@@ -389,13 +449,12 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                 jstamp: np.ndarray, lj: np.ndarray, lbr: np.ndarray, ls0: np.ndarray,
                 ls1: np.ndarray, lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
                 gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
-                gp: np.ndarray, gh: np.ndarray, pa: np.ndarray, pb: np.ndarray, pr2: np.ndarray,
-                origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
-                outside: float, defer_world: bool, defer_pairs: bool, status: np.ndarray,
+                gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, pa: np.ndarray, pb: np.ndarray,
+                pr2: np.ndarray, origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
+                outside: float, slack: float, defer_world: bool, defer_pairs: bool,
+                status: np.ndarray,
                 flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray, n_items: int,
-                row_items: int, Rw: np.ndarray, cw: np.ndarray, Rw2: np.ndarray,
-                cw2: np.ndarray, C: np.ndarray, A: np.ndarray,
-                tt: np.ndarray) -> tuple[int, int]:
+                row_items: int, Rw: np.ndarray, cw: np.ndarray) -> tuple[int, int]:
     """The tests of one block's configurations (lanes ``0 … nb − 1``), each in ``order`` until
     its first flag; ``(next row, items)``. One call a block (a call passes ~50 arrays)."""
     cap = items_i.shape[0]
@@ -408,8 +467,8 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
         start = n_items
         for t in order:
             if t < L:
-                if _field_bound(BC[t, 0, n], BC[t, 1, n], BC[t, 2, n], origin, cell, shape, flat,
-                                outside) > lbr[t]:
+                if _field_clear(BC[t, 0, n], BC[t, 1, n], BC[t, 2, n], lbr[t], origin, cell,
+                                shape, flat, outside, slack):
                     continue
                 j = lj[t]
                 _load(j, row, n, RB, R, p, jstamp)
@@ -419,8 +478,8 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                     stamp[t] = row
                 near = False
                 for s in range(ls0[t], ls1[t]):
-                    if _field_bound(X[s, 0], X[s, 1], X[s, 2], origin, cell, shape, flat,
-                                    outside) <= sr[s]:
+                    if not _field_clear(X[s, 0], X[s, 1], X[s, 2], sr[s], origin, cell, shape,
+                                        flat, outside, slack):
                         near = True
                         break
                 if not near:
@@ -451,9 +510,8 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                 for gb_ in range(lg0[b], lg1[b]):
                     ov = False
                     if gbox[ga] and gbox[gb_]:
-                        _box_world(R, p, ja, gR[ga], gp[ga], Rw, cw)
-                        _box_world(R, p, jb, gR[gb_], gp[gb_], Rw2, cw2)
-                        if obb_overlap_one(Rw, cw, gh[ga], Rw2, cw2, gh[gb_], C, A, tt):
+                        if boxes_overlap(R, p, ja, gR[ga], gp[ga], gh[ga], gid[ga], jb, gR[gb_],
+                                         gp[gb_], gh[gb_], gid[gb_]):
                             own = 2
                             break
                         continue
@@ -519,3 +577,19 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
     return b0 + nb, n_items
 
 
+
+
+@nb.njit(cache=True)
+def scan_batch(Q: np.ndarray) -> tuple[bool, np.ndarray]:
+    """``(all finite, (nq,) column differs from row 0 somewhere)`` of ``Q (N, nq)``, one pass."""
+    N, nq = Q.shape
+    varies = np.zeros(nq, dtype=np.bool_)
+    finite = True
+    for i in range(N):
+        for k in range(nq):
+            x = Q[i, k]
+            if not np.isfinite(x):
+                finite = False
+            if x != Q[0, k]:
+                varies[k] = True
+    return finite, varies

@@ -61,7 +61,7 @@ def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
         aligned[i] = int(hits[0]) if len(hits) == 1 and name in ("revolute", "continuous") else -1
         M = model.jointPlacements[i]
         MR[i], Mp[i] = M.rotation, M.translation
-        ident[i] = bool(np.allclose(M.rotation, np.eye(3)))
+        ident[i] = bool(np.array_equal(M.rotation, np.eye(3)))
     return parent, kind, axis, aligned, iq, MR, Mp, ident
 
 
@@ -109,9 +109,11 @@ class CompiledSphereCheck:
         f = checker.field
         if f is not None:
             field = (np.asarray(f.origin, dtype=float), float(f.cell),
-                     np.asarray(f.shape, dtype=np.int64), f._flat, float(f.outside))
+                     np.asarray(f.shape, dtype=np.int64), f._flat, float(f.outside),
+                     0.5 * np.sqrt(3.0) * float(f.cell))
         else:
-            field = (np.zeros(3), 1.0, np.ones(3, dtype=np.int64), np.zeros(1, np.float32), np.inf)
+            field = (np.zeros(3), 1.0, np.ones(3, dtype=np.int64), np.zeros(1, np.float32), np.inf,
+                     1.0)
         m = checker.model
         self._supports = np.zeros((m.njoints, m.njoints), dtype=bool)
         for j in range(m.njoints):
@@ -124,6 +126,7 @@ class CompiledSphereCheck:
             np.asarray(gbox, dtype=np.bool_), np.asarray(gs0, dtype=np.int64),
             np.asarray(gs1, dtype=np.int64), np.asarray(gR, dtype=float).reshape(-1, 3, 3),
             np.asarray(gp, dtype=float).reshape(-1, 3), np.asarray(gh, dtype=float).reshape(-1, 3),
+            np.array([np.array_equal(R, np.eye(3)) for R in gR], dtype=np.bool_),
             pa, pb, (r[pa] + r[pb]) ** 2, *field,
             checker._octree is not None, bool(checker._refine_exact),
         )
@@ -153,6 +156,7 @@ class CompiledSphereCheck:
             a, n = int(m.joints[j].idx_q), int(m.joints[j].nq)
             if n == 1 and np.isfinite(lo[a]) and np.isfinite(hi[a]):
                 Q[:, a] = rng.uniform(lo[a], hi[a], WARM_UP)
+        K.scan_batch(Q[:2])
         everything = np.arange(len(self._order), dtype=np.int64)
         for _ in range(3):
             status, flag = self._run(Q, self._active(everything))
@@ -172,7 +176,7 @@ class CompiledSphereCheck:
         """One kernel pass over ``Q`` with the tests ``order``, deferred rows left at 3."""
         status = np.zeros(len(Q), dtype=np.int64)
         flag = np.full(len(Q), -1, dtype=np.int64)
-        K.check_rows(np.ascontiguousarray(Q.T, dtype=float), 0, *self._plan, self._joints_all,
+        K.check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
                      self._joints_all, *self._args, order, status, flag, self._items_i,
                      self._items_f, self._row_items)
         return status, flag
@@ -207,7 +211,7 @@ class CompiledSphereCheck:
         N = len(Q)
         status = np.zeros(N, dtype=np.int64)
         flag = np.full(N, -1, dtype=np.int64)
-        Qt = np.ascontiguousarray(Q.T, dtype=float)
+        Qt = np.ascontiguousarray(Q, dtype=float)
         moving = self._joints_all[jmov[1:]]
         row = 0
         while row < N:

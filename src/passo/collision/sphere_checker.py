@@ -30,6 +30,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from passo.collision._sphere_kernels import scan_batch
 from passo.collision.acm import disabled_link_pairs, robot_acm
 from passo.collision.batch_fk import BatchKinematics, apply_const, mul_const
 from passo.collision.batch_primitives import box_spheres_overlap, obb_overlap
@@ -41,6 +42,8 @@ from passo.errors import InvalidArgument
 
 #: Configurations handled per chunk (bounds the memory of one pass).
 CHUNK = 8192
+
+NOT_FINITE = "configurations hold NaN or infinite values"
 
 #: Radius added for float32 round-off [m].
 EPS = 1e-5
@@ -169,7 +172,7 @@ class SphereCollisionChecker:
 
     # ------------------------------------------------------------------------------------
 
-    def _validate(self, Q: Any) -> np.ndarray:
+    def _validate(self, Q: Any, finite: bool = True) -> np.ndarray:
         Qa = np.asarray(Q, dtype=float)
         if Qa.ndim == 1:
             Qa = Qa[None]
@@ -177,8 +180,8 @@ class SphereCollisionChecker:
             raise InvalidArgument(
                 f"configurations must be (N, nq = {self.model.nq}), got shape {np.shape(Q)}"
             )
-        if not np.all(np.isfinite(Qa)):
-            raise InvalidArgument("configurations hold NaN or infinite values")
+        if finite and not np.all(np.isfinite(Qa)):
+            raise InvalidArgument(NOT_FINITE)
         return Qa
 
     def check_batch(self, Q: Any) -> np.ndarray:
@@ -191,6 +194,16 @@ class SphereCollisionChecker:
         :attr:`touch_distance` [m] of each other exactly — by coal (``refine_exact``, with its
         margin) or by two boxes — so that any check demanding at least that clearance rejects
         the configuration without being asked."""
+        if self.compiled is not None:
+            Qa = np.ascontiguousarray(self._validate(Q, finite=False))
+            finite, varies = scan_batch(Qa)
+            if not finite:
+                raise InvalidArgument(NOT_FINITE)
+            if self._const_hit:
+                return np.ones(len(Qa), dtype=bool), np.zeros(len(Qa), dtype=bool)
+            moves = np.zeros(len(self._q_ranges), dtype=bool)
+            moves[self._q_joint[varies]] = True
+            return self.compiled.evaluate(Qa, self._var_links, self._var_pairs, moves)
         Qa = self._validate(Q)
         out = np.empty(len(Qa), dtype=bool)
         touch = np.empty(len(Qa), dtype=bool)
@@ -296,17 +309,15 @@ class SphereCollisionChecker:
         self._var_links = np.flatnonzero(~const_link & self._world_link)
         self._var_pairs = np.flatnonzero(~const_pair)
 
-    def _chunk(self, Q: np.ndarray, compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    def _chunk(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self._const_hit:
             return np.ones(len(Q), dtype=bool), np.zeros(len(Q), dtype=bool)
-        if compiled and self.compiled is not None:
-            return self.compiled.evaluate(Q, self._var_links, self._var_pairs, self._joint_moves(Q))
         return self._evaluate(Q, self._var_links, self._var_pairs)
 
     def check_batch_numpy(self, Q: Any) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`check_batch_touching` by the numpy path (the reference of the compiled one)."""
         Qa = self._validate(Q)
-        parts = [self._chunk(Qa[s:s + CHUNK], compiled=False) for s in range(0, len(Qa), CHUNK)]
+        parts = [self._chunk(Qa[s:s + CHUNK]) for s in range(0, len(Qa), CHUNK)]
         return np.concatenate([a for a, _ in parts]), np.concatenate([b for _, b in parts])
 
     def _evaluate(self, Q: np.ndarray, links: np.ndarray,
