@@ -28,7 +28,8 @@ def test_reduced_costs_are_non_negative_and_exact(forward, tiny_map, nao, nao_se
     table = FootstepPlanner(tiny_map, nao, small_params, footstep_set=nao_set).table
     alpha, w = stance_factor(table, nao.separation)
     edges = relaxed_edges(table, forward, w)
-    hl = HeadingLattice(edges, alpha, n_dirs=12)
+    hl = HeadingLattice(edges, alpha, 2 * table.lattice.bins, n_dirs=12)
+    assert hl.L.shape == (12, 2 * table.lattice.bins)
     src, _dst, dmx, dmy, cost = edges
     assert len(src) == sum(len(t[3]) for t in table.forward)  # one relaxed edge per lattice step
     raw = cost[None] + alpha * (hl.ux[:, None] * dmx + hl.uy[:, None] * dmy)

@@ -100,10 +100,11 @@ class HeadingLattice:
     Args:
         edges: :func:`relaxed_edges` of the planner's table, in search direction.
         alpha: The stance factor ``α``.
+        n_nodes: ``2B``, the number of (bin, side) pairs.
         n_dirs: Directions ``u_j`` evenly spread over the circle.
     """
 
-    def __init__(self, edges: tuple[NDArray[Any], ...], alpha: float, n_dirs: int = 16) -> None:
+    def __init__(self, edges: tuple[NDArray[Any], ...], alpha: float, n_nodes: int, n_dirs: int = 16) -> None:
         self.src, self.dst, self.dmx, self.dmy, self.cost = edges
         self.alpha = float(alpha)
         ang = np.arange(n_dirs) * (2 * math.pi / n_dirs)
@@ -112,7 +113,7 @@ class HeadingLattice:
         red = self.cost[None, :] + self.alpha * (self.ux[:, None] * self.dmx + self.uy[:, None] * self.dmy)
         assert red.min(initial=0.0) > -1e-9, "α must bound every step of the table"
         self.reduced = np.maximum(red, 0.0)
-        self.n_nodes = int(max(self.src.max(initial=0), self.dst.max(initial=0)) + 1)
+        self.n_nodes = int(n_nodes)  # every (bin, side), with steps or not
         self.L = np.zeros((n_dirs, self.n_nodes))
         self.ref = np.zeros(2)
 

@@ -222,7 +222,8 @@ class FootstepPlanner:
                           min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)
             if p.heuristic == "heading_lattice" and self.spec.has_yaw:  # without turns it adds nothing
                 assert stance is not None
-                h.abstract = HeadingLattice(relaxed_edges(self.table, p.forward_search, stance[1]), stance[0])
+                h.abstract = HeadingLattice(relaxed_edges(self.table, p.forward_search, stance[1]), stance[0],
+                                            2 * self.lattice.bins)
             self._heuristic_cache = {key: h}
         return h
 
