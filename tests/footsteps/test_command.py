@@ -67,11 +67,12 @@ def test_bad_poses_on_the_world(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_stance_heading_from_the_cli(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize("kind", ["stance_heading", "heading_lattice"])
+def test_stance_heuristics_from_the_cli(kind, tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("MPLBACKEND", "Agg")
     out = tmp_path / "plan.json"
     code, stdout, _ = run(capsys, *BASE, "--start", "0.4,0.4,0", "--goal", "1.2,0.4,0.5", "-o", str(out),
-                          "--heuristic", "stance_heading", "--first-solution", "--initial-epsilon", "3",
+                          "--heuristic", kind, "--first-solution", "--initial-epsilon", "3",
                           "--time-limit", "20")
     assert code == 0, stdout
     assert json.loads(out.read_text())["status"] == "exact"
