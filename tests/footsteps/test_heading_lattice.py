@@ -32,7 +32,8 @@ def test_reduced_costs_are_non_negative_and_exact(forward, tiny_map, nao, nao_se
     assert hl.L.shape == (12, 2 * table.lattice.bins)
     src, _dst, dmx, dmy, cost = edges
     assert len(src) == sum(len(t[3]) for t in table.forward)  # one relaxed edge per lattice step
-    raw = cost[None] + alpha * (hl.ux[:, None] * dmx + hl.uy[:, None] * dmy)
+    assert np.all(hl.alpha_u >= alpha * (1 - 1e-9))
+    raw = cost[None] + hl.alpha_u[:, None] * (hl.ux[:, None] * dmx + hl.uy[:, None] * dmy)
     assert raw.min() >= -1e-9
     # a straight step along some direction is (nearly) free in the reduced costs, a turn is not
     assert hl.reduced.min() < 0.05 * cost.min()

@@ -5,12 +5,14 @@ expands a wide plateau of headings (about 25 of the 128 heading/side states of e
 reaches on the built-in room). This bound charges a foot for facing away from a direction of
 travel ``u`` (a unit vector), exactly and provably:
 
-* **Potential.** ``φ_u(s) = α·u·(m_s - m*)``, ``m_s`` the stance centre of state ``s``, ``m*`` a
-  reference point (the target's stance centres' centroid), ``α`` the step table's exact
-  ``min c / |Δm|`` (:func:`~passo.footsteps.heuristics.stance_factor`). Every step has
-  ``c ≥ α·|Δm| ≥ φ_u(s) - φ_u(s')``, so the **reduced cost** ``c' = c - φ_u(s) + φ_u(s') =
-  c + α·u·Δm`` is ``≥ 0``, and it depends only on the step and on the stance's heading bin and
-  side — not on the position, because ``φ_u`` is linear.
+* **Potential.** ``φ_u(s) = α_u·u·(m_s - m*)``, ``m_s`` the stance centre of state ``s``, ``m*``
+  a reference point (the target's stance centres' centroid), ``α_u`` the step table's exact
+  ``min c / (-u·Δm)`` over the steps that advance along ``u`` — at least the stance factor
+  ``α = min c / |Δm|`` (:func:`~passo.footsteps.heuristics.stance_factor`), and 1–4 % above it
+  for passo-mini, whose rounded steps are less efficient in some directions. Every step has
+  ``c ≥ α_u·(-u·Δm) = φ_u(s) - φ_u(s')``, so the **reduced cost** ``c' = c - φ_u(s) + φ_u(s') =
+  c + α_u·u·Δm`` is ``≥ 0``, and it depends only on the step and on the stance's heading bin
+  and side — not on the position, because ``φ_u`` is linear.
 * **Relaxation.** Dropping the position (and the sole check) leaves a graph over the ``2B``
   pairs ``(bin, side)`` with those exact reduced costs (a homomorphic abstraction: every edge of
   the lattice maps to an edge of the same reduced cost). Its sources are the states that link to
@@ -109,8 +111,13 @@ class HeadingLattice:
         self.alpha = float(alpha)
         ang = np.arange(n_dirs) * (2 * math.pi / n_dirs)
         self.ux, self.uy = np.cos(ang), np.sin(ang)
-        # reduced costs c' = c + α u·Δm ≥ 0 (α ≤ c/|Δm| on every step); (J, E)
-        red = self.cost[None, :] + self.alpha * (self.ux[:, None] * self.dmx + self.uy[:, None] * self.dmy)
+        # per direction the largest α_u with c ≥ α_u·(-u·Δm) on every step (≥ α, as -u·Δm ≤ |Δm|)
+        adv = -(self.ux[:, None] * self.dmx + self.uy[:, None] * self.dmy)  # (J, E) advance along u
+        ratio = np.where(adv > 1e-12, self.cost[None, :] / np.where(adv > 1e-12, adv, 1.0), np.inf)
+        self.alpha_u = np.maximum(ratio.min(axis=1, initial=np.inf), self.alpha) * (1 - 1e-9)
+        self.alpha_u = np.where(np.isfinite(self.alpha_u), self.alpha_u, self.alpha)
+        # reduced costs c' = c + α_u u·Δm ≥ 0; (J, E)
+        red = self.cost[None, :] - self.alpha_u[:, None] * adv
         assert red.min(initial=0.0) > -1e-9, "α must bound every step of the table"
         self.reduced = np.maximum(red, 0.0)
         self.n_nodes = int(n_nodes)  # every (bin, side), with steps or not
@@ -123,7 +130,7 @@ class HeadingLattice:
         self.ref = np.asarray(ref, dtype=float).copy()
         n = self.n_nodes
         for j in range(len(self.ux)):
-            phi = self.alpha * (self.ux[j] * (mx - self.ref[0]) + self.uy[j] * (my - self.ref[1]))
+            phi = self.alpha_u[j] * (self.ux[j] * (mx - self.ref[0]) + self.uy[j] * (my - self.ref[1]))
             dist = np.full(n, np.inf)
             np.minimum.at(dist, node, np.asarray(cost, float) - phi)
             # cost-to-go along the search edges a → a': a Dijkstra on the reversed edges
@@ -133,11 +140,11 @@ class HeadingLattice:
     def at(self, mx: NDArray[np.float64], my: NDArray[np.float64], node: NDArray[np.int64]) -> NDArray[np.float64]:
         """``max_j h_{u_j}`` at stance centres and nodes (``-inf`` where no class reaches the target)."""
         px, py = mx - self.ref[0], my - self.ref[1]
-        v = self.alpha * (self.ux[:, None] * px + self.uy[:, None] * py) + self.L[:, node]
+        v = self.alpha_u[:, None] * (self.ux[:, None] * px + self.uy[:, None] * py) + self.L[:, node]
         return v.max(axis=0)
 
     def kernel_pack(self) -> tuple[Any, ...]:
-        """``(ux, uy, L (J·2B, flat), α·ref_x, α·ref_y... )`` for the compiled heuristic."""
+        """``(u_x, u_y, L (J·2B, flat), α_u, ref_x, ref_y, on)`` for the compiled heuristic."""
         return (np.ascontiguousarray(self.ux), np.ascontiguousarray(self.uy),
-                np.ascontiguousarray(self.L.ravel()), float(self.alpha), float(self.ref[0]),
-                float(self.ref[1]), True)
+                np.ascontiguousarray(self.L.ravel()), np.ascontiguousarray(self.alpha_u, dtype=float),
+                float(self.ref[0]), float(self.ref[1]), True)

@@ -392,7 +392,8 @@ class Heuristic:
         dth = np.ascontiguousarray(getattr(self, "_dth", np.zeros(B)), f64) if len(ha) else np.zeros(B)
         turn = np.zeros(B) if self._turn is None else np.ascontiguousarray(self._turn, f64)
         ab = self.abstract
-        abs_pack = (np.zeros(1), np.zeros(1), np.zeros(1), 0.0, 0.0, 0.0, False) if ab is None else ab.kernel_pack()
+        abs_pack = (np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), 0.0, 0.0, False) if ab is None \
+            else ab.kernel_pack()
         return (np.ascontiguousarray(self._lx, f64), np.ascontiguousarray(self._ly, f64), sx, sy,
                 float(self._m[0]), float(self._m[1]), float(self._rho), float(self.factor), float(self.offset),
                 bool(has_grid), np.ascontiguousarray(G, f64), int(W), np.ascontiguousarray(FX, f64),

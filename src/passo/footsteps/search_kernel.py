@@ -223,12 +223,12 @@ def heuristic(ix, iy, b, side, H):
             out = v
     if has_turn and turn[b] > out:
         out = turn[b]
-    if has_dir:  # passo.footsteps.heading_lattice: max_j α·u_j·(m - m*) + L_j(b, side)
+    if has_dir:  # passo.footsteps.heading_lattice: max_j α_j·u_j·(m - m*) + L_j(b, side)
         nn = len(dir_L) // len(dir_ux)
         px = x - dir_rx
         py = y - dir_ry
         for j in range(len(dir_ux)):
-            v = dir_alpha * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k]
+            v = dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k]
             if v > out:
                 out = v
     return out
