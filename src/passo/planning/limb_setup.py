@@ -215,13 +215,13 @@ class LimbSetup:
         # spheres grown by the margin, coal asked for the margin: the planning check demands
         # the clearance the exact one with the margin demands
         model = SphereModel.from_robot(self.reduced, SphereModelOptions(
-            margin=self.margin, mesh_cover="surface"))
+            margin=self.margin))
         region = group_region(self.reduced.model, model) or (p - reach, p + reach)
         # links that stay still cannot meet the world while the group moves (the start is
         # checked exactly), so only the moving ones are tested against it
         moving = moving_links(robot, self.joint_names)
-        # pairs whose relative pose depends on one or two group joints (a shoulder against the
-        # torso): their distances tabulated once, certificates instead of coal for most states
+        # pairs whose relative pose depends on at most three group joints (a shoulder against
+        # the torso): distances tabulated once, certificates instead of coal for most states
         disabled = {frozenset(p) for p in self.plan_acm}
         names = model.link_names
         candidates = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]

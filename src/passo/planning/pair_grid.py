@@ -1,24 +1,28 @@
-"""Distance certificates for the link pairs of a limb whose relative pose depends on one or two
-of the group's joints (a shoulder against the torso, a forearm against the upper arm).
+"""Distance certificates for the link pairs of a limb whose relative pose depends on at most
+three of the group's joints (a shoulder against the torso, an upper arm against the chest).
 
 Their covering spheres overlap in nearly every configuration (neighbouring concave meshes), so
 the sphere check sends them to coal almost every time. Their relative pose, though, is a
 function of only the joints on the kinematic path between the two links,
-``J = supp(a) Δ supp(b)``; when ``|J| ≤ 2`` the exact distance is tabulated once on a grid over
-those joints' limits, and a *Lipschitz certificate* settles most states without coal:
+``J = supp(a) Δ supp(b)``; when ``|J| ≤ 3`` a lower bound of the distance is tabulated once
+on a grid over those joints' limits, and a *Lipschitz certificate* settles most states without coal:
 
     d(q) ≥ D(g) − Σ_{k∈J} ρ_k |q_k − g_k|
 
-where ``g`` is the grid point nearest to ``q``, ``D(g)`` a lower bound of the distance of the
-two links' geometries at ``g`` (coal's distance, or the covering spheres' gap when that is
-already large enough), and ``ρ_k`` bounds the distance of any point of the link on ``k``'s
-side of the path from the axis of joint ``k`` — rotating joint ``k`` by ``δ`` moves that
-link rigidly relative to the other by at most ``ρ_k |δ|`` (chord ≤ radius × angle); changing the
-joints one at a time adds the bounds. ``ρ_k`` is the chain's offset lengths from joint ``k``
-down to the link plus the link's farthest covering sphere (rotations keep every offset's
-length), so it holds in every configuration. A state whose certificate is above the margin is
-free of that pair under coal's check with the margin; the others are asked to coal at the state
-itself, so the answer stays exactly the check's.
+where ``g`` is the grid point nearest to ``q`` and ``D(g)`` a lower bound of the distance of
+the two links' geometries at ``g``: the covering spheres' gap when that is large enough, else
+``level = margin + Σ ρ_k h_k / 2`` when coal's collision test with ``level`` as security margin
+finds them apart (so the whole cell of ``g`` is certified), else coal's distance. ``ρ_k``
+bounds the distance of any point of the link on ``k``'s side of the path from the axis of
+joint ``k``: rotating joint ``k`` by ``δ`` moves that link rigidly relative to the other by at
+most ``ρ_k |δ|`` (chord ≤ radius × angle), and changing the joints one at a time adds the
+bounds. ``ρ_k`` is the distance of the next joint's origin from the axis plus the chain's offset
+lengths further down plus the link's farthest point (mesh vertices, or covering spheres),
+which rotations keep, so it holds in every configuration. A state whose certificate is above
+the margin is free of that pair under coal's check with the margin; the others are asked to
+coal at the state itself, so the answer stays exactly the check's. A pair certified at every
+grid point is dropped altogether. Grid steps ``h_k = 2·slack/ρ_k``, coarsened to fit
+``max_points``.
 
 Written here because neither coal nor pinocchio tabulates distances over joint subspaces.
 The query (:func:`_uncertified`) is compiled with numba: the planners call the check with one
@@ -77,7 +81,7 @@ def _revolute(model: Any, j: int) -> bool:
 
 
 class PairDistanceGrid:
-    """Tabulated distances and certificates for the pairs of a reduced robot with ``|J| ≤ 2``.
+    """Tabulated distances and certificates for the pairs of a reduced robot with small ``|J|``.
 
     Args:
         model: the pinocchio model of the robot reduced to the group (every joint a group joint).
@@ -92,8 +96,8 @@ class PairDistanceGrid:
     """
 
     def __init__(self, model: Any, geom_model: Any, spheres: SphereModel,
-                 pairs: Iterable[tuple[str, str]], *, margin: float, max_joints: int = 2,
-                 slack: float = 0.004, max_points: int = 16384) -> None:
+                 pairs: Iterable[tuple[str, str]], *, margin: float, max_joints: int = 3,
+                 slack: float = 0.003, max_points: int = 32768) -> None:
         self.model = model
         self.geom_model = geom_model
         self.margin = float(margin)
@@ -125,18 +129,37 @@ class PairDistanceGrid:
 
     # --- construction ---------------------------------------------------------------------
 
+    def _link_points(self, link: int) -> tuple[np.ndarray, np.ndarray]:
+        """Points and radii in the link's joint frame whose balls hold the link's geometry:
+        a mesh's vertices (its hull holds it; a convex function of the point — a distance to
+        a point or a line — is largest at a vertex), other shapes' covering spheres."""
+        from passo.collision.sphere_model import shape_vertices
+
+        sm = self._spheres
+        pts, rad = [], []
+        for gi in np.unique(sm.geometry[sm.link == link]).tolist():
+            go = self.geom_model.geometryObjects[gi]
+            v = shape_vertices(go.geometry)
+            if v is not None and not isinstance(go.geometry, (coal.Box, coal.Sphere)):
+                pts.append(v @ go.placement.rotation.T + go.placement.translation)
+                rad.append(np.zeros(len(v)))
+            else:
+                sel = sm.geometry == gi
+                pts.append(sm.center_joint[sel])
+                rad.append(sm.radius[sel])
+        return np.concatenate(pts), np.concatenate(rad)
+
     def _rho(self, k: int, link: int) -> float:
         """Farthest any point of ``link`` can be from the axis of joint ``k`` (an ancestor on
-        the path): the link's own joint — its covering spheres' distance from the axis;
-        otherwise the next joint's origin's distance from the axis plus the offsets further
-        down the chain plus the link's farthest sphere from its joint (distance to a line is
-        1-Lipschitz, rotations keep lengths)."""
+        the path): the link's own joint — its points' distance from the axis; otherwise the
+        next joint's origin's distance from the axis plus the offsets further down the chain
+        plus the link's farthest point from its joint (distance to a line is 1-Lipschitz,
+        rotations keep lengths)."""
         m, j = self.model, int(self._joint[link])
         chain = [int(i) for i in m.supports[j]]
         below = chain[chain.index(k) + 1:]
         axis = _axis(m, k)
-        sel = self._spheres.link == link
-        c, r = self._spheres.center_joint[sel], self._spheres.radius[sel]
+        c, r = self._link_points(link)
         if not below:
             return float(np.max(np.linalg.norm(c - np.outer(c @ axis, axis), axis=1) + r))
         t = m.jointPlacements[below[0]].translation
@@ -147,9 +170,9 @@ class PairDistanceGrid:
     def _tabulate(self, J: tuple[int, ...], a: int, b: int, rho: np.ndarray, slack: float,
                   max_points: int) -> dict[str, Any]:
         """The grid of pair (a, b) over joints ``J``: at each point ``g`` a lower bound ``D(g)``
-        of the pair's distance that is either the spheres' gap, or — where that gap is below
-        ``level`` — ``level`` itself when coal finds the pair farther apart than ``level``
-        (its collision test with ``level`` as security margin, much cheaper than a distance)."""
+        of the pair's distance: the spheres' gap; where that is below ``level``, ``level``
+        itself when coal finds the pair farther apart than ``level`` (its collision test with
+        ``level`` as security margin, cheaper than a distance), else coal's distance."""
         m = self.model
         iq = np.array([int(m.joints[k].idx_q) for k in J])
         lo, hi = m.lowerPositionLimit[iq].astype(float), m.upperPositionLimit[iq].astype(float)
@@ -173,6 +196,8 @@ class PairDistanceGrid:
             self.build_coal_calls += 1
             if not self._collide(a, b, R[..., g], p[..., g], req, res):
                 D[g] = level
+            else:  # nearer than the level: coal's distance, for the states right by g
+                D[g] = self._distance(a, b, R[..., g], p[..., g])
         strides = [*np.cumprod(n[::-1])[::-1][1:].tolist(), 1]
         return {"iq": iq, "lo": lo, "h": h, "n": n, "strides": np.asarray(strides), "D": D,
                 "rho": rho, "pair": (a, b)}
@@ -201,6 +226,16 @@ class PairDistanceGrid:
         j = int(self._joint[li])
         return [(g, coal.Transform3s(R[j] @ M.rotation, R[j] @ M.translation + p[j]))
                 for g, M in self._geoms[li]]
+
+    def _distance(self, a: int, b: int, R: np.ndarray, p: np.ndarray) -> float:
+        """coal's distance of links a and b at one configuration (``≤ 0``: touching)."""
+        best = np.inf
+        req, res = coal.DistanceRequest(), coal.DistanceResult()
+        for (ga, Ta), (gb, Tb) in itertools.product(self._transforms(a, R, p),
+                                                    self._transforms(b, R, p)):
+            res.clear()
+            best = min(best, float(coal.distance(ga, Ta, gb, Tb, req, res)))
+        return best
 
     def _collide(self, a: int, b: int, R: np.ndarray, p: np.ndarray, req: Any, res: Any) -> bool:
         """coal: are links a and b within ``req``'s security margin at one configuration?"""
