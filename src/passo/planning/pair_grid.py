@@ -76,8 +76,12 @@ def _axis(model: Any, j: int) -> np.ndarray:
 
 
 def _revolute(model: Any, j: int) -> bool:
+    """A one-angle revolute joint with finite limits (a grid can span them)."""
     jm = model.joints[j]
-    return jm.nq == 1 and jm.shortname().startswith("JointModelR")
+    if jm.nq != 1 or not jm.shortname().startswith("JointModelR"):
+        return False
+    lo, hi = model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]
+    return bool(np.isfinite(lo) and np.isfinite(hi) and 0 <= hi - lo <= 4 * np.pi)
 
 
 class PairDistanceGrid:
