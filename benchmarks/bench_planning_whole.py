@@ -4,7 +4,8 @@ passo's default: batched sphere checks while planning on the robot reduced to th
 (pinocchio's buildReducedModel; the fixed part tested once; coal settles the pairs and world
 contacts whose spheres overlap; the full exact check, with a 5 mm margin, only for flagged
 states coal has not found touching), only the link pairs that can change while the group
-moves, then the re-check of the final path at 2× finer resolution (the exact check's answer
+moves, those whose relative pose depends on at most three group joints through distance
+certificates tabulated at set-up (passo.planning.pair_grid; coal where they fall short), then the re-check of the final path at 2× finer resolution (the exact check's answer
 for every state: spheres first, the exact check on what they flag). OMPL: its planner with the
 plain exact pinocchio + coal check of the whole robot written in Python, one state at a time
 (every pair of the self-collision matrix and the world).
