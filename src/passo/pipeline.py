@@ -219,9 +219,11 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
 
 
-LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 2.0, 12
+LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 12
+RAISE_STEP, MAX_RAISE = 0.025, 0.1
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
-most) and how much longer a step's single support may become."""
+most), raises it for a step whose leg is bent against a limit, and how much longer a step's
+single support may become."""
 
 
 def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
@@ -288,6 +290,7 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
     leg = float(spec.leg_length)
     log: list[dict[str, Any]] = []
     lower: dict[int, float] = {}
+    up_down: dict[int, float] = {}  # step → +1 raise / −1 lower the CoM (WholeBodyIK.height_preference)
     p = params
     best: tuple[Any, ...] | None = None
     first_error: StepUnreachable | None = None
@@ -312,6 +315,19 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
             if scale.get(e.step, 1.0) > 1.0:
                 scale[e.step] = max(1.0, scale[e.step] / 1.5)
                 continue
+            if e.step not in up_down:  # which way the failing leg gets closer to its target
+                tick = int(np.clip(np.searchsorted(plan.time, e.time - 1e-9), 0, len(plan) - 1))
+                up_down[e.step] = wb.height_preference(plan, tick, (e.sides or ["left"])[0])
+            if up_down[e.step] > 0:  # a leg bent against its ankle/knee limit: straighten it
+                if not p.com_height and p.com_drop > 1e-9:
+                    # the whole walk higher (toward the standing CoM): a height that changes
+                    # from step to step costs the ankles speed
+                    p = p.with_(com_drop=max(0.0, p.com_drop - RAISE_STEP))
+                    continue
+                if -lower.get(e.step, 0.0) >= MAX_RAISE * leg - 1e-9:
+                    break
+                lower[e.step] = max(-MAX_RAISE * leg, lower.get(e.step, 0.0) - RAISE_STEP * leg)
+                continue
             if lower.get(e.step, 0.0) >= MAX_LOWER * leg - 1e-9:
                 break  # this step stays out of reach
             lower[e.step] = min(MAX_LOWER * leg, lower.get(e.step, 0.0) + LOWER_STEP * leg)
@@ -332,7 +348,8 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
             if scale.get(step, 1.0) < MAX_STRETCH:
                 scale[step] = min(MAX_STRETCH, scale.get(step, 1.0) * 1.15 * ratio)
                 grew = True
-            if ratio > 1.5 and step >= 0 and lower.get(step, 0.0) < MAX_LOWER * leg - 1e-9:
+            raised = up_down.get(step, -1.0) > 0 or p.com_drop < params.com_drop - 1e-9
+            if ratio > 1.5 and step >= 0 and not raised and lower.get(step, 0.0) < MAX_LOWER * leg - 1e-9:
                 # joints this fast are near a stretched leg: lower the pelvis too
                 lower[step] = min(MAX_LOWER * leg, lower.get(step, 0.0) + LOWER_STEP * leg)
                 grew = True

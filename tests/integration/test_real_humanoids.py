@@ -63,17 +63,18 @@ _STANCE = ("walking.WholeBodyIK: a foot in contact must hold its planned flat po
            "stance leg's ankle pitch passes its limit (swinging legs are clamped into their limits "
            "since, the sole tilting ≤ 0.5 rad) ")
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
-    "romeo": _STANCE + "(step 2, t≈1.12 s: left stance leg in single support, ankle pitch at its "
-                       "−0.524 limit on 156 stance ticks with the CoM at 0.640 m; the pipeline's "
-                       "retries lower the CoM and bend the ankle further — a higher CoM would help)",
-    "icub": _STANCE + "(step 5, t≈3.38 s: the rear foot's last 4 double-support ticks before lift-off, "
-                      "ankle pitch −0.735 < −0.733 limit; a toe-off or a heel lift would be needed)",
-    "g1": "(not run: its numerical leg IK makes the pipeline's refits take ≥ 90 s; after the "
-          "swing-leg clamp one run did not end within 400 s on the shared machine) (measured before "
-          "it: step 5, t≈2.9 s: right sole 0.24 m behind the pelvis, ankle roll at its 0.262 limit, "
-          "numerical IK residual 4e-5 m / 3e-3 rad)",
+    # romeo passes since the fit raises the CoM for a leg bent against its ankle limit
+    # (WholeBodyIK.height_preference) and stretches slow-ankled swings up to 3×
+    "icub": _STANCE + "(step 5, t≈3.38 s: the rear (right) foot's last double-support ticks before "
+                      "lift-off, ankle pitch −0.735 < −0.733 limit, the feet turned 0.785 rad; raising "
+                      "the CoM (the fit's height_preference says up) conflicts with step 4's and 7's "
+                      "lowering in the shared double supports; a toe-off or a heel lift would be needed)",
 }
 ZMP_XFAIL = {
+    # g1 walks since its numerical leg IK is compiled (walk fit 4 s wall / 2 s CPU, was ≥ 90 s):
+    # limits kept (velocity ratio 0.29), collision-free, feet exact
+    "g1": "walking: the multibody ZMP leaves the support polygon by up to 10.7 mm on 0.4 % of the "
+          "ticks after correct_multibody_zmp (hip axes offset, heavy legs)",
     "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
                  "ticks after correct_multibody_zmp (legs-only robot: heavy swing leg)",
 }

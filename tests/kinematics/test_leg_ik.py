@@ -196,3 +196,50 @@ def test_bad_inputs(mini, biped6):
         LegIK.from_chain(biped6.model, leg.joints[::-1], "basin", leg.foot_frame)
     with pytest.raises(InvalidArgument, match="Robot"):
         LegIK.for_leg(biped6.model, "left")
+
+
+def test_compiled_numerical_ik_along_a_trajectory_matches_pinocchio(biped_offset):
+    """Warm-started along a smooth trajectory, every tick is solved to 1e-8 inside the limits,
+    and pinocchio's own FK of the whole model puts the foot at the target."""
+    ik = LegIK.for_leg(biped_offset, "right")
+    assert ik.kind == "numerical"
+    g = ik.geometry
+    mid = 0.5 * (g.lower + g.upper)
+    t = np.linspace(0.0, 2.0 * np.pi, 400)
+    q_true = mid + 0.25 * np.sin(t)[:, None] * np.linspace(0.4, 1.0, len(g.joints))
+    T = ik.fk(q_true)
+    q, ok = ik.solve(T)
+    assert ok.all()
+    assert np.all((q >= g.lower - 1e-12) & (q <= g.upper + 1e-12))
+    model = biped_offset.model
+    data = model.createData()
+    root = biped_offset.humanoid.pelvis
+    for k in range(0, 400, 37):
+        qf = pin.neutral(model)
+        qf[g.q_index] = q[k]
+        pin.framesForwardKinematics(model, data, qf)
+        T_rf = data.oMf[model.getFrameId(root)].actInv(data.oMf[model.getFrameId(ik.foot_frame)])
+        np.testing.assert_allclose(T_rf.homogeneous, T[k], atol=1e-7)
+
+
+def test_refine_keeps_the_limits_and_trades_orientation_for_position(biped_offset):
+    """Tilted targets, some reachable only outside the limits: the refined legs stay inside
+    them; with the orientation weighted down the position is reached (what a swinging foot
+    needs), never worse than with the orientation weighted fully."""
+    ik = LegIK.for_leg(biped_offset, "left")
+    g = ik.geometry
+    rng = np.random.default_rng(11)
+    mid = 0.5 * (g.lower + g.upper)
+    q_in = mid + rng.uniform(-0.2, 0.2, size=(20, len(g.joints)))
+    T = ik.fk(q_in)
+    # tilt every target's foot by 1 rad about its y axis: the ankle cannot follow
+    R = pin.rpy.rpyToMatrix(0.0, 1.0, 0.0)
+    T[:, :3, :3] = T[:, :3, :3] @ R
+    q_light = ik.refine(q_in, T, rotation_weight=1e-6)
+    q_full = ik.refine(q_in, T, rotation_weight=1.0)
+    for qq in (q_light, q_full):
+        assert np.all((qq >= g.lower - 1e-12) & (qq <= g.upper + 1e-12))
+    err_light = np.linalg.norm(ik.fk(q_light)[:, :3, 3] - T[:, :3, 3], axis=1)
+    err_full = np.linalg.norm(ik.fk(q_full)[:, :3, 3] - T[:, :3, 3], axis=1)
+    assert np.all(err_light < 1e-4) and np.all(err_light <= err_full + 1e-5)
+    assert np.max(err_full) > 1e-2  # some tilts are out of the ankle's range

@@ -6,8 +6,9 @@ its structure from the URDF's geometry (:mod:`passo.kinematics.leg_structure`) a
 * ``"analytic6"`` — Kajita's closed form for 6-DoF legs with intersecting hip axes,
 * ``"analytic5"`` — the reduced closed form for 5-DoF legs without hip yaw (the foot's yaw
   follows the pelvis: position of the ankle centre and the sole normal are matched),
-* ``"numerical"`` — Kajita's Newton–Raphson (:func:`passo.kinematics.solve_ik`) per target,
-  when the structure does not match; :attr:`LegIK.reason` says why.
+* ``"numerical"`` — Kajita's damped Newton–Raphson on the leg's screw axes, compiled and
+  warm-started along the batch (:mod:`passo.kinematics.leg_ik_numba`), when the structure does
+  not match; :attr:`LegIK.reason` says why.
 
 Targets are ``T_pelvis_foot`` (the foot frame in the pelvis frame), one or a batch.
 """
@@ -22,9 +23,9 @@ import numpy as np
 import pinocchio as pin
 
 from passo.errors import InvalidArgument, UnknownName
-from passo.kinematics._model import data_of, frame_id, model_of
-from passo.kinematics.ik_numerical import FrameTarget, IKOptions, solve_ik
+from passo.kinematics._model import model_of
 from passo.kinematics.leg_ik_analytic import fk_batch, solve_analytic
+from passo.kinematics.leg_ik_numba import refine_weighted_batch, solve_numerical_batch
 from passo.kinematics.leg_structure import LegGeometry, leg_geometry
 
 
@@ -87,6 +88,7 @@ class LegIK:
         self.root_frame = root_frame
         self.foot_frame = foot_frame
         self.tol = float(tol)
+        self.max_iterations = 60  # numerical legs: Newton steps per target (2–4 when warm)
         n = len(geometry.joints)
         if q_reference is None:  # the middle of the joint limits (0 where there are none)
             finite = np.isfinite(geometry.lower) & np.isfinite(geometry.upper)
@@ -196,33 +198,32 @@ class LegIK:
         return LegIKSolution(q, ok, ep, er, self.kind)
 
     def _solve_numerical(self, T: np.ndarray) -> LegIKSolution:
-        model = self.model
-        d = data_of(model)
-        q0 = pin.neutral(model)
-        q0[self.geometry.q_index] = np.clip(
-            self.q_reference, self.geometry.lower, self.geometry.upper
-        )
-        pin.framesForwardKinematics(model, d, q0)
-        T_w_root = pin.SE3(d.oMf[frame_id(model, self.root_frame)])
-        opts = IKOptions(tol=self.tol * 0.1, max_iterations=60)
-        fid = frame_id(model, self.foot_frame)
-        n, N = len(self.joints), T.shape[0]
-        q, ok = np.empty((N, n)), np.zeros(N, dtype=bool)
-        ep, er = np.empty(N), np.empty(N)
-        start = q0
-        for i in range(N):
-            target = FrameTarget(self.foot_frame, T_w_root * pin.SE3(T[i]))
-            res = solve_ik(model, start, target, joints=self.joints, options=opts, data=d)
-            if not res.success and start is not q0:  # warm start failed: from the reference
-                res = solve_ik(model, q0, target, joints=self.joints, options=opts, data=d)
-            q[i] = res.q[self.geometry.q_index]
-            pin.framesForwardKinematics(model, d, res.q)
-            reached = T_w_root.actInv(d.oMf[fid])
-            ep[i] = np.linalg.norm(reached.translation - T[i, :3, 3])
-            er[i] = np.linalg.norm(reached.rotation - T[i, :3, :3])
-            ok[i] = res.success and ep[i] < self.tol and er[i] < self.tol
-            start = res.q if ok[i] else q0
+        """Compiled damped Newton on the leg's screw axes (:mod:`passo.kinematics.leg_ik_numba`),
+        the targets in order, each warm-started from the previous one."""
+        g = self.geometry
+        q, ok, ep, er = solve_numerical_batch(
+            np.ascontiguousarray(g.omega, dtype=float), np.ascontiguousarray(g.point, dtype=float),
+            np.ascontiguousarray(g.M, dtype=float), np.asarray(g.lower, dtype=float),
+            np.asarray(g.upper, dtype=float), self.q_reference, np.ascontiguousarray(T, dtype=float),
+            self.tol, self.max_iterations)
         return LegIKSolution(q, ok, ep, er, "numerical")
+
+    def refine(self, q_leg: Any, T_pelvis_foot: Any, *, rotation_weight: float = 1.0, damping: float = 1e-4,
+               iterations: int = 100) -> np.ndarray:
+        """Leg angles inside the limits that come closest to the targets, from ``q_leg (N, n)``.
+
+        Projected Levenberg–Marquardt (compiled, :func:`~passo.kinematics.leg_ik_numba.refine_weighted_batch`)
+        on the foot's position and, weighted by ``rotation_weight``, its orientation: for
+        targets only reachable outside the limits, e.g. a swinging foot whose sole may tilt.
+        """
+        g = self.geometry
+        q0 = np.ascontiguousarray(np.atleast_2d(np.asarray(q_leg, dtype=float)))
+        w = np.r_[np.ones(3), np.full(3, float(rotation_weight))]
+        return refine_weighted_batch(
+            np.ascontiguousarray(g.omega, dtype=float), np.ascontiguousarray(g.point, dtype=float),
+            np.ascontiguousarray(g.M, dtype=float), np.asarray(g.lower, dtype=float),
+            np.asarray(g.upper, dtype=float), q0, np.ascontiguousarray(as_transforms(T_pelvis_foot)),
+            w, float(damping), int(iterations))
 
     def __repr__(self) -> str:
         return f"LegIK(kind={self.kind!r}, joints={list(self.joints)}, foot={self.foot_frame!r})"

@@ -86,7 +86,8 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         step_scale: footstep index → factor stretching that step's single support (a step the
             legs must swing fast takes longer).
         step_lower: footstep index → how much lower [m] the CoM goes during that step (a long
-            step reaches further with the pelvis lower).
+            step reaches further with the pelvis lower; negative: higher, for a leg whose
+            ankle or knee limit binds while bent).
 
     Returns:
         The :class:`CentroidalPlan` at ``params.control_rate``.
@@ -163,12 +164,16 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         # a step the legs reach only with the pelvis lower: its single support and the double
         # supports around it go down by that much (the LIP's T_c keeps z_c: the second stage
         # absorbs the small ZMP difference)
-        lower = np.zeros(len(phases))
+        # (a negative value raises it: a leg bent to its ankle's limit straightens); where a
+        # lowered and a raised step share a double support, the lowering (reach) wins
+        down, up = np.zeros(len(phases)), np.zeros(len(phases))
         for k, ph in enumerate(phases):
             if ph.kind == "single" and ph.step in step_lower:
+                v = float(step_lower[ph.step])
                 for j in (k - 1, k, k + 1):
                     if 0 <= j < len(phases) and (j == k or phases[j].kind != "single"):
-                        lower[j] = max(lower[j], float(step_lower[ph.step]))
+                        down[j], up[j] = max(down[j], v), min(up[j], v)
+        lower = np.where(down > 0.0, down, up)
         floor_knots_z = list(np.asarray(floor_knots_z) - lower)
     z_floor, vz, az = _smooth_knots(time, np.asarray(floor_knots_t), np.asarray(floor_knots_z))
     com3 = np.column_stack([com, z_floor + z_c])

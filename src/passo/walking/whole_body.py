@@ -36,7 +36,7 @@ ARM_CLEARANCE = 0.04
 arms, rolled outward by :func:`passo.robot.standing.clear_arms` where closer: the walk's lower
 hips bring the thighs nearer to hanging hands)."""
 
-_NOMINAL: weakref.WeakKeyDictionary[Any, np.ndarray] = weakref.WeakKeyDictionary()
+_NOMINAL: dict[int, tuple[Any, np.ndarray]] = {}  # id(robot) → (weak reference, q): robots are unhashable
 
 SWING_TILT_MAX = 0.5
 """How far a swinging sole may tilt from its planned (flat) orientation [rad], see
@@ -129,16 +129,16 @@ class WholeBodyIK:
     def nominal_configuration(robot: Any) -> np.ndarray:
         """The standing configuration with the arms :data:`ARM_CLEARANCE` clear of the legs
         (computed once per robot)."""
-        try:
-            return _NOMINAL[robot].copy()
-        except (KeyError, TypeError):
-            pass
+        key = id(robot)
+        hit = _NOMINAL.get(key)
+        if hit is not None and hit[0]() is robot:
+            return hit[1].copy()
         spec = robot.humanoid
         q = clear_arms(robot.model, robot.collision_model, np.asarray(robot.q_standing, dtype=float),
                        spec.arms, {s: spec.legs[s].joints for s in SIDES}, margin=ARM_CLEARANCE)
         try:
-            _NOMINAL[robot] = q
-        except TypeError:
+            _NOMINAL[key] = (weakref.ref(robot), q)
+        except TypeError:  # not weak-referenceable: not cached
             pass
         return q.copy()
 
@@ -237,6 +237,7 @@ class WholeBodyIK:
             p = p + (plan.com - c) @ J_inv.T
         q, ok, err = self.configurations(p, yaw, feet)
         c = self.com_of(q)
+        self._last_p = p
         if not np.all(ok):
             ok = self._clamp_swing(plan, q, ok, err, p, yaw)
         if not np.all(ok):
@@ -325,30 +326,15 @@ class WholeBodyIK:
                       iterations: int = 100, w_rot: float = 0.002) -> None:
         """Projected Levenberg–Marquardt on the foot's position, its orientation weighted by ``w_rot``.
 
-        ``Δq = (JᵀWJ + λ²I)⁻¹ JᵀW e`` then clamped into the limits (batched over ticks, the
-        Jacobian by forward differences of the batched FK): the position comes first, the
-        sole tilts where the limits leave no other way. ``q`` is updated in place.
+        ``Δq = (JᵀWJ + λI)⁻¹ JᵀW e`` then clamped into the limits (compiled,
+        :meth:`passo.kinematics.LegIK.refine`, the leg's analytic Jacobian): the position comes
+        first, the sole tilts where the limits leave no other way. ``q`` is updated in place.
         """
         iq = self.leg_q_index[s]
-        lo, hi = self.model.lowerPositionLimit[iq], self.model.upperPositionLimit[iq]
         target = self._swing_target(s, idx, T_wp, plan)
-        w = np.r_[np.ones(3), np.full(3, w_rot)]
-
-        def residual(x: np.ndarray) -> np.ndarray:
-            T = self.legs[s].fk(x)
-            M = np.einsum("nij,nkj->nik", target[:, :3, :3], T[:, :3, :3])  # R_t R^T
-            r = 0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], axis=1)
-            return np.hstack([target[:, :3, 3] - T[:, :3, 3], r]) * w
-
-        x = q[idx][:, iq].copy()
-        h, lam = 1e-6, 1e-4
-        for _ in range(iterations):
-            e = residual(x)
-            J = np.stack([(e - residual(x + h * np.eye(len(iq))[j])) / h for j in range(len(iq))], axis=2)
-            JtJ = np.einsum("nki,nkj->nij", J, J) + lam * np.eye(len(iq))
-            dx = np.linalg.solve(JtJ, np.einsum("nki,nk->ni", J, e)[..., None])[..., 0]
-            x = np.clip(x + dx, lo, hi)
-        q[np.ix_(idx, iq)] = x
+        # residual rows weighted by w_rot: the normal equations see w_rot²
+        q[np.ix_(idx, iq)] = self.legs[s].refine(q[idx][:, iq], target, rotation_weight=w_rot**2,
+                                                 iterations=iterations)
 
     def _bridge(self, plan: CentroidalPlan, q: np.ndarray, err: dict[str, np.ndarray], p: np.ndarray,
                 yaw: np.ndarray, feet: dict[str, np.ndarray]) -> np.ndarray:
@@ -390,6 +376,26 @@ class WholeBodyIK:
                 err[s][a:b] = pos
                 ok[a:b] &= (pos <= tol) & (rot <= 10.0 * tol)
         return ok
+
+    def height_preference(self, plan: CentroidalPlan, tick: int, side: str, dz: float = 0.01) -> float:
+        """Whether leg ``side`` at ``tick`` of the last :meth:`solve` gets closer to its target
+        with the pelvis higher (+1) or lower (−1).
+
+        The leg is solved with the pelvis ``dz`` above and below where the last solve put it,
+        its angles clamped into their limits, and the clamped foot's position error plus
+        its rotation error (× the sole's half length) compared: a stretched leg reaches with
+        the pelvis lower, a leg bent against an ankle or knee limit with the pelvis higher.
+        """
+        p0 = getattr(self, "_last_p", None)
+        if p0 is None or not 0 <= tick < len(p0):
+            return -1.0
+        feet = self.foot_targets(plan)
+        P = p0[tick] + np.array([[0.0, 0.0, dz], [0.0, 0.0, -dz]])
+        yaw = np.repeat(plan.pelvis_yaw[tick], 2)
+        _, _, err = self.configurations(P, yaw, {s: np.repeat(feet[s][tick:tick + 1], 2, axis=0) for s in SIDES})
+        half = 0.5 * float(self.spec.legs[side].sole_size[0])
+        cost = err[side] + half * self._last_rot[side]
+        return 1.0 if cost[0] < cost[1] else -1.0
 
     def _raise_unreachable(self, plan: CentroidalPlan, ok: np.ndarray, q: np.ndarray,
                            feet: dict[str, np.ndarray]) -> None:
