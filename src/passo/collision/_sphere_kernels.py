@@ -370,6 +370,58 @@ def boxes_overlap(R: np.ndarray, p: np.ndarray, ja: int, gRa: np.ndarray, gpa: n
     return not abs(t1 * c02 - t0 * c12) > h0 * e12 + h1 * e02 + k0 * e21 + k1 * e20
 
 
+@nb.njit(cache=True, inline="always")
+def _sat_lanes(RB: np.ndarray, ja: int, gpa: np.ndarray, ha: np.ndarray, jb: int,
+               gpb: np.ndarray, hb: np.ndarray, nb: int, out: np.ndarray) -> None:
+    """:func:`boxes_overlap` of two boxes unrotated in their joints' frames, for every lane
+    of the block at once (branch-free, so the loop vectorizes)."""
+    h0, h1, h2, k0, k1, k2 = ha[0], ha[1], ha[2], hb[0], hb[1], hb[2]
+    for n in range(nb):
+        a00, a01, a02 = RB[ja, 0, n], RB[ja, 1, n], RB[ja, 2, n]
+        a10, a11, a12 = RB[ja, 3, n], RB[ja, 4, n], RB[ja, 5, n]
+        a20, a21, a22 = RB[ja, 6, n], RB[ja, 7, n], RB[ja, 8, n]
+        b00, b01, b02 = RB[jb, 0, n], RB[jb, 1, n], RB[jb, 2, n]
+        b10, b11, b12 = RB[jb, 3, n], RB[jb, 4, n], RB[jb, 5, n]
+        b20, b21, b22 = RB[jb, 6, n], RB[jb, 7, n], RB[jb, 8, n]
+        dx = (b00 * gpb[0] + b01 * gpb[1] + b02 * gpb[2] + RB[jb, 9, n]
+              - a00 * gpa[0] - a01 * gpa[1] - a02 * gpa[2] - RB[ja, 9, n])
+        dy = (b10 * gpb[0] + b11 * gpb[1] + b12 * gpb[2] + RB[jb, 10, n]
+              - a10 * gpa[0] - a11 * gpa[1] - a12 * gpa[2] - RB[ja, 10, n])
+        dz = (b20 * gpb[0] + b21 * gpb[1] + b22 * gpb[2] + RB[jb, 11, n]
+              - a20 * gpa[0] - a21 * gpa[1] - a22 * gpa[2] - RB[ja, 11, n])
+        t0 = a00 * dx + a10 * dy + a20 * dz
+        t1 = a01 * dx + a11 * dy + a21 * dz
+        t2 = a02 * dx + a12 * dy + a22 * dz
+        c00 = a00 * b00 + a10 * b10 + a20 * b20
+        c01 = a00 * b01 + a10 * b11 + a20 * b21
+        c02 = a00 * b02 + a10 * b12 + a20 * b22
+        c10 = a01 * b00 + a11 * b10 + a21 * b20
+        c11 = a01 * b01 + a11 * b11 + a21 * b21
+        c12 = a01 * b02 + a11 * b12 + a21 * b22
+        c20 = a02 * b00 + a12 * b10 + a22 * b20
+        c21 = a02 * b01 + a12 * b11 + a22 * b21
+        c22 = a02 * b02 + a12 * b12 + a22 * b22
+        e00, e01, e02 = abs(c00) + SAT_EPS, abs(c01) + SAT_EPS, abs(c02) + SAT_EPS
+        e10, e11, e12 = abs(c10) + SAT_EPS, abs(c11) + SAT_EPS, abs(c12) + SAT_EPS
+        e20, e21, e22 = abs(c20) + SAT_EPS, abs(c21) + SAT_EPS, abs(c22) + SAT_EPS
+        sep = ((abs(t0) > h0 + e00 * k0 + e01 * k1 + e02 * k2)
+               | (abs(t1) > h1 + e10 * k0 + e11 * k1 + e12 * k2)
+               | (abs(t2) > h2 + e20 * k0 + e21 * k1 + e22 * k2)
+               | (abs(c00 * t0 + c10 * t1 + c20 * t2) > e00 * h0 + e10 * h1 + e20 * h2 + k0)
+               | (abs(c01 * t0 + c11 * t1 + c21 * t2) > e01 * h0 + e11 * h1 + e21 * h2 + k1)
+               | (abs(c02 * t0 + c12 * t1 + c22 * t2) > e02 * h0 + e12 * h1 + e22 * h2 + k2)
+               | (abs(t2 * c10 - t1 * c20) > h1 * e20 + h2 * e10 + k1 * e02 + k2 * e01)
+               | (abs(t2 * c11 - t1 * c21) > h1 * e21 + h2 * e11 + k2 * e00 + k0 * e02)
+               | (abs(t2 * c12 - t1 * c22) > h1 * e22 + h2 * e12 + k0 * e01 + k1 * e00)
+               | (abs(t0 * c20 - t2 * c00) > h2 * e00 + h0 * e20 + k1 * e12 + k2 * e11)
+               | (abs(t0 * c21 - t2 * c01) > h2 * e01 + h0 * e21 + k2 * e10 + k0 * e12)
+               | (abs(t0 * c22 - t2 * c02) > h2 * e02 + h0 * e22 + k0 * e11 + k1 * e10)
+               | (abs(t1 * c00 - t0 * c10) > h0 * e10 + h1 * e00 + k1 * e22 + k2 * e21)
+               | (abs(t1 * c01 - t0 * c11) > h0 * e11 + h1 * e01 + k2 * e20 + k0 * e22)
+               | (abs(t1 * c02 - t0 * c12) > h0 * e12 + h1 * e02 + k0 * e21 + k1 * e20))
+        out[n] = not sep
+
+
 @nb.njit(cache=True)
 def check_rows(Q: np.ndarray, row0: int,
                parent: np.ndarray, kind: np.ndarray, axis: np.ndarray, aligned: np.ndarray,
@@ -383,7 +435,8 @@ def check_rows(Q: np.ndarray, row0: int,
                outside: float, slack: float, defer_world: bool, defer_pairs: bool,
                order: np.ndarray,
                status: np.ndarray, flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray,
-               row_items: int) -> tuple[int, int]:
+               row_items: int, every: bool, hits: np.ndarray,
+               vpairs: np.ndarray) -> tuple[int, int]:
     """Test configurations ``row0 …`` (rows of ``Q (N, nq)``); see the module doc.
 
     Joint placements come by blocks of :data:`BLOCK` configurations (:func:`fk_block`): every
@@ -392,6 +445,10 @@ def check_rows(Q: np.ndarray, row0: int,
     pair ``t − L``. ``status``/``flag`` (the flagging test, −1) are written per row; deferred
     items go to ``items_i (cap, 4)`` = (row, test, geometry a, geometry b; −1 for the world)
     and ``items_f (cap, 24)``. Stops before a row that might not fit in the item buffer.
+    With ``every``, a flag does not stop the row: every flagging test is marked in
+    ``hits (N, L + P)`` (to learn the order; pass the ``defer`` flags False then).
+    ``vpairs``: pairs of two single, unrotated boxes settled for a whole block at once
+    (:func:`_sat_lanes`) — those whose bounding spheres nearly always overlap.
 
     Returns:
         ``(next row, number of items)``.
@@ -407,6 +464,12 @@ def check_rows(Q: np.ndarray, row0: int,
     cs = np.empty((2, B))
     Qb = np.empty((nq, B))
     BC = np.empty((L, 3, B))  # link bounding-sphere centres, per lane
+    P = pa.shape[0]
+    OV = np.empty((P, B), dtype=np.bool_)  # pair bounding spheres overlap, per lane
+    VS = np.empty((max(1, vpairs.shape[0]), B), dtype=np.bool_)  # their boxes overlap
+    vslot = np.full(P, -1, dtype=np.int64)
+    for v in range(vpairs.shape[0]):
+        vslot[vpairs[v]] = v
     R = np.zeros((nj, 3, 3))
     p = np.zeros((nj, 3))
     R1 = np.zeros((nj, 3, 3))
@@ -433,11 +496,20 @@ def check_rows(Q: np.ndarray, row0: int,
                 for n in range(nb):
                     BC[li, r, n] = (RB[j, 3 * r, n] * c0 + RB[j, 3 * r + 1, n] * c1
                                     + RB[j, 3 * r + 2, n] * c2 + RB[j, 9 + r, n])
-        row, n_items = _test_block(b0, nb, order, L, RB, BC, R, p, X, stamp, jstamp, lj, lbr, ls0,
+        for k in range(P):  # bounding spheres of every pair, every lane
+            a, b, lim = pa[k], pb[k], pr2[k]
+            for n in range(nb):
+                OV[k, n] = ((BC[a, 0, n] - BC[b, 0, n]) ** 2 + (BC[a, 1, n] - BC[b, 1, n]) ** 2
+                            + (BC[a, 2, n] - BC[b, 2, n]) ** 2) < lim
+        for v in range(vpairs.shape[0]):  # the box pairs whose bounding spheres always meet
+            k = vpairs[v]
+            ga, gb_ = lg0[pa[k]], lg0[pb[k]]
+            _sat_lanes(RB, lj[pa[k]], gp[ga], gh[ga], lj[pb[k]], gp[gb_], gh[gb_], nb, VS[v])
+        row, n_items = _test_block(b0, nb, order, L, RB, BC, OV, VS, vslot, R, p, X, stamp, jstamp, lj, lbr, ls0,
                                    ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, gid, pa, pb,
                                    pr2, origin, cell, shape, flat, outside, slack, defer_world,
                                    defer_pairs, status, flag, items_i, items_f, n_items,
-                                   row_items, Rw, cw)
+                                   row_items, Rw, cw, every, hits)
         if row < b0 + nb:
             return row, n_items
     return N, n_items
@@ -445,7 +517,7 @@ def check_rows(Q: np.ndarray, row0: int,
 
 @nb.njit(cache=True)
 def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC: np.ndarray,
-                R: np.ndarray, p: np.ndarray, X: np.ndarray, stamp: np.ndarray,
+                OV: np.ndarray, VS: np.ndarray, vslot: np.ndarray, R: np.ndarray, p: np.ndarray, X: np.ndarray, stamp: np.ndarray,
                 jstamp: np.ndarray, lj: np.ndarray, lbr: np.ndarray, ls0: np.ndarray,
                 ls1: np.ndarray, lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
                 gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
@@ -454,7 +526,8 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                 outside: float, slack: float, defer_world: bool, defer_pairs: bool,
                 status: np.ndarray,
                 flag: np.ndarray, items_i: np.ndarray, items_f: np.ndarray, n_items: int,
-                row_items: int, Rw: np.ndarray, cw: np.ndarray) -> tuple[int, int]:
+                row_items: int, Rw: np.ndarray, cw: np.ndarray, every: bool,
+                hits: np.ndarray) -> tuple[int, int]:
     """The tests of one block's configurations (lanes ``0 … nb − 1``), each in ``order`` until
     its first flag; ``(next row, items)``. One call a block (a call passes ~50 arrays)."""
     cap = items_i.shape[0]
@@ -495,13 +568,23 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                     st = 3
                     continue
                 st, fl = 1, t
+                if every:
+                    hits[row, t] = True
+                    continue
                 break
             k = t - L
             a, b = pa[k], pb[k]
-            d2 = ((BC[a, 0, n] - BC[b, 0, n]) ** 2 + (BC[a, 1, n] - BC[b, 1, n]) ** 2
-                  + (BC[a, 2, n] - BC[b, 2, n]) ** 2)
-            if d2 >= pr2[k]:
+            if not OV[k, n]:
                 continue
+            v = vslot[k]
+            if v >= 0:  # settled for the whole block
+                if not VS[v, n]:
+                    continue
+                st, fl = 2, t
+                if every:
+                    hits[row, t] = True
+                    continue
+                break
             ja, jb = lj[a], lj[b]
             _load(ja, row, n, RB, R, p, jstamp)
             _load(jb, row, n, RB, R, p, jstamp)
@@ -569,6 +652,9 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                     break
             if own:
                 st, fl = own, t
+                if every:
+                    hits[row, t] = True
+                    continue
                 break
         if st == 1 or st == 2:
             n_items = start

@@ -9,10 +9,10 @@ as conservative — up to round-off (float64 here, float32 there, both inside th
 radii were grown by).
 
 Order: a configuration stops at the first test that flags it, so the tests that flag most
-often go first. Each test's count of first flags is kept over every call (and a warm-up batch
-of random configurations at construction); the order is re-sorted by it after each call (a
-greedy set cover: a test whose rows another test already catches stays behind it). The answer
-does not depend on the order.
+often go first: on a sample of the configurations seen (random ones at construction, then a
+sample of the calls'), every test is run on every row and the order is the greedy set cover —
+first the test that flags most rows, then the one that flags most of the rows left, … The
+answer does not depend on the order.
 
 What the kernel cannot do (``coal.collide`` for ``refine_exact``) it defers: the items it lists
 are settled here, row by row, until one collides.
@@ -32,8 +32,18 @@ _KINDS = {"revolute": K.REVOLUTE, "continuous": K.CONTINUOUS, "prismatic": K.PRI
           "free": K.FREE, "translation": K.TRANSLATION, "spherical": K.SPHERICAL,
           "planar": K.PLANAR}
 
-#: Random configurations of the warm-up batch (compiles or loads the kernel, seeds the order).
-WARM_UP = 512
+#: Configurations the order is learnt on (the warm-up batch, then a sample of those seen).
+SAMPLE = 256
+
+#: Box pairs whose bounding spheres overlap in at least this share of the sample are
+#: tested for a whole block at once (vectorized), not row by row.
+VECTOR_RATE = 0.5
+
+#: Re-learn the order on a call of at least this many configurations…
+LEARN_BATCH = 1000
+
+#: … or after this many configurations in all (small batches).
+LEARN_EVERY = 20_000
 
 
 def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
@@ -137,49 +147,87 @@ class CompiledSphereCheck:
         cap = max(4096, 4 * self._row_items)
         self._items_i = np.empty((cap, 4), dtype=np.int64)
         self._items_f = np.empty((cap, K.ITEM_FLOATS))
-        self._counts = np.zeros(L + len(pa))
         self._order = np.arange(L + len(pa), dtype=np.int64)
+        self._args_every = (*self._args[:-2], False, False)  # coal refinement not asked
+        self._no_hits = np.zeros((1, 1), dtype=np.bool_)
+        self._sample = np.empty((0, checker.model.nq))
+        one_box = (lg1 - lg0 == 1) & np.array([bool(gbox[g] and np.array_equal(gR[g], np.eye(3)))
+                                               for g in lg0])
+        #: pairs of two single unrotated boxes: candidates for the block-wide test
+        self._box_pairs = np.flatnonzero(one_box[pa] & one_box[pb]).astype(np.int64)
+        self._vpairs = np.zeros(0, dtype=np.int64)
+        self._none = self._vpairs
+        self._since = 0
         self._warm_up()
 
     # ------------------------------------------------------------------------------------
 
     def _warm_up(self) -> None:
-        """Compile (or load) the kernel and seed the order on random configurations in the
-        joint limits (the floating base, if any, at its neutral pose)."""
+        """Compile (or load) the kernels and learn a first order on random configurations in
+        the joint limits (the floating base, if any, at its neutral pose)."""
         import pinocchio as pin
 
         m = self.checker.model
         rng = np.random.default_rng(0)
-        Q = np.tile(pin.neutral(m), (WARM_UP, 1))
+        Q = np.tile(pin.neutral(m), (SAMPLE, 1))
         lo, hi = m.lowerPositionLimit, m.upperPositionLimit
         for j in range(1, m.njoints):
             a, n = int(m.joints[j].idx_q), int(m.joints[j].nq)
             if n == 1 and np.isfinite(lo[a]) and np.isfinite(hi[a]):
-                Q[:, a] = rng.uniform(lo[a], hi[a], WARM_UP)
+                Q[:, a] = rng.uniform(lo[a], hi[a], SAMPLE)
         K.scan_batch(Q[:2])
-        everything = np.arange(len(self._order), dtype=np.int64)
-        for _ in range(3):
-            status, flag = self._run(Q, self._active(everything))
-            self._learn(flag[(status == 1) | (status == 2)])
+        self._learn(Q)
+        status = np.zeros(2, dtype=np.int64)
+        K.check_rows(Q[:2], 0, *self._plan, self._joints_all, self._joints_all, *self._args,
+                     self._order, status, status.copy(), self._items_i, self._items_f,
+                     self._row_items, False, self._no_hits, self._vpairs)
 
     def _active(self, tests: np.ndarray) -> np.ndarray:
         on = np.zeros(len(self._order), dtype=bool)
         on[tests] = True
         return self._order[on[self._order]]
 
-    def _learn(self, flagged_tests: np.ndarray) -> None:
-        if len(flagged_tests):
-            self._counts += np.bincount(flagged_tests, minlength=len(self._counts))
-            self._order = np.argsort(-self._counts, kind="stable").astype(np.int64)
-
-    def _run(self, Q: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One kernel pass over ``Q`` with the tests ``order``, deferred rows left at 3."""
+    def _learn(self, Q: np.ndarray) -> None:
+        """Order the tests by greedy set cover on ``Q``: every test run on every row (no early
+        exit), then repeatedly the test that flags most of the rows no earlier test flags;
+        tests that add nothing keep their previous order, behind."""
+        T = len(self._order)
+        c = self.checker
+        if len(self._box_pairs):  # box pairs whose bounding spheres meet in most rows
+            R, p = c.fk.joint_placements(Q)
+            bc = np.einsum("lijn,lj->iln", R[c._bj], c._bc) + p[c._bj].transpose(1, 0, 2)
+            k = self._box_pairs
+            d = bc[:, c._pa[k]] - bc[:, c._pb[k]]
+            rate = ((d * d).sum(axis=0) < c._pair_r2[k][:, None]).mean(axis=1)
+            self._vpairs = k[rate >= VECTOR_RATE]
+        hits = np.zeros((len(Q), T), dtype=np.bool_)
         status = np.zeros(len(Q), dtype=np.int64)
-        flag = np.full(len(Q), -1, dtype=np.int64)
         K.check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
-                     self._joints_all, *self._args, order, status, flag, self._items_i,
-                     self._items_f, self._row_items)
-        return status, flag
+                     self._joints_all, *self._args_every, self._order, status, status.copy(),
+                     self._items_i, self._items_f, self._row_items, True, hits, self._vpairs)
+        left = np.ones(len(Q), dtype=bool)
+        picked: list[int] = []
+        while left.any():
+            gain = hits[left].sum(axis=0)
+            gain[picked] = 0
+            best = int(np.argmax(gain))
+            if gain[best] == 0:
+                break
+            picked.append(best)
+            left &= ~hits[:, best]
+        rest = self._order[~np.isin(self._order, picked)]
+        self._order = np.concatenate([np.asarray(picked, dtype=np.int64), rest])
+
+    def _observe(self, Q: np.ndarray) -> None:
+        """Keep a sample of the configurations seen (newest first) and re-learn the order on
+        it after a batch of at least :data:`LEARN_BATCH` rows or :data:`LEARN_EVERY` rows in
+        all, so the order follows the workload (arms only, whole body, near a wall...)."""
+        step = max(1, len(Q) // SAMPLE)
+        self._sample = np.concatenate([Q[::step][:SAMPLE], self._sample])[:SAMPLE]
+        self._since += len(Q)
+        if len(self._sample) == SAMPLE and (len(Q) >= LEARN_BATCH or self._since >= LEARN_EVERY):
+            self._learn(self._sample)
+            self._since = 0
 
     def evaluate(self, Q: np.ndarray, links: np.ndarray, pairs: np.ndarray,
                  joint_moves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -195,19 +243,21 @@ class CompiledSphereCheck:
         moving = np.concatenate([tests_l[link_moves], self.L + tests_p[pair_moves]])
         still = np.concatenate([tests_l[~link_moves], self.L + tests_p[~pair_moves]])
         N = len(Q)
+        self._observe(Q)
         if len(still) and N > 1:
-            s, _ = self._evaluate_rows(Q[:1], self._active(still), jmov)
+            s, _ = self._evaluate_rows(Q[:1], self._active(still), jmov, still)
             if s[0]:
                 return np.ones(N, dtype=bool), np.full(N, s[0] == 2)
         else:
             moving = np.concatenate([moving, still])
-        s, _ = self._evaluate_rows(Q, self._active(moving), jmov)
+        s, _ = self._evaluate_rows(Q, self._active(moving), jmov, moving)
         return s > 0, s == 2
 
-    def _evaluate_rows(self, Q: np.ndarray, order: np.ndarray,
-                       jmov: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _evaluate_rows(self, Q: np.ndarray, order: np.ndarray, jmov: np.ndarray,
+                       tests: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per row 0 free, 1 flagged by spheres, 2 by own shapes (deferred items settled);
-        ``jmov``: the joints whose placement varies within ``Q``."""
+        ``jmov``: the joints whose placement varies within ``Q``; ``tests``: those run."""
+        vpairs = self._vpairs[np.isin(self.L + self._vpairs, tests)] if len(Q) > 1 else self._none
         N = len(Q)
         status = np.zeros(N, dtype=np.int64)
         flag = np.full(N, -1, dtype=np.int64)
@@ -217,9 +267,8 @@ class CompiledSphereCheck:
         while row < N:
             row, n = K.check_rows(Qt, row, *self._plan, self._joints_all, moving, *self._args,
                                   order, status, flag, self._items_i, self._items_f,
-                                  self._row_items)
+                                  self._row_items, False, self._no_hits, vpairs)
             self._settle(status, flag, n)
-        self._learn(flag[status > 0])
         return status, flag
 
     def _settle(self, status: np.ndarray, flag: np.ndarray, n: int) -> None:
