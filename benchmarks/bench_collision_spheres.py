@@ -5,8 +5,11 @@ uniformly in their limits — the limb-planning case — and (2) every joint uni
 ``SphereCollisionChecker.check_batch`` (spheres against the room's distance field, box–box and
 sphere–sphere self pairs under the robot's self-collision matrix) is timed on 100,000
 configurations at once; the exact check ``RobotCollisionChecker.is_free`` (coal through
-pinocchio, the anchor) on a sample of them, one by one, in the same run. Every configuration the
-sphere check calls free is also checked to be free under the exact check (misses must be 0).
+pinocchio, the anchor; it stops at the first colliding pair) on the first 3,000 of them, one by
+one, in the same run. Both are timed as the best of ``--repeats`` runs, in wall and CPU time
+(the machine may be shared: CPU time is the steadier figure). Every configuration the sphere
+check calls free is also checked to be free under the exact check (misses must be 0). Both
+built-in robots by default (``--robot NAME`` for one).
 
 Targets (issue #3): ≥ 100,000 configurations/s and ≥ 20× the exact check's rate.
 """
@@ -40,14 +43,21 @@ def configurations(robot, base, joints, n, rng):
     return Q
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--robot", default="robovie-x")
-    ap.add_argument("--n", type=int, default=100_000)
-    ap.add_argument("--exact", type=int, default=3000)
-    ap.add_argument("--seed", type=int, default=0)
-    args = ap.parse_args()
-    robot = load_robot(args.robot)
+def best_rate(fn, n: int, repeats: int) -> tuple[float, float]:
+    """``(wall, cpu)`` rates [1/s] of ``fn`` over ``n`` items: the best of ``repeats`` runs
+    (the machine is shared: the best run is the least disturbed one)."""
+    wall = cpu = np.inf
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c0)
+    return n / wall, n / max(cpu, 1e-9)
+
+
+def bench_robot(name: str, args: argparse.Namespace) -> list[tuple[str, float, float, float]]:
+    """Arms and whole-body rates of one robot; returns ``(case, rate, wall ratio, cpu ratio)``."""
+    robot = load_robot(name)
     world = room(0.02)
     start, _ = builtin_world_route("room")
     start = (start[0] - 0.45, start[1], start[2])  # close to the wall, arms within reach of it
@@ -60,30 +70,50 @@ def main() -> None:
     build = time.perf_counter() - t0
     print(f"{robot.name}: {len(fast.spheres)} spheres on {len(fast.spheres.link_names)} links, "
           f"{len(fast.link_pairs)} self pairs; distance field {fast.field.shape} cells of "
-          f"{fast.field.cell * 1000:.1f} mm built in {build:.2f} s")
+          f"{fast.field.cell * 1000:.1f} mm; checker built in {build:.2f} s "
+          f"({'compiled' if fast.compiled is not None else 'numpy'} path)")
     arms = [j for side in robot.humanoid.arms.values() for j in side]
-    worst_rate, worst_ratio = np.inf, np.inf
+    out = []
     for label, joints in (("arms", arms), ("whole body", robot.joint_names)):
         rng = np.random.default_rng(args.seed)
         Q = configurations(robot, start, joints, args.n, rng)
-        fast.check_batch(Q[:1000])  # warm-up
-        t0 = time.perf_counter()
+        fast.check_batch(Q[:1000])  # warm-up (the test order is learnt on it)
         maybe = fast.check_batch(Q)
-        rate = args.n / (time.perf_counter() - t0)
+        rate, rate_cpu = best_rate(lambda Q=Q: fast.check_batch(Q), args.n, args.repeats)
         S = Q[: args.exact]
-        t0 = time.perf_counter()
+        exact.is_free(S[0])
         free = np.array([exact.is_free(q) for q in S])
-        exact_rate = len(S) / (time.perf_counter() - t0)
+        exact_rate, exact_cpu = best_rate(lambda S=S: [exact.is_free(q) for q in S], len(S),
+                                          args.repeats)
         misses = int(np.sum(~maybe[: len(S)] & ~free))
         false_alarms = int(np.sum(maybe[: len(S)] & free))
-        print(f"[{label}] sphere: {rate:,.0f}/s; exact: {exact_rate:,.0f}/s; "
-              f"ratio {rate / exact_rate:.1f}; exact free {free.mean():.1%}, sphere free "
-              f"{(~maybe[: len(S)]).mean():.1%}, false alarms {false_alarms}, misses {misses}")
+        print(f"  [{label}] sphere {rate:,.0f}/s (CPU {rate_cpu:,.0f}/s); exact {exact_rate:,.0f}/s "
+              f"(CPU {exact_cpu:,.0f}/s); ratio x{rate / exact_rate:.1f} (CPU x{rate_cpu / exact_cpu:.1f}); "
+              f"exact free {free.mean():.1%}, sphere free {(~maybe[: len(S)]).mean():.1%}, "
+              f"false alarms {false_alarms}, misses {misses}")
+        met = rate_cpu >= TARGET_RATE and rate_cpu / exact_cpu >= TARGET_RATIO
+        print(f"  [{label}] target >= {TARGET_RATE:,.0f}/s and >= x{TARGET_RATIO:.0f} the exact "
+              f"check: {'met' if met else 'NOT met'} (CPU time)")
         assert misses == 0, "the sphere check called a colliding configuration free"
-        worst_rate = min(worst_rate, rate)
-        worst_ratio = min(worst_ratio, rate / exact_rate)
-    print(f"RESULT sphere check {worst_rate:,.0f} configurations/s (target {TARGET_RATE:,.0f}, "
-          f"ratio {worst_rate / TARGET_RATE:.2f}); vs exact x{worst_ratio:.1f} (target x{TARGET_RATIO:.0f})")
+        out.append((f"{robot.name} {label}", rate, rate / exact_rate, rate_cpu / exact_cpu))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robot", action="append", help="robot(s) to run (default: both built-in)")
+    ap.add_argument("--n", type=int, default=100_000)
+    ap.add_argument("--exact", type=int, default=3000)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    rows = [r for name in (args.robot or ["robovie-x", "passo-mini"]) for r in bench_robot(name, args)]
+    rate = min(r[1] for r in rows)
+    wall = min(rows, key=lambda r: r[2])
+    cpu = min(rows, key=lambda r: r[3])
+    print(f"RESULT sphere check {rate:,.0f} configurations/s at worst (target {TARGET_RATE:,.0f}, "
+          f"ratio {rate / TARGET_RATE:.2f}); vs exact at worst x{cpu[3]:.1f} CPU ({cpu[0]}), "
+          f"x{wall[2]:.1f} wall ({wall[0]}) (target x{TARGET_RATIO:.0f})")
 
 
 if __name__ == "__main__":
