@@ -188,18 +188,38 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     """Generator + whole body + checks on a footstep plan (no files)."""
     tm = timer or _Timer()
     spec = robot.humanoid
-    plan, body, limits, params = _fit_walk(robot, footsteps, params, floor_map, tm)
-    if params.zmp_correction:
-        with tm("multibody ZMP correction"):
-            wb = WholeBodyIK(robot, params)
-            plan2, body2, _zmp2 = correct_multibody_zmp(robot, wb, plan, body, required=params.check_margin)
-            if body2 is not body:
-                traj = body2.trajectory
-                limits2 = check_limits(robot, traj.positions, traj.joint_names, plan2.dt)
-                if limits2.ok or not limits.ok:
-                    plan, body, limits = plan2, body2, limits2
-    with tm("check: multibody ZMP"):
-        zmp = check_zmp(robot, plan, body.q, required=params.check_margin)
+    slower: dict[int, float] = {}
+    best: tuple[Any, ...] | None = None
+    for _round in range(ZMP_ROUNDS + 1):
+        plan, body, limits, p = _fit_walk(robot, footsteps, params, floor_map, tm, slower)
+        if p.zmp_correction:
+            with tm("multibody ZMP correction"):
+                wb = WholeBodyIK(robot, p)
+                plan2, body2, _zmp2 = correct_multibody_zmp(robot, wb, plan, body, required=p.check_margin)
+                if body2 is not body:
+                    traj = body2.trajectory
+                    limits2 = check_limits(robot, traj.positions, traj.joint_names, plan2.dt)
+                    if limits2.ok or not limits.ok:
+                        plan, body, limits = plan2, body2, limits2
+        with tm("check: multibody ZMP"):
+            zmp = check_zmp(robot, plan, body.q, required=p.check_margin)
+        if best is None or (limits.ok, zmp.min_margin) > (best[2].ok, best[3].min_margin):
+            best = (plan, body, limits, zmp, p)
+        if zmp.ok or not limits.ok:
+            break
+        # the swinging legs' momentum pushes the multibody ZMP out where the point-mass plan
+        # keeps it in: those steps' single supports slower (the error grows with the swing's
+        # acceleration, ~1/T²)
+        grew = False
+        for step in {int(plan.step[i]) for i in np.flatnonzero(zmp.margin < p.check_margin)}:
+            if step >= 0 and slower.get(step, 1.0) < MAX_STRETCH:
+                slower[step] = min(MAX_STRETCH, slower.get(step, 1.0) * ZMP_STRETCH)
+                grew = True
+        if not grew:
+            break
+    assert best is not None
+    plan, body, limits, zmp, params = best
+    plan.meta["zmp_stretched_steps"] = {str(k): round(v, 4) for k, v in slower.items()}
     with tm("check: collisions"):
         from passo.collision import RobotCollisionChecker
 
@@ -221,6 +241,7 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
 
 LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 12
 RAISE_STEP, MAX_RAISE = 0.025, 0.1
+ZMP_ROUNDS, ZMP_STRETCH = 3, 1.25
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
 most), raises it for a step whose leg is bent against a limit, and how much longer a step's
 single support may become."""
@@ -250,7 +271,8 @@ def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
 
 
 def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
-              tm: Callable[[str], Any]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
+              tm: Callable[[str], Any], slower: dict[int, float] | None = None
+              ) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
     """Plan + whole body, adapted step by step until the legs can do it.
 
     Footstep plans sit at the corners of the step limits now and then (a long step that is
@@ -268,8 +290,11 @@ def _fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
     results: list[tuple[Any, ...]] = []
     first_error: WalkingError | None = None
     for initial in ({}, swing_time_scale(footsteps, robot.humanoid)):
+        start = dict(initial)
+        for k, v in (slower or {}).items():  # at least as slow as the ZMP rounds asked
+            start[k] = max(start.get(k, 1.0), v)
         try:
-            fit = _fit_from(robot, footsteps, params, floor_map, tm, dict(initial))
+            fit = _fit_from(robot, footsteps, params, floor_map, tm, start)
         except StepUnreachable as e:
             first_error = first_error or e
             continue

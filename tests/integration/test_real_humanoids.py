@@ -74,9 +74,11 @@ ZMP_XFAIL = {
     # g1 walks since its numerical leg IK is compiled (walk fit 4 s wall / 2 s CPU, was ≥ 90 s):
     # limits kept (velocity ratio 0.29), collision-free, feet exact
     "g1": "walking: the multibody ZMP leaves the support polygon by up to 10.7 mm on 0.4 % of the "
-          "ticks after correct_multibody_zmp (hip axes offset, heavy legs)",
-    "alexander": "walking: the multibody ZMP leaves the support polygon by ~6 mm on ~2 % of the "
-                 "ticks after correct_multibody_zmp (legs-only robot: heavy swing leg)",
+          "ticks (12 ticks, t≈2.88–3.03 s, early in step 5's swing: the rear foot lifting off with "
+          "its leg clamped into the ankle limits, 24 mm ZMP error) after correct_multibody_zmp; "
+          "slowing that swing (walk_footsteps' ZMP rounds) does not help",
+    # alexander passes since walk_footsteps slows the swings whose multibody ZMP leaves the
+    # polygon (legs-only robot, heavy swing leg: the error grows with the swing's acceleration)
 }
 COLLISION_XFAIL: dict[str, str] = {}  # Talos: its arms were 12 mm from the thighs; see standing.clear_arms
 
