@@ -1,5 +1,6 @@
 """The compiled ARA* (passo.footsteps.search_kernel) against the Python loop of ara_star on the
-same footstep graphs: the same solutions (ε, cost, expansions), paths, statuses, resumption."""
+same footstep graphs: the same solutions (ε, cost, expansions), paths, statuses, resumption —
+with the dense state table (small maps) and with the hash table (large maps) alike."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from dataclasses import replace
 
 import pytest
 
-from passo.footsteps import FootstepPlanner
+from passo.footsteps import FootstepPlanner, compiled_search
 
 START, GOAL = (0.16, 0.30, 0.0), (0.66, 0.26, 0.6)
 BOX = ((0.36, 0.18, 0.44, 0.40),)
@@ -16,6 +17,14 @@ BOX = ((0.36, 0.18, 0.44, 0.40),)
 @pytest.fixture(scope="module")
 def tiny_map(map_factory):
     return map_factory(0.84, 0.56, 0.02, BOX)
+
+
+@pytest.fixture(params=["dense", "hash"], autouse=True)
+def table(request, monkeypatch):
+    """Every test with both state tables of the compiled search (hash: as on a large map)."""
+    if request.param == "hash":
+        monkeypatch.setattr(compiled_search, "DENSE_MAX_BYTES", 0)
+    return request.param
 
 
 def _both(fm, nao, nao_set, params, start=START, goal=GOAL):

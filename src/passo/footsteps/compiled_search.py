@@ -47,10 +47,30 @@ _SLOT = np.dtype({"names": list(_SLOT_FIELDS),
 _ENTRY = np.dtype({"names": list(_ENTRY_FIELDS), "formats": ["<f8", "<f8", "<f8", "<i8"]})
 
 
+# Dense table: one 32-byte record per lattice state (slot = state id, no key, no probing), used
+# while the lattice's records fit DENSE_MAX_BYTES; np.zeros leaves the pages of the states never
+# reached untouched (the OS maps them on first write).
+_DSLOT = np.dtype({"names": ["g", "h", "bp", "closed", "flags"],
+                   "formats": ["<f8", "<f8", "<i4", "<i4", "u1"],
+                   "offsets": [0, 8, 16, 20, 24], "itemsize": 32})
+DENSE_MAX_BYTES = 1 << 30
+SOLE_CACHE_MAX_BYTES = 1 << 28
+
+
 def _new_table(cap: int) -> tuple[np.ndarray, ...]:
     rec = np.zeros(cap, dtype=_SLOT)
     rec["key"] = -1
     return tuple(rec[name] for name in _SLOT_FIELDS)
+
+
+def _new_dense_table(n: int) -> tuple[np.ndarray, ...]:
+    rec = np.zeros(n, dtype=_DSLOT)
+    return (np.empty(0, dtype=np.int64), rec["g"], rec["h"], rec["bp"], rec["flags"], rec["closed"])
+
+
+def uses_dense_table(n_states: int) -> bool:
+    """Whether a lattice of ``n_states`` states gets the dense table (else the hash table)."""
+    return (n_states + 2) * _DSLOT.itemsize <= DENSE_MAX_BYTES and n_states + 2 < 2 ** 31
 
 
 def _new_heap(cap: int, old: tuple[np.ndarray, ...] | None = None, n: int = 0) -> tuple[np.ndarray, ...]:
@@ -113,15 +133,18 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     back = {N: graph.root, N + 1: graph.target}
     eps = float(options.initial_epsilon)
     h_root = float(graph.heuristic_of_root())
+    cells_bins = Gr[0] * Gr[1] * Gr[2]
+    scache = np.zeros(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0, dtype=np.int8)
     if resume is None or resume.n_states != N:
-        tab, heap = _new_table(1 << 16), _new_heap(1 << 15)
-        ctr = np.zeros(4, dtype=np.int64)
+        tab = _new_dense_table(N + 2) if uses_dense_table(N) else _new_table(1 << 16)
+        heap = _new_heap(1 << 15)
+        ctr = np.zeros(K.N_COUNTERS, dtype=np.int64)
         incons = np.zeros(1 << 12, dtype=np.int64)
         stamp = 0
         i = K.insert(tab, ctr, root)
         tab[1][i] = 0.0
         tab[2][i] = h_root
-        tab[4][i] = K.OPEN
+        tab[4][i] |= K.OPEN
         K.insert(tab, ctr, target)
         K.push(heap, ctr, eps * h_root, h_root, 0.0, root)
     else:
@@ -137,7 +160,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     perf = time.perf_counter
 
     def g_target() -> float:
-        i = K.find(tab[0], target)
+        i = K.find(tab, target)
         return float(tab[1][i]) if i >= 0 else math.inf
 
     def path() -> list[int]:
@@ -148,7 +171,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         reopen = eps <= 1.0
         timed_out = exhausted = False
         while True:
-            code = K.improve(tab, heap, ctr, incons, eps, stamp, reopen, CHUNK, Gr, H)
+            code = K.improve(tab, heap, ctr, incons, eps, stamp, reopen, CHUNK, Gr, H, scache)
             if code == K.DONE:
                 break
             if code == K.EXHAUSTED:
@@ -211,9 +234,15 @@ def warm_up() -> None:
     occ[:, 24:26] = True
     occ[12:18, 24:26] = False
     fm = FloorMap.from_occupancy(occ, 0.02, (0.0, 0.0))
-    for kind in ("path_cost", "heading_lattice"):
-        pl = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(
-            cell_size=0.02, num_angle_bins=16, heuristic=kind, initial_epsilon=2.0, epsilon_decrease=1.0,
-            time_limit=5.0))
-        pl.plan((0.2, 0.3, 0.0), (0.8, 0.3, 0.0))
-        pl.replan(start_pose=(0.22, 0.3, 0.0))
+    global DENSE_MAX_BYTES
+    dense_max = DENSE_MAX_BYTES
+    try:
+        for kind, dense_bytes in (("path_cost", dense_max), ("heading_lattice", dense_max), ("path_cost", 0)):
+            DENSE_MAX_BYTES = dense_bytes  # 0: the hash table (large maps) too
+            pl = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(
+                cell_size=0.02, num_angle_bins=16, heuristic=kind, initial_epsilon=2.0, epsilon_decrease=1.0,
+                time_limit=5.0))
+            pl.plan((0.2, 0.3, 0.0), (0.8, 0.3, 0.0))
+            pl.replan(start_pose=(0.22, 0.3, 0.0))
+    finally:
+        DENSE_MAX_BYTES = dense_max

@@ -31,9 +31,12 @@ import numba
 import numpy as np
 
 DONE, EXHAUSTED, BUDGET, GROW_TABLE, GROW_HEAP, GROW_INCONS = 0, 1, 2, 3, 4, 5
-OPEN, INCONS, MARK = 1, 2, 4
+OPEN, INCONS, MARK, SEEN = 1, 2, 4, 8
 # counters (an int64 array the kernels update in place)
 C_HEAP, C_COUNT, C_EXP, C_INCONS = 0, 1, 2, 3
+# diagnostics: stale heap entries popped, pushes, sole tests run, heuristic evaluations
+C_STALE, C_PUSH, C_SOLE, C_HEVAL = 4, 5, 6, 7
+N_COUNTERS = 8
 
 
 @numba.njit(cache=True, inline="always")
@@ -45,9 +48,16 @@ def _slot_hash(key, mask):
     return np.int64(x & np.uint64(mask))
 
 
-@numba.njit(cache=True)
-def find(keys, key):
-    """Slot of ``key``, or ``-1 - slot`` of the empty slot where it would go."""
+@numba.njit(cache=True, inline="always")
+def find(tab, key):
+    """Slot of ``key``, or ``-1 - slot`` of the empty slot where it would go.
+
+    A dense table (``keys`` empty) has one slot per state id: the slot is the id, present if
+    its ``SEEN`` flag is set.
+    """
+    keys = tab[0]
+    if len(keys) == 0:
+        return key if tab[4][key] & SEEN else -1 - key
     mask = len(keys) - 1
     i = _slot_hash(key, mask)
     while True:
@@ -62,7 +72,7 @@ def find(keys, key):
 @numba.njit(cache=True)
 def insert(tab, ctr, key):
     """Slot of ``key``, inserted (``g = ∞``) if new."""
-    i = find(tab[0], key)
+    i = find(tab, key)
     if i >= 0:
         return i
     return _claim(tab, ctr, key, -1 - i)
@@ -72,11 +82,12 @@ def insert(tab, ctr, key):
 def _claim(tab, ctr, key, i):
     """Put the new ``key`` in the empty slot ``i`` (``g = ∞``)."""
     keys, g, h, bp, flags, closed = tab
-    keys[i] = key
+    if len(keys) > 0:
+        keys[i] = key
     g[i] = math.inf
     h[i] = 0.0
     bp[i] = -1
-    flags[i] = 0
+    flags[i] = SEEN
     closed[i] = 0
     ctr[C_COUNT] += 1
     return i
@@ -89,7 +100,7 @@ def rehash(tab, new_tab):
     nk, ng, nh, nbp, nfl, ncl = new_tab
     for i in range(len(keys)):
         if keys[i] != -1:
-            j = -1 - find(nk, keys[i])
+            j = -1 - find(new_tab, keys[i])
             nk[j], ng[j], nh[j], nbp[j], nfl[j], ncl[j] = keys[i], g[i], h[i], bp[i], flags[i], closed[i]
 
 
@@ -112,7 +123,7 @@ def _swap(hf, hh, hg, hs, i, j):
     hs[i], hs[j] = hs[j], hs[i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _sift_down(heap, n, i):
     hf, hh, hg, hs = heap
     while True:
@@ -129,11 +140,12 @@ def _sift_down(heap, n, i):
             return
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def push(heap, ctr, f, hv, gv, s):
     hf, hh, hg, hs = heap
     i = ctr[C_HEAP]
     ctr[C_HEAP] += 1
+    ctr[C_PUSH] += 1
     hf[i], hh[i], hg[i], hs[i] = f, hv, gv, s
     while i > 0:
         p = (i - 1) >> 1
@@ -144,7 +156,7 @@ def push(heap, ctr, f, hv, gv, s):
             return
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pop(heap, ctr):
     n = ctr[C_HEAP] - 1
     ctr[C_HEAP] = n
@@ -155,7 +167,7 @@ def _pop(heap, ctr):
 
 # --- the footstep graph ----------------------------------------------------------------------
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def sole_free(x, y, yaw, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, stack):
     """The recursive sole test (:meth:`SoleChecker.free`, mode ``"recursive"``) of one sole.
 
@@ -193,7 +205,7 @@ def sole_free(x, y, yaw, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, stac
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def heuristic(ix, iy, b, side, H):
     """``h`` of a lattice state (:meth:`Heuristic.at_cells`, from :meth:`Heuristic.kernel_pack`)."""
     (lx, ly, sx, sy, mx0, my0, rho, factor, offset, has_grid, G, W, FX, FY, SXc, SYc,
@@ -234,7 +246,7 @@ def heuristic(ix, iy, b, side, H):
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _link_cost(link_ids, link_cost, s):
     """Cost of the edge ``s → target``, or -1 (binary search in the sorted ``link_ids``)."""
     lo, hi = 0, len(link_ids)
@@ -249,7 +261,7 @@ def _link_cost(link_ids, link_cost, s):
     return -1.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _relax(tab, heap, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
     _relax_slot(tab, heap, ctr, incons, insert(tab, ctr, ns_id), ns_id, s, ng, eps, stamp, reopen, hv)
 
@@ -273,12 +285,12 @@ def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv)
 
 
 @numba.njit(cache=True)
-def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
+def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache):
     """One ImprovePath of ARA*, for at most ``budget`` expansions: returns a code."""
     (nx, ny, B, forward, N, tstart, tdix, tdiy, tnb, tcost, tdid, Dflat, myw, mxc, t_free, t_maybe,
      xs, ys, astep, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, root_ids, root_cost,
      link_ids, link_cost, max_succ) = Gr
-    keys, g, _h, _bp, flags, closed = tab
+    keys, g, hs_, _bp, flags, closed = tab
     stack = np.empty(64, dtype=np.int64)
     root, target = N, N + 1
     n_exp = 0
@@ -288,16 +300,17 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
         f = heap[0][0]
         gs = heap[2][0]
         s = heap[3][0]
-        i = find(keys, s)
+        i = find(tab, s)
         if gs > g[i] or closed[i] == stamp:
             _pop(heap, ctr)
+            ctr[C_STALE] += 1
             continue
-        t = find(keys, target)
+        t = find(tab, target)
         if t >= 0 and g[t] <= f:
             return DONE
         if n_exp >= budget:
             return BUDGET
-        if 2 * (ctr[C_COUNT] + max_succ + 2) > len(keys):
+        if len(keys) > 0 and 2 * (ctr[C_COUNT] + max_succ + 2) > len(keys):
             return GROW_TABLE
         if ctr[C_HEAP] + max_succ + 2 > len(heap[0]):
             return GROW_HEAP
@@ -340,19 +353,31 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H):
             if d < t_free:
                 if d < t_maybe:
                     continue
-                if not sole_free(xs[nix], ys[niy], tnb[j] * astep, Dp, P, ox, oy, res, hcd, tc, trc, tri,
-                                 first_leaf, stack):
+                if len(scache) > 0:  # the sole test of (cell, heading), once per search
+                    ci = (niy * nx + nix) * B + tnb[j]
+                    sc = scache[ci]
+                    if sc == 0:
+                        ctr[C_SOLE] += 1
+                        sc = 1 if sole_free(xs[nix], ys[niy], tnb[j] * astep, Dp, P, ox, oy, res, hcd, tc,
+                                            trc, tri, first_leaf, stack) else 2
+                        scache[ci] = sc
+                    if sc == 2:
+                        continue
+                elif not sole_free(xs[nix], ys[niy], tnb[j] * astep, Dp, P, ox, oy, res, hcd, tc, trc, tri,
+                                   first_leaf, stack):
                     continue
             n = base + tdid[j]
             ng = gs + tcost[j]
-            jn = find(keys, n)
+            jn = find(tab, n)
             if jn >= 0:
                 if ng >= g[jn]:
                     continue
+                hv = hs_[jn]  # h of a state reached before: its stored value (a function of the state)
             else:
                 jn = _claim(tab, ctr, n, -1 - jn)
-            _relax_slot(tab, heap, ctr, incons, jn, n, s, ng, eps, stamp, reopen,
-                        heuristic(nix, niy, tnb[j], new_side, H))
+                ctr[C_HEVAL] += 1
+                hv = heuristic(nix, niy, tnb[j], new_side, H)
+            _relax_slot(tab, heap, ctr, incons, jn, n, s, ng, eps, stamp, reopen, hv)
         c = _link_cost(link_ids, link_cost, s)
         if c >= 0:
             _relax(tab, heap, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
@@ -366,19 +391,27 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
     """
     keys, g, h, _bp, flags, _closed = tab
     hf, hh, hg, hs = heap
+    if recompute:  # every stored h anew (the successor loop reuses the stored h of a state)
+        for i in range(len(flags)):
+            if flags[i] & SEEN:
+                k = i if len(keys) == 0 else keys[i]
+                if k < N:
+                    h[i] = _h_of_id(k, H)
+                elif k == N:
+                    h[i] = h_root
     n_old = ctr[C_HEAP]
     ids = np.empty(n_old + ctr[C_INCONS], dtype=np.int64)
     n = 0
     for k in range(n_old):
         s = hs[k]
-        i = find(keys, s)
+        i = find(tab, s)
         if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and hg[k] == g[i] and s != N + 1:
             flags[i] |= MARK
             ids[n] = s
             n += 1
     for k in range(ctr[C_INCONS]):
         s = incons[k]
-        i = find(keys, s)
+        i = find(tab, s)
         flags[i] &= ~INCONS
         if not flags[i] & MARK and s != N + 1:
             flags[i] |= MARK | OPEN
@@ -387,17 +420,15 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
     ctr[C_INCONS] = 0
     for k in range(n):
         s = ids[k]
-        i = find(keys, s)
+        i = find(tab, s)
         flags[i] &= ~MARK
-        if recompute:
-            h[i] = h_root if s == N else _h_of_id(s, H)
         hf[k], hh[k], hg[k], hs[k] = g[i] + eps * h[i], h[i], g[i], s
     ctr[C_HEAP] = n
     for k in range(n // 2 - 1, -1, -1):
         _sift_down(heap, n, k)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _h_of_id(s, H):
     nx = len(H[0])
     B = len(H[19])
@@ -410,12 +441,12 @@ def _h_of_id(s, H):
 @numba.njit(cache=True)
 def relink_target(tab, ctr, link_ids, link_cost, target):
     """After the target moved: ``g(target)`` from the states already reached that link to it."""
-    keys, g, _h, bp, _flags, _closed = tab
+    g, bp = tab[1], tab[3]
     t = insert(tab, ctr, target)
     g[t] = math.inf
     bp[t] = -1
     for k in range(len(link_ids)):
-        i = find(keys, link_ids[k])
+        i = find(tab, link_ids[k])
         if i >= 0 and g[i] + link_cost[k] < g[t]:
             g[t] = g[i] + link_cost[k]
             bp[t] = link_ids[k]
@@ -424,11 +455,11 @@ def relink_target(tab, ctr, link_ids, link_cost, target):
 @numba.njit(cache=True)
 def trace(tab, root, target):
     """State ids from the root to the target along the back pointers."""
-    keys, _g, _h, bp, _flags, _closed = tab
+    bp = tab[3]
     out = [target]
     s = target
     while s != root:
-        s = bp[find(keys, s)]
+        s = np.int64(bp[find(tab, s)])
         out.append(s)
     res = np.empty(len(out), dtype=np.int64)
     for k in range(len(out)):
