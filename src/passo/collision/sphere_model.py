@@ -175,7 +175,7 @@ def _surface_cover(vertices: np.ndarray, faces: np.ndarray, cells: int, k: int,
     pts = v[f.reshape(-1)]
     cnt = np.bincount(lab, minlength=k).astype(float)
     c = np.stack([np.bincount(lab, pts[:, i], minlength=k) for i in range(3)], axis=1)
-    c /= np.maximum(cnt, 1)[:, None]
+    c = c / np.maximum(cnt, 1)[:, None]
     r = np.zeros(k)
     np.maximum.at(r, lab, np.linalg.norm(pts - c[lab], axis=1))
     return np.column_stack([c[used], r[used]])

@@ -125,7 +125,7 @@ class PairDistanceGrid:
             J = tuple(sorted(supp[a] ^ supp[b]))
             if not 1 <= len(J) <= max_joints or not all(_revolute(model, k) for k in J):
                 continue
-            rho = np.array([self._rho(k, b if k in supp[b] else a) for k in J])
+            rho = np.array([self._reach(k, b if k in supp[b] else a) for k in J])
             self._tables.append(self._tabulate(J, a, b, rho, slack, max_points))
             self.pairs.append((name_a, name_b))
         self._pack()
@@ -153,7 +153,7 @@ class PairDistanceGrid:
                 rad.append(sm.radius[sel])
         return np.concatenate(pts), np.concatenate(rad)
 
-    def _rho(self, k: int, link: int) -> float:
+    def _reach(self, k: int, link: int) -> float:
         """Farthest any point of ``link`` can be from the axis of joint ``k`` (an ancestor on
         the path): the link's own joint — its points' distance from the axis; otherwise the
         next joint's origin's distance from the axis plus the offsets further down the chain
