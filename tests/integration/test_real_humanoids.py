@@ -259,9 +259,10 @@ def test_walk_keeps_the_multibody_zmp_in_the_support_polygon(cache: dict[str, An
     ahead = np.array([pin.difference(robot.model, a, b) for a, b in pairwise(q[1:])])
     zmp = zmp_multibody_trajectory(robot, q[1:-1], (back + ahead) / (2 * dt), (ahead - back) / dt**2)
     assert np.allclose(zmp, out.zmp.zmp[1:-1], atol=0.01)
-    assert np.all(plan.zmp_margins(np.vstack([zmp[:1], zmp, zmp[-1:]])) > -0.002)
-    assert out.zmp.fraction_outside == 0.0 and out.zmp.min_margin >= 0.0
-    assert out.limits.ok
+    required = out.params.check_margin  # 5 mm by default
+    assert np.all(plan.zmp_margins(np.vstack([zmp[:1], zmp, zmp[-1:]])) > required - 0.002)
+    assert out.zmp.fraction_outside == 0.0 and out.zmp.min_margin >= required, out.zmp.to_json()
+    assert out.limits.ok, out.limits.to_json()
 
 
 @pytest.mark.parametrize("name", _params(NAMES, {**WALK_XFAIL, **COLLISION_XFAIL}))

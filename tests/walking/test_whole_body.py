@@ -122,3 +122,34 @@ def test_nominal_arms_are_clear_of_the_legs(robots, name) -> None:
     # only the arms moved, and the legs, root and head are as standing
     others = [robot.joint_q_index(j) for j in robot.joint_names if j not in sum(h.arms.values(), ())]
     assert np.array_equal(q[others], robot.q_standing[others]) and np.array_equal(q[:7], robot.q_standing[:7])
+
+
+def test_height_preference_lowers_a_stretched_leg_and_raises_a_bent_one(robots) -> None:
+    """A leg asked to reach too far gets closer with the pelvis lower; a leg asked to crouch
+    past its knee's limit gets closer with the pelvis higher."""
+    robot = robots["passo-mini"]
+    spec = robot.humanoid
+    wb = WholeBodyIK(robot, WalkingParams())
+    steps = walk_footsteps(3, 0.8 * spec.step_limits.max_forward, spec.foot_separation)
+    stand_h = wb.default_com_height() + wb.params.com_drop * spec.leg_length
+    for z_c, want in ((stand_h + 0.2 * spec.leg_length, -1.0), (0.25 * spec.leg_length, 1.0)):
+        plan = generate(steps, spec, WalkingParams(), com_height=z_c)
+        try:
+            wb.solve(plan)
+        except WalkingError:  # unreachable, as meant: _last_p holds the pelvis of that solve
+            pass
+        tick = len(plan) // 2
+        for side in ("left", "right"):
+            assert wb.height_preference(plan, tick, side) == want, (z_c, side)
+
+
+def test_negative_step_lower_raises_the_com_during_that_step(robots) -> None:
+    spec = robots["passo-mini"].humanoid
+    steps = walk_footsteps(4, 0.5 * spec.step_limits.max_forward, spec.foot_separation)
+    base = generate(steps, spec, WalkingParams(), com_height=0.2)
+    raised = generate(steps, spec, WalkingParams(), com_height=0.2, step_lower={3: -0.01})
+    single = next(ph for ph in raised.phase_list if ph.kind == "single" and ph.step == 3)
+    mid = int(np.searchsorted(raised.time, 0.5 * (single.t0 + single.t1)))
+    assert raised.com[mid, 2] - base.com[mid, 2] == pytest.approx(0.01, abs=1e-3)
+    assert np.all(raised.com[:, 2] >= base.com[:, 2] - 1e-9)
+    assert raised.com[0, 2] == pytest.approx(base.com[0, 2]) and raised.com[-1, 2] == pytest.approx(base.com[-1, 2])
