@@ -322,7 +322,10 @@ class LimbSetup:
         s = check_group_values(self.space, start, "start")
         g = check_group_values(self.space, goal, "goal")
         for what, x, err in (("start", s, StartInCollision), ("goal", g, GoalInCollision)):
-            rep = self.full.check(self.to_q(x)[0])
+            q = self.to_q(x)[0]
+            if self.full.is_free(q):  # the fast question; the report only to name the pairs
+                continue
+            rep = self.full.check(q)
             if rep.in_collision:
                 raise err(f"{what} configuration of {self.group}", [f"{a}-{b}" for a, b in rep.pairs])
         if not np.all(self.valid_exact(np.stack([s, g]))):
