@@ -65,10 +65,11 @@ _STANCE = ("walking.WholeBodyIK: a foot in contact must hold its planned flat po
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
     # romeo passes since the fit raises the CoM for a leg bent against its ankle limit
     # (WholeBodyIK.height_preference) and stretches slow-ankled swings up to 3×
-    "icub": _STANCE + "(step 5, t≈3.38 s: the rear (right) foot's last double-support ticks before "
-                      "lift-off, ankle pitch −0.735 < −0.733 limit, the feet turned 0.785 rad; raising "
-                      "the CoM (the fit's height_preference says up) conflicts with step 4's and 7's "
-                      "lowering in the shared double supports; a toe-off or a heel lift would be needed)",
+    "icub": _STANCE + "(step 5, t≈3.38 s, the double support before step 5's swing: the right leg, "
+                      "its foot at step 4's pose turned 0.785 rad (the planner's turn), ankle pitch "
+                      "−0.735 < −0.733 limit; the fit's height_preference asks for a higher CoM there "
+                      "while steps 2, 4 and 7 ask for a lower one in the double supports they share, "
+                      "and no mix passes; shorter/less turned steps or a heel lift would be needed)",
 }
 ZMP_XFAIL = {
     # g1 walks since its numerical leg IK is compiled (walk fit 4 s wall / 2 s CPU, was ≥ 90 s):
