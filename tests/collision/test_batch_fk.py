@@ -82,3 +82,22 @@ def test_unaligned_negative_and_prismatic_joints():
         for i in range(1, model.njoints):
             assert np.allclose(R[i, :, :, n], data.oMi[i].rotation, atol=1e-10)
             assert np.allclose(p[i, :, n], data.oMi[i].translation, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["toy_robot", "robovie", "mini"])
+def test_compiled_kinematics_match_pinocchio(name, request):
+    """The compiled kernel's block forward kinematics (free-flyer, revolute, continuous
+    joints) equals pinocchio's."""
+    from passo.collision._sphere_kernels import forward_kinematics_py
+    from passo.collision.compiled_sphere_check import kinematic_plan
+
+    model = request.getfixturevalue(name).model
+    plan = kinematic_plan(model)
+    assert plan is not None
+    data = model.createData()
+    for q in _random_q(model, 30, np.random.default_rng(5)):
+        M = forward_kinematics_py(q, plan)
+        pin.forwardKinematics(model, data, q)
+        for i in range(1, model.njoints):
+            assert np.abs(M[i, :9].reshape(3, 3) - data.oMi[i].rotation).max() < 1e-12
+            assert np.abs(M[i, 9:] - data.oMi[i].translation).max() < 1e-12

@@ -150,3 +150,89 @@ def test_no_misses_group_mode(name, request):
         misses = np.flatnonzero(truth & ~maybe)
         assert len(misses) == 0, f"group mode called {len(misses)} colliding configurations free"
         assert (~maybe).sum() > 0.5 * (~truth).sum()
+
+
+@pytest.mark.parametrize("name", ["robovie", "mini"])
+def test_compiled_equals_numpy_path(name, request):
+    """The compiled kernel (float64, early exit, learnt order) answers as the numpy path
+    (float32) on thousands of random configurations — whole body, arms only, near the
+    standing pose — up to round-off at the EPS margin, and never calls free a configuration
+    the exact check finds colliding; its touching rows fail a check with that clearance."""
+    robot = request.getfixturevalue(name)
+    exact, fast = _checkers(robot, True)
+    assert fast.compiled is not None
+    rng = np.random.default_rng(31)
+    arms = [j for side in robot.humanoid.arms.values() for j in side]
+    Q = np.concatenate([random_joint_configs(robot, 2000, rng), random_joint_configs(robot, 1500, rng, arms),
+                        random_joint_configs(robot, 1500, rng, None, 0.4)])
+    Q[:, 0] += rng.uniform(-0.05, 0.05, len(Q))
+    maybe, touch = fast.check_batch_touching(Q)
+    ref, _ = fast.check_batch_numpy(Q)
+    assert np.all(maybe | ~touch)  # touching is a subset
+    differ = np.flatnonzero(maybe != ref)
+    assert len(differ) <= 0.001 * len(Q)
+    assert not any(not exact.is_free(Q[i]) for i in differ if not maybe[i])
+    margin = RobotCollisionChecker(robot, clutter(robot), floor_z=0.0,
+                                   security_margin=fast.touch_distance)
+    for i in np.flatnonzero(touch)[:200]:
+        assert not margin.is_free(Q[i])
+    # the answer does not depend on the order of the tests nor on the batch split
+    fast.compiled._order = rng.permutation(fast.compiled._order)
+    again = np.concatenate([fast.check_batch(Q[:3000])] + [fast.check_batch(Q[i:i + 7])
+                                                            for i in range(3000, len(Q), 7)])
+    assert np.array_equal(again, maybe)
+
+
+def test_compiled_mesh_robot_equals_numpy(toy_robot):
+    """A robot with a mesh link and a continuous joint: spheres against spheres and boxes."""
+    world = BoxWorld(np.array([box([-1, -1, -0.04], [1, 1, 0]), box([0.1, -1, 0], [0.3, 1, 0.3]),
+                               box([-0.2, 0.15, 0.3], [0.2, 0.4, 0.5])]), resolution=0.02)
+    exact = RobotCollisionChecker(toy_robot, world, floor_z=0.0)
+    fast = SphereCollisionChecker(toy_robot, world, floor_z=0.0)
+    rng = np.random.default_rng(8)
+    model = toy_robot.model
+    Q = np.tile(toy_robot.q_standing, (3000, 1))
+    lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    fin = np.isfinite(lo) & np.isfinite(hi)
+    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (3000, fin.sum()))
+    neck = model.joints[model.getJointId("neck")].idx_q
+    a = rng.uniform(-np.pi, np.pi, 3000)
+    Q[:, neck], Q[:, neck + 1] = np.cos(a), np.sin(a)
+    Q[:, :3] += rng.uniform(-0.05, 0.05, (3000, 3))  # the floating base moves too
+    maybe = fast.check_batch(Q)
+    ref, _ = fast.check_batch_numpy(Q)
+    assert 0.05 < maybe.mean() < 0.999
+    differ = np.flatnonzero(maybe != ref)
+    assert len(differ) <= 0.001 * len(Q)
+    truth = np.array([not exact.is_free(q) for q in Q[:1000]])
+    assert not np.any(truth & ~maybe[:1000])
+
+
+@pytest.mark.parametrize("name", ["robovie", "mini"])
+def test_compiled_group_mode_equals_numpy(name, request):
+    """Group mode with coal refinement (deferred items settled in Python), a tiny item buffer
+    (the kernel stops and resumes), small and large batches: the same answer as the numpy
+    path, touching included."""
+    import pinocchio as pin
+
+    robot = request.getfixturevalue(name)
+    arm = list(next(iter(robot.humanoid.arms.values())))
+    m = robot.model
+    keep = {m.getJointId(j) for j in arm}
+    lock = [j for j in range(1, m.njoints) if j not in keep]
+    rm, rg = pin.buildReducedModel(m, robot.collision_model, lock, robot.q_standing)
+    reduced = SimpleNamespace(model=rm, collision_model=rg, self_collision_matrix=None, name=name)
+    moving = {f.name for f in m.frames if keep & set(m.supports[f.parentJoint])}
+    fast = SphereCollisionChecker(reduced, clutter(robot), robot.self_collision_matrix(), floor_z=0.0,
+                                  world_links=moving, refine_exact=True, refine_boxes=False)
+    c = fast.compiled
+    c._items_i, c._items_f = c._items_i[:c._row_items + 3], c._items_f[:c._row_items + 3]
+    rng = np.random.default_rng(22)
+    idx = [robot.joint_q_index(j) for j in arm]
+    X = random_joint_configs(robot, 1500, rng, arm)[:, idx]
+    maybe, touch = fast.check_batch_touching(X)
+    ref, ref_touch = fast.check_batch_numpy(X)
+    assert maybe.any() and (~maybe).any()
+    assert np.array_equal(maybe, ref) and np.array_equal(touch, ref_touch)
+    small = np.concatenate([fast.check_batch(X[i:i + 3]) for i in range(0, 300, 3)])
+    assert np.array_equal(small, ref[:300])

@@ -83,7 +83,7 @@ def _sincos(x: float) -> tuple[float, float]:
     return sg * (s + sw * (c - s)), sg * (c - sw * (c + s))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def place_joint(i: int, q: np.ndarray, parent: np.ndarray, kind: np.ndarray, axis: np.ndarray,
                 aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray, Mp: np.ndarray,
                 ident: np.ndarray, R: np.ndarray, p: np.ndarray, R0: np.ndarray,
@@ -152,7 +152,7 @@ def place_joint(i: int, q: np.ndarray, parent: np.ndarray, kind: np.ndarray, axi
                 R[i, r, kk] = R0[r, kk]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def fk_block(Qt: np.ndarray, b0: int, nb: int, joints: np.ndarray, parent: np.ndarray,
              kind: np.ndarray, axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray,
              MR: np.ndarray, Mp: np.ndarray, ident: np.ndarray, RB: np.ndarray, T: np.ndarray,
@@ -370,7 +370,7 @@ def boxes_overlap(R: np.ndarray, p: np.ndarray, ja: int, gRa: np.ndarray, gpa: n
     return not abs(t1 * c02 - t0 * c12) > h0 * e12 + h1 * e02 + k0 * e21 + k1 * e20
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _sat_lanes(RB: np.ndarray, ja: int, gpa: np.ndarray, ha: np.ndarray, jb: int,
                gpb: np.ndarray, hb: np.ndarray, nb: int, out: np.ndarray) -> None:
     """:func:`boxes_overlap` of two boxes unrotated in their joints' frames, for every lane
@@ -679,3 +679,19 @@ def scan_batch(Q: np.ndarray) -> tuple[bool, np.ndarray]:
             if x != Q[0, k]:
                 varies[k] = True
     return finite, varies
+
+
+@nb.njit(cache=True)
+def sincos_py(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_sincos` of an array (for tests)."""
+    s, c = np.empty_like(x), np.empty_like(x)
+    for i in range(x.shape[0]):
+        s[i], c[i] = _sincos(x[i])
+    return s, c
+
+
+@nb.njit(cache=True)
+def sat_lanes_py(RB: np.ndarray, ja: int, gpa: np.ndarray, ha: np.ndarray, jb: int,
+                 gpb: np.ndarray, hb: np.ndarray, out: np.ndarray) -> None:
+    """:func:`_sat_lanes` over all lanes of ``RB`` (for tests)."""
+    _sat_lanes(RB, ja, gpa, ha, jb, gpb, hb, RB.shape[2], out)
