@@ -73,21 +73,28 @@ def test_no_misses_arms(name, request):
     _no_misses(robot, legs, 500, 13, move_base=False)
 
 
-def test_no_misses_spheres_only_and_mesh_robot(toy_robot, robovie):
-    _no_misses(robovie, None, 400, 5, refine_boxes=False)
+def _toy_case(toy_robot, n: int, seed: int):
+    """The mesh robot's exact and sphere checkers in a small world, and ``n`` random
+    configurations (the continuous neck as cos/sin)."""
     world = BoxWorld(np.array([box([-1, -1, -0.04], [1, 1, 0]), box([0.1, -1, 0], [0.3, 1, 0.3]),
                                box([-0.2, 0.15, 0.3], [0.2, 0.4, 0.5])]), resolution=0.02)
     exact = RobotCollisionChecker(toy_robot, world, floor_z=0.0)
     fast = SphereCollisionChecker(toy_robot, world, floor_z=0.0)
-    rng = np.random.default_rng(2)
+    rng = np.random.default_rng(seed)
     model = toy_robot.model
-    Q = np.tile(toy_robot.q_standing, (1000, 1))
+    Q = np.tile(toy_robot.q_standing, (n, 1))
     lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     fin = np.isfinite(lo) & np.isfinite(hi)
-    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (1000, fin.sum()))
+    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (n, fin.sum()))
     neck = model.joints[model.getJointId("neck")].idx_q
-    a = rng.uniform(-np.pi, np.pi, 1000)
+    a = rng.uniform(-np.pi, np.pi, n)
     Q[:, neck], Q[:, neck + 1] = np.cos(a), np.sin(a)
+    return exact, fast, Q, rng
+
+
+def test_no_misses_spheres_only_and_mesh_robot(toy_robot, robovie):
+    _no_misses(robovie, None, 400, 5, refine_boxes=False)
+    exact, fast, Q, _ = _toy_case(toy_robot, 1000, 2)
     maybe = fast.check_batch(Q)
     truth = np.array([not exact.is_free(q) for q in Q])
     assert not np.any(truth & ~maybe)
@@ -185,19 +192,7 @@ def test_compiled_equals_numpy_path(name, request):
 
 def test_compiled_mesh_robot_equals_numpy(toy_robot):
     """A robot with a mesh link and a continuous joint: spheres against spheres and boxes."""
-    world = BoxWorld(np.array([box([-1, -1, -0.04], [1, 1, 0]), box([0.1, -1, 0], [0.3, 1, 0.3]),
-                               box([-0.2, 0.15, 0.3], [0.2, 0.4, 0.5])]), resolution=0.02)
-    exact = RobotCollisionChecker(toy_robot, world, floor_z=0.0)
-    fast = SphereCollisionChecker(toy_robot, world, floor_z=0.0)
-    rng = np.random.default_rng(8)
-    model = toy_robot.model
-    Q = np.tile(toy_robot.q_standing, (3000, 1))
-    lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-    fin = np.isfinite(lo) & np.isfinite(hi)
-    Q[:, 7:][:, fin] = rng.uniform(lo[fin], hi[fin], (3000, fin.sum()))
-    neck = model.joints[model.getJointId("neck")].idx_q
-    a = rng.uniform(-np.pi, np.pi, 3000)
-    Q[:, neck], Q[:, neck + 1] = np.cos(a), np.sin(a)
+    exact, fast, Q, rng = _toy_case(toy_robot, 3000, 8)
     Q[:, :3] += rng.uniform(-0.05, 0.05, (3000, 3))  # the floating base moves too
     maybe = fast.check_batch(Q)
     ref, _ = fast.check_batch_numpy(Q)
