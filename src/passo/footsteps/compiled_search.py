@@ -47,12 +47,14 @@ _SLOT = np.dtype({"names": list(_SLOT_FIELDS),
 _ENTRY = np.dtype({"names": list(_ENTRY_FIELDS), "formats": ["<f8", "<f8", "<f8", "<i8"]})
 
 
-# Dense table: one 32-byte record per lattice state (slot = state id, no key, no probing), used
-# while the lattice's records fit DENSE_MAX_BYTES; np.zeros leaves the pages of the states never
-# reached untouched (the OS maps them on first write).
-_DSLOT = np.dtype({"names": ["g", "h", "bp", "closed", "flags"],
-                   "formats": ["<f8", "<f8", "<i4", "<i4", "u1"],
-                   "offsets": [0, 8, 16, 20, 24], "itemsize": 32})
+# Dense table: one 16-byte record per lattice state (slot = state id, no key, no probing; h not
+# stored but evaluated again when needed, int16 closing stamps renumbered before they overflow),
+# used while the lattice's records fit DENSE_MAX_BYTES; np.zeros leaves the pages of the states
+# never reached untouched (the OS maps them on first write).
+_DSLOT = np.dtype({"names": ["g", "bp", "closed", "flags"],
+                   "formats": ["<f8", "<i4", "<i2", "u1"],
+                   "offsets": [0, 8, 12, 14], "itemsize": 16})
+_STAMP_MAX = 32000
 DENSE_MAX_BYTES = 1 << 30
 SOLE_CACHE_MAX_BYTES = 1 << 28
 
@@ -65,7 +67,7 @@ def _new_table(cap: int) -> tuple[np.ndarray, ...]:
 
 def _new_dense_table(n: int) -> tuple[np.ndarray, ...]:
     rec = np.zeros(n, dtype=_DSLOT)
-    return (np.empty(0, dtype=np.int64), rec["g"], rec["h"], rec["bp"], rec["flags"], rec["closed"])
+    return (np.empty(0, dtype=np.int64), rec["g"], np.empty(0), rec["bp"], rec["flags"], rec["closed"])
 
 
 def uses_dense_table(n_states: int) -> bool:
@@ -133,6 +135,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     back = {N: graph.root, N + 1: graph.target}
     eps = float(options.initial_epsilon)
     h_root = float(graph.heuristic_of_root())
+    stack = np.empty(64, dtype=np.int64)  # the sole test's split-tree stack
     cells_bins = Gr[0] * Gr[1] * Gr[2]
     scache = np.zeros(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0, dtype=np.int8)
     if resume is None or resume.n_states != N:
@@ -143,7 +146,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         stamp = 0
         i = K.insert(tab, ctr, root)
         tab[1][i] = 0.0
-        tab[2][i] = h_root
+        if len(tab[2]):
+            tab[2][i] = h_root
         tab[4][i] |= K.OPEN
         K.insert(tab, ctr, target)
         K.push(heap, ctr, eps * h_root, h_root, 0.0, root)
@@ -168,10 +172,13 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
 
     while True:
         stamp += 1
+        if stamp > _STAMP_MAX and len(tab[0]) == 0:  # the dense table's int16 stamps: renumber
+            tab[5][:] = 0
+            stamp = 1
         reopen = eps <= 1.0
         timed_out = exhausted = False
         while True:
-            code = K.improve(tab, heap, ctr, incons, eps, stamp, reopen, CHUNK, Gr, H, scache)
+            code = K.improve(tab, heap, ctr, incons, eps, stamp, reopen, CHUNK, Gr, H, scache, stack)
             if code == K.DONE:
                 break
             if code == K.EXHAUSTED:

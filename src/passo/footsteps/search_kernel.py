@@ -69,7 +69,7 @@ def find(tab, key):
         i = (i + 1) & mask
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def insert(tab, ctr, key):
     """Slot of ``key``, inserted (``g = ∞``) if new."""
     i = find(tab, key)
@@ -85,7 +85,8 @@ def _claim(tab, ctr, key, i):
     if len(keys) > 0:
         keys[i] = key
     g[i] = math.inf
-    h[i] = 0.0
+    if len(h) > 0:
+        h[i] = 0.0
     bp[i] = -1
     flags[i] = SEEN
     closed[i] = 0
@@ -272,7 +273,8 @@ def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv)
     if ng < g[j]:
         g[j] = ng
         bp[j] = s
-        h[j] = hv
+        if len(h) > 0:
+            h[j] = hv
         if closed[j] == stamp and not reopen:
             if not flags[j] & INCONS:
                 flags[j] |= INCONS
@@ -284,14 +286,13 @@ def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv)
             push(heap, ctr, ng + eps * hv, hv, ng, ns_id)
 
 
-@numba.njit(cache=True)
-def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache):
+@numba.njit(cache=True, _nrt=False)
+def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stack):
     """One ImprovePath of ARA*, for at most ``budget`` expansions: returns a code."""
     (nx, ny, B, forward, N, tstart, tdix, tdiy, tnb, tcost, tdid, Dflat, myw, mxc, t_free, t_maybe,
      xs, ys, astep, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, root_ids, root_cost,
      link_ids, link_cost, max_succ) = Gr
     keys, g, hs_, _bp, flags, closed = tab
-    stack = np.empty(64, dtype=np.int64)
     root, target = N, N + 1
     n_exp = 0
     while True:
@@ -372,7 +373,10 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache):
             if jn >= 0:
                 if ng >= g[jn]:
                     continue
-                hv = hs_[jn]  # h of a state reached before: its stored value (a function of the state)
+                if len(hs_) > 0:  # h of a state reached before: its stored value (a function of the state)
+                    hv = hs_[jn]
+                else:  # dense table: h is not stored
+                    hv = heuristic(nix, niy, tnb[j], new_side, H)
             else:
                 jn = _claim(tab, ctr, n, -1 - jn)
                 ctr[C_HEVAL] += 1
@@ -391,7 +395,7 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
     """
     keys, g, h, _bp, flags, _closed = tab
     hf, hh, hg, hs = heap
-    if recompute:  # every stored h anew (the successor loop reuses the stored h of a state)
+    if recompute and len(h) > 0:  # every stored h anew (the successor loop reuses the stored h of a state)
         for i in range(len(flags)):
             if flags[i] & SEEN:
                 k = i if len(keys) == 0 else keys[i]
@@ -422,7 +426,8 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
         s = ids[k]
         i = find(tab, s)
         flags[i] &= ~MARK
-        hf[k], hh[k], hg[k], hs[k] = g[i] + eps * h[i], h[i], g[i], s
+        hk = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
+        hf[k], hh[k], hg[k], hs[k] = g[i] + eps * hk, hk, g[i], s
     ctr[C_HEAP] = n
     for k in range(n // 2 - 1, -1, -1):
         _sift_down(heap, n, k)
