@@ -76,3 +76,21 @@ def test_group_by_joint_names(setup) -> None:
     assert group_joints(robot, f"{setup.group}+{joints[0]}") == joints
     with pytest.raises(UnknownName, match="group"):
         group_joints(robot, "no_such_joint_or_group")
+
+
+def test_recheck_reuses_only_exactly_free_states_and_still_catches_collisions(setup) -> None:
+    from passo.planning.limb import LimbOptions, exact_recheck, plan_limb_motion
+
+    start, goal = _ends()
+    plan = plan_limb_motion(setup, start, goal, LimbOptions(planner="RRTConnect", simplify=False),
+                            rng=3)
+    assert plan.exact_valid and plan.path is not None
+    known = np.array([np.frombuffer(b) for b in setup.known_free])
+    assert len(known) and setup.valid_exact(known).all()  # free with the margin, exactly
+    res = setup.problem(start, goal).resolution
+    assert exact_recheck(setup, plan.path, res)
+    # the straight line runs through the box: the re-check finds it, memo or not
+    line = np.array([start, goal], dtype=float)
+    x = setup.space.interpolate(line[0], line[1], np.linspace(0, 1, 200))
+    assert not setup.valid_exact_no_margin(x).all()
+    assert not exact_recheck(setup, line, res)

@@ -116,11 +116,24 @@ class LimbPlan:
 
 
 def exact_recheck(setup: LimbSetup, path: np.ndarray, resolution: float) -> bool:
-    """The exact check (no margin) of every state of ``path`` at ``resolution`` (fraction of
-    the extent), in one batch per motion: :meth:`LimbSetup.valid_recheck`, whose answer is the
-    exact check's for every state."""
-    v = MotionValidator(setup.space, setup.valid_recheck, resolution=resolution, first_chunk=None)
-    return v.path_valid(path)
+    """The exact check (no margin) of every state of ``path`` at twice the planning
+    ``resolution`` (fraction of the extent), in one batch: each motion cut into ``2·n``
+    segments where planning cut it into ``n = ceil(d / (resolution · extent))`` — at least 2×
+    finer, and every other state is then bit for bit one the planner checked (the recheck
+    does not ask those again: :attr:`LimbSetup.known_free`). The answer is the exact check's
+    for every state (:meth:`LimbSetup.valid_recheck`)."""
+    sp = setup.space
+    path = np.atleast_2d(np.asarray(path, dtype=float))
+    if len(path) < 2:
+        return bool(np.all(sp.satisfies_bounds(path) & setup.valid_recheck(path)))
+    a, b = path[:-1], path[1:]
+    n1 = np.maximum(1, np.ceil(sp.distance(a, b) / (resolution * sp.max_extent) - 1e-12))
+    n = 2 * n1.astype(int)
+    rows = np.repeat(np.arange(len(a)), n)
+    j = np.concatenate([np.arange(1, k + 1) for k in n.tolist()])
+    # (2i)/(2n₁) rounds to the same double as i/n₁: the planner's own interpolation parameter
+    x = np.concatenate([path[:1], sp.interpolate(a[rows], b[rows], j / np.repeat(n, n))])
+    return bool(np.all(sp.satisfies_bounds(x) & setup.valid_recheck(x)))
 
 
 def plan_limb_motion(
@@ -138,6 +151,7 @@ def plan_limb_motion(
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng or 0)
     t0 = time.perf_counter()
     mode = o.validity
+    setup.forget()
     problem = setup.problem(start, goal, mode)
     result = make_planner(o.planner, rng=gen).solve(problem, Termination(o.time_limit))
     path, ok = None, False
@@ -146,7 +160,7 @@ def plan_limb_motion(
             break
         v = MotionValidator(setup.space, problem.is_valid, resolution=problem.resolution)
         path = simplify(result.path, v, gen) if o.simplify else result.path
-        ok = exact_recheck(setup, path, problem.resolution / 2)
+        ok = exact_recheck(setup, path, problem.resolution)
         if ok or attempt == 1 or mode == "exact":
             break
         # the sphere-planned path failed the exact re-check: plan again with the exact check

@@ -29,6 +29,9 @@ from passo.planning.spaces.joint_group import JointGroupSpace
 
 VALIDITY_MODES = ("spheres", "exact")
 
+#: States :attr:`LimbSetup.known_free` holds at most (then it starts again).
+KNOWN_FREE_MAX = 200_000
+
 
 def group_joints(robot: Any, group: str) -> list[str]:
     """The joints of ``group`` — planning group names or joint names of the robot, several
@@ -201,6 +204,9 @@ class LimbSetup:
         self.exact = RobotCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z)
         self.margin = float(margin)
         self.sphere_min_batch = int(sphere_min_batch)
+        #: bytes of the group states :meth:`valid_spheres` found free (with the margin) since
+        #: :meth:`forget` — the re-check of a planned path does not ask them again
+        self.known_free: set[bytes] = set()
         self.exact_margin = (
             RobotCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z,
                                   security_margin=margin)
@@ -257,6 +263,10 @@ class LimbSetup:
 
     # --- validity ---------------------------------------------------------------------------
 
+    def forget(self) -> None:
+        """Empty :attr:`known_free` (each plan starts with it empty)."""
+        self.known_free.clear()
+
     def check_batch_touching(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(maybe, touching)`` of group states: the sphere check of every planning pair
         but the tabulated ones (:class:`~passo.planning.pair_grid.PairDistanceGrid`), and
@@ -283,6 +293,9 @@ class LimbSetup:
             maybe &= ~touching
         for i in np.flatnonzero(maybe):
             free[i] = self.exact_margin.is_free(q[i])
+        if len(self.known_free) > KNOWN_FREE_MAX:
+            self.known_free.clear()
+        self.known_free.update(r.tobytes() for r in x[free])
         return free
 
     def valid_exact_one(self, state: np.ndarray) -> bool:
@@ -303,9 +316,14 @@ class LimbSetup:
         """The exact check without margin, answered faster: a state the spheres call free is
         free under the exact check (they cover the geometry, and the pairs whose spheres
         overlap were settled by coal), so only the flagged states go through the whole exact
-        check. Same answer as :meth:`valid_exact_no_margin` for every state."""
+        check. States the planning check has already found free (:attr:`known_free`: free
+        with the margin, by spheres, certificates or coal — exact answers) are not asked again.
+        Same answer as :meth:`valid_exact_no_margin` for every state."""
         x = np.atleast_2d(states)
-        free = ~self.check_batch_touching(x)[0]
+        free = np.fromiter((r.tobytes() in self.known_free for r in x), dtype=bool, count=len(x))
+        ask = np.flatnonzero(~free)
+        if len(ask):
+            free[ask] = ~self.check_batch_touching(x[ask])[0]
         flagged = np.flatnonzero(~free)
         if len(flagged):
             free[flagged] = self.valid_exact_no_margin(x[flagged])
