@@ -20,7 +20,8 @@ lattice-specific anytime search.
 State table (parallel arrays over slots): ``keys`` (state id, -1 empty), ``g``, ``h``, ``bp``
 (the parent's state id), ``flags`` (``OPEN``, ``INCONS``, ``MARK``), ``closed`` (the stamp of
 the search that closed the state). Virtual ids: the root is ``N``, the target ``N + 1``, with
-``N`` the number of lattice states. Heap: parallel arrays ``(f, h, g, id)``, lexicographic.
+``N`` the number of lattice states. Heap: 4-ary (half the depth of a binary one, the four
+children in adjacent records), parallel arrays ``(f, h, g, id)``, lexicographic.
 """
 
 from __future__ import annotations
@@ -128,12 +129,13 @@ def _swap(hf, hh, hg, hs, i, j):
 def _sift_down(heap, n, i):
     hf, hh, hg, hs = heap
     while True:
-        left = 2 * i + 1
-        if left >= n:
+        first = 4 * i + 1
+        if first >= n:
             return
-        m = left
-        if left + 1 < n and _less(hf, hh, hg, hs, left + 1, left):
-            m = left + 1
+        m = first
+        for c in range(first + 1, min(first + 4, n)):
+            if _less(hf, hh, hg, hs, c, m):
+                m = c
         if _less(hf, hh, hg, hs, m, i):
             _swap(hf, hh, hg, hs, m, i)
             i = m
@@ -149,7 +151,7 @@ def push(heap, ctr, f, hv, gv, s):
     ctr[C_PUSH] += 1
     hf[i], hh[i], hg[i], hs[i] = f, hv, gv, s
     while i > 0:
-        p = (i - 1) >> 1
+        p = (i - 1) >> 2
         if _less(hf, hh, hg, hs, i, p):
             _swap(hf, hh, hg, hs, i, p)
             i = p
@@ -429,7 +431,7 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
         hk = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
         hf[k], hh[k], hg[k], hs[k] = g[i] + eps * hk, hk, g[i], s
     ctr[C_HEAP] = n
-    for k in range(n // 2 - 1, -1, -1):
+    for k in range((n - 2) // 4, -1, -1):
         _sift_down(heap, n, k)
 
 
