@@ -183,6 +183,11 @@ def test_compiled_equals_numpy_path(name, request):
                                    security_margin=fast.touch_distance)
     for i in np.flatnonzero(touch)[:200]:
         assert not margin.is_free(Q[i])
+    # without a world: self-collision only, whole batches and one configuration at a time
+    alone = SphereCollisionChecker(robot)
+    got = alone.check_batch(Q[:1500])
+    assert (~got).any() and np.mean(got != alone.check_batch_numpy(Q[:1500])[0]) <= 0.001
+    assert [bool(alone.check_batch(q)[0]) for q in Q[:100]] == got[:100].tolist()
     # the answer does not depend on the order of the tests nor on the batch split
     fast.compiled._order = rng.permutation(fast.compiled._order)
     again = np.concatenate([fast.check_batch(Q[:3000])] + [fast.check_batch(Q[i:i + 7])

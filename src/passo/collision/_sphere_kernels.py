@@ -1,18 +1,24 @@
-"""Compiled inner loop of the batched sphere check: one configuration at a time, early exit.
+"""Compiled inner loop of the batched sphere check: blocks of configurations, early exit.
 
 Why compiled: the numpy path (:meth:`SphereCollisionChecker._evaluate`) works on the whole
 batch at once, so it cannot stop testing a configuration once it is flagged, and each link or
 pair it looks at costs a few numpy calls (microseconds each) whatever the number of rows. Here
-(numba ``@njit(cache=True)``) each configuration is taken alone, in float64:
+(numba ``@njit(cache=True)``, float64) the batch is taken :data:`BLOCK` configurations at a
+time:
 
-1. forward kinematics, joint by joint in pinocchio's order (``oMᵢ = oM_parent · Xᵢ · Mᵢ(qᵢ)``,
-   the same plan as :class:`~passo.collision.batch_fk.BatchKinematics`);
-2. the tests in the order given (most often flagging first): a world test of a link is its
-   bounding sphere against the distance field, then its spheres; a self test of a link pair is
-   the two bounding spheres, then geometry against geometry — boxes exactly (the 15 separating
-   axes of Gottschalk, Lin & Manocha 1996), box against spheres by the box's closest point,
-   spheres against spheres;
-3. the configuration stops at its first flag (the answer is "may collide" either way).
+1. forward kinematics of the block, joint by joint in pinocchio's order
+   (``oMᵢ = oM_parent · Xᵢ · Mᵢ(qᵢ)``, the plan of :class:`~passo.collision.batch_fk.BatchKinematics`),
+   each joint for all the block's configurations in one branch-free loop that vectorizes
+   (sin/cos by :func:`_sincos`); joints that do not move within the batch once;
+2. the block's link bounding-sphere centres and pair bounding-sphere overlaps, and the box
+   pairs whose bounding spheres nearly always meet (``vpairs``) settled for the whole block
+   (:func:`_sat_lanes`);
+3. per configuration the tests in the order given (most often flagging first): a world test of
+   a link is its bounding sphere against the distance field, then its spheres; a self test of a
+   link pair is the two bounding spheres, then geometry against geometry — boxes exactly (the
+   15 separating axes of Gottschalk, Lin & Manocha 1996), box against spheres by the box's
+   closest point, spheres against spheres — and the configuration stops at its first flag (the
+   answer is "may collide" either way).
 
 With ``defer`` (the checker's ``refine_exact``), an overlap that coal must settle is not a
 flag: it is written to an item list (the row, the test, the two geometries and the joint
@@ -24,6 +30,8 @@ Row status: 0 free, 1 flagged by spheres, 2 flagged by the geometries' own shape
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numba as nb
 import numpy as np
@@ -237,7 +245,8 @@ def forward_kinematics_py(q: np.ndarray, plan: tuple[np.ndarray, ...]) -> np.nda
     RB = np.zeros((nj, 12, 1))
     RB[0, [0, 4, 8], 0] = 1.0
     R1, p1 = np.zeros((nj, 3, 3)), np.zeros((nj, 3))
-    fk_block_py(np.asarray(q, dtype=float).reshape(-1, 1).copy(), np.arange(1, nj), *plan, RB, R1, p1)
+    run: Any = fk_block_py  # numba's dispatcher hides the signature from mypy
+    run(np.asarray(q, dtype=float).reshape(-1, 1).copy(), np.arange(1, nj), *plan, RB, R1, p1)
     return RB[:, :, 0]
 
 

@@ -32,6 +32,9 @@ _KINDS = {"revolute": K.REVOLUTE, "continuous": K.CONTINUOUS, "prismatic": K.PRI
           "free": K.FREE, "translation": K.TRANSLATION, "spherical": K.SPHERICAL,
           "planar": K.PLANAR}
 
+#: the kernel, untyped for mypy (numba's dispatcher hides the signature)
+_check_rows: Any = K.check_rows
+
 #: Configurations the order is learnt on (the warm-up batch, then a sample of those seen).
 SAMPLE = 256
 
@@ -122,8 +125,9 @@ class CompiledSphereCheck:
                      np.asarray(f.shape, dtype=np.int64), f._flat, float(f.outside),
                      0.5 * np.sqrt(3.0) * float(f.cell))
         else:
-            field = (np.zeros(3), 1.0, np.ones(3, dtype=np.int64), np.zeros(1, np.float32), np.inf,
-                     1.0)
+            # no world: no world test is run (evaluate drops them); this field clears anything
+            field = (np.zeros(3), 1.0, np.ones(3, dtype=np.int64), np.full(1, np.inf, np.float32),
+                     np.inf, 1.0)
         m = checker.model
         self._supports = np.zeros((m.njoints, m.njoints), dtype=bool)
         for j in range(m.njoints):
@@ -158,6 +162,10 @@ class CompiledSphereCheck:
         self._vpairs = np.zeros(0, dtype=np.int64)
         self._none = self._vpairs
         self._since = 0
+        self._recent: list[np.ndarray] = []
+        self._one: tuple[Any, np.ndarray, np.ndarray] | None = None  # N = 1: (key, tests, order)
+        self._all_moving = np.ones(checker.model.njoints, dtype=bool)
+        self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
     # ------------------------------------------------------------------------------------
@@ -178,7 +186,7 @@ class CompiledSphereCheck:
         K.scan_batch(Q[:2])
         self._learn(Q)
         status = np.zeros(2, dtype=np.int64)
-        K.check_rows(Q[:2], 0, *self._plan, self._joints_all, self._joints_all, *self._args,
+        _check_rows(Q[:2], 0, *self._plan, self._joints_all, self._joints_all, *self._args,
                      self._order, status, status.copy(), self._items_i, self._items_f,
                      self._row_items, False, self._no_hits, self._vpairs)
 
@@ -202,7 +210,7 @@ class CompiledSphereCheck:
             self._vpairs = k[rate >= VECTOR_RATE]
         hits = np.zeros((len(Q), T), dtype=np.bool_)
         status = np.zeros(len(Q), dtype=np.int64)
-        K.check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
+        _check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
                      self._joints_all, *self._args_every, self._order, status, status.copy(),
                      self._items_i, self._items_f, self._row_items, True, hits, self._vpairs)
         left = np.ones(len(Q), dtype=bool)
@@ -223,17 +231,37 @@ class CompiledSphereCheck:
         it after a batch of at least :data:`LEARN_BATCH` rows or :data:`LEARN_EVERY` rows in
         all, so the order follows the workload (arms only, whole body, near a wall...)."""
         step = max(1, len(Q) // SAMPLE)
-        self._sample = np.concatenate([Q[::step][:SAMPLE], self._sample])[:SAMPLE]
+        self._recent.append(Q[::step][:SAMPLE])
         self._since += len(Q)
-        if len(self._sample) == SAMPLE and (len(Q) >= LEARN_BATCH or self._since >= LEARN_EVERY):
-            self._learn(self._sample)
-            self._since = 0
+        if self._since >= LEARN_EVERY or len(Q) >= LEARN_BATCH:
+            self._sample = np.concatenate([*self._recent[::-1], self._sample])[:SAMPLE]
+            self._recent = []
+            if len(self._sample) == SAMPLE:
+                self._learn(self._sample)
+                self._one = None
+                self._since = 0
+        elif len(self._recent) > SAMPLE:
+            self._recent = self._recent[-SAMPLE:]
 
     def evaluate(self, Q: np.ndarray, links: np.ndarray, pairs: np.ndarray,
                  joint_moves: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(maybe, touching)`` of ``Q`` for the world ``links`` and self ``pairs`` (as
         :meth:`SphereCollisionChecker._evaluate`): tests whose links do not move within the
         batch are run once, on its first row."""
+        N = len(Q)
+        if N == 0:
+            return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool)
+        if self.checker.field is None:
+            links = self._no_links
+        self._observe(Q)
+        if N == 1:  # every test on the one row (the planners' single-state calls: cached)
+            key = (id(links), id(pairs))
+            if self._one is None or self._one[0] != key:
+                tests = np.concatenate([np.asarray(links, dtype=np.int64),
+                                        self.L + np.asarray(pairs, dtype=np.int64)])
+                self._one = (key, tests, self._active(tests))
+            s, _ = self._evaluate_rows(Q, self._one[2], self._all_moving, self._one[1])
+            return s > 0, s == 2
         c = self.checker
         tests_l = np.asarray(links, dtype=np.int64)
         tests_p = np.asarray(pairs, dtype=np.int64)
@@ -242,14 +270,10 @@ class CompiledSphereCheck:
         jmov = (self._supports & joint_moves).any(axis=1)
         moving = np.concatenate([tests_l[link_moves], self.L + tests_p[pair_moves]])
         still = np.concatenate([tests_l[~link_moves], self.L + tests_p[~pair_moves]])
-        N = len(Q)
-        self._observe(Q)
-        if len(still) and N > 1:
+        if len(still):
             s, _ = self._evaluate_rows(Q[:1], self._active(still), jmov, still)
             if s[0]:
                 return np.ones(N, dtype=bool), np.full(N, s[0] == 2)
-        else:
-            moving = np.concatenate([moving, still])
         s, _ = self._evaluate_rows(Q, self._active(moving), jmov, moving)
         return s > 0, s == 2
 
@@ -265,7 +289,7 @@ class CompiledSphereCheck:
         moving = self._joints_all[jmov[1:]]
         row = 0
         while row < N:
-            row, n = K.check_rows(Qt, row, *self._plan, self._joints_all, moving, *self._args,
+            row, n = _check_rows(Qt, row, *self._plan, self._joints_all, moving, *self._args,
                                   order, status, flag, self._items_i, self._items_f,
                                   self._row_items, False, self._no_hits, vpairs)
             self._settle(status, flag, n)

@@ -20,6 +20,11 @@ Per batch, all in numpy with the batch as the last axis:
 
 This two-level culling is the sphere-tree idea of Quinlan (1994) and Hubbard (1996) kept to two
 levels, which is what makes a vectorized check cheap.
+
+The calls run the same tests compiled (:mod:`passo.collision.compiled_sphere_check`): per
+configuration, in a learnt order, stopping at the first flag; the numpy path above
+(:meth:`SphereCollisionChecker.check_batch_numpy`) is their reference and the fallback for
+joint kinds the kernel does not know.
 """
 
 from __future__ import annotations
@@ -318,6 +323,8 @@ class SphereCollisionChecker:
         """:meth:`check_batch_touching` by the numpy path (the reference of the compiled one)."""
         Qa = self._validate(Q)
         parts = [self._chunk(Qa[s:s + CHUNK]) for s in range(0, len(Qa), CHUNK)]
+        if not parts:
+            return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool)
         return np.concatenate([a for a, _ in parts]), np.concatenate([b for _, b in parts])
 
     def _evaluate(self, Q: np.ndarray, links: np.ndarray,
