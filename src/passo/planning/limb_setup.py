@@ -283,7 +283,7 @@ class LimbSetup:
         the links, so a state they call free is free; the flagged ones may be false alarms,
         which the exact check settles; two geometries found within the margin of each other (coal on
         the pair, or two boxes) already fail the margin."""
-        x = np.atleast_2d(states)
+        x = np.atleast_2d(np.asarray(states, dtype=float))
         q = self.to_q(x)
         if len(q) < self.sphere_min_batch:
             return np.fromiter((self.exact_margin.is_free(c) for c in q), dtype=bool, count=len(q))
@@ -319,7 +319,7 @@ class LimbSetup:
         check. States the planning check has already found free (:attr:`known_free`: free
         with the margin, by spheres, certificates or coal — exact answers) are not asked again.
         Same answer as :meth:`valid_exact_no_margin` for every state."""
-        x = np.atleast_2d(states)
+        x = np.atleast_2d(np.asarray(states, dtype=float))
         free = np.fromiter((r.tobytes() in self.known_free for r in x), dtype=bool, count=len(x))
         ask = np.flatnonzero(~free)
         if len(ask):
