@@ -21,9 +21,13 @@ def tiny_map(map_factory):
 
 @pytest.fixture(params=["dense", "hash"], autouse=True)
 def table(request, monkeypatch):
-    """Every test with both state tables of the compiled search (hash: as on a large map)."""
+    """Every test with both state tables of the compiled search (hash: as on a large map; dense:
+    a tiny hash table moved to the dense one within the first expansions, as in a large search)."""
     if request.param == "hash":
         monkeypatch.setattr(compiled_search, "DENSE_MAX_BYTES", 0)
+    else:
+        monkeypatch.setattr(compiled_search, "INITIAL_SLOTS", 1 << 6)
+        monkeypatch.setattr(compiled_search, "DENSE_FROM_SLOTS", 0)
     return request.param
 
 
@@ -38,10 +42,11 @@ def _both(fm, nao, nao_set, params, start=START, goal=GOAL):
 
 @pytest.mark.parametrize("kind,forward", [("heading_lattice", False), ("path_cost", True),
                                           ("stance_heading", False), ("euclidean", True)])
-def test_same_solutions_as_the_python_loop(kind, forward, tiny_map, nao, nao_set, small_params):
+def test_same_solutions_as_the_python_loop(kind, forward, table, tiny_map, nao, nao_set, small_params):
     params = replace(small_params, heuristic=kind, forward_search=forward, initial_epsilon=3.0,
                      epsilon_decrease=0.5, collision_check="recursive")
-    (_, a), (_, b) = _both(tiny_map, nao, nao_set, params)
+    (pa, a), (_, b) = _both(tiny_map, nao, nao_set, params)
+    assert (len(pa.last_result.tree.tab[0]) == 0) == (table == "dense")  # the table under test
     assert a.status == b.status == "exact"
     key = [(s.epsilon, round(s.cost, 9), s.expansions) for s in a.solutions]
     assert key == [(s.epsilon, round(s.cost, 9), s.expansions) for s in b.solutions]

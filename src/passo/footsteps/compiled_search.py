@@ -56,6 +56,10 @@ _DSLOT = np.dtype({"names": ["g", "bp", "closed", "flags"],
                    "offsets": [0, 8, 12, 14], "itemsize": 16})
 _STAMP_MAX = 32000
 DENSE_MAX_BYTES = 1 << 30
+# A search starts in the hash table (a small search touches few pages) and moves to the dense one
+# when the hash table would grow to this many slots.
+DENSE_FROM_SLOTS = 1 << 18
+INITIAL_SLOTS = 1 << 16
 SOLE_CACHE_MAX_BYTES = 1 << 28
 
 
@@ -139,7 +143,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     cells_bins = Gr[0] * Gr[1] * Gr[2]
     scache = np.zeros(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0, dtype=np.int8)
     if resume is None or resume.n_states != N:
-        tab = _new_dense_table(N + 2) if uses_dense_table(N) else _new_table(1 << 16)
+        tab = _new_table(INITIAL_SLOTS)
         heap = _new_heap(1 << 15)
         ctr = np.zeros(K.N_COUNTERS, dtype=np.int64)
         incons = np.zeros(1 << 12, dtype=np.int64)
@@ -188,8 +192,9 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                 if perf() > deadline:
                     timed_out = True
                     break
-            elif code == K.GROW_TABLE:
-                new = _new_table(2 * len(tab[0]))
+            elif code == K.GROW_TABLE:  # dense once the search is large (if it fits), else doubled
+                dense = 2 * len(tab[0]) >= DENSE_FROM_SLOTS and uses_dense_table(N) and stamp <= _STAMP_MAX
+                new = _new_dense_table(N + 2) if dense else _new_table(2 * len(tab[0]))
                 K.rehash(tab, new)
                 tab = new
             elif code == K.GROW_HEAP:
@@ -241,15 +246,16 @@ def warm_up() -> None:
     occ[:, 24:26] = True
     occ[12:18, 24:26] = False
     fm = FloorMap.from_occupancy(occ, 0.02, (0.0, 0.0))
-    global DENSE_MAX_BYTES
-    dense_max = DENSE_MAX_BYTES
+    global DENSE_FROM_SLOTS, INITIAL_SLOTS
+    dense_from_slots, initial_slots = DENSE_FROM_SLOTS, INITIAL_SLOTS
+    INITIAL_SLOTS = 1 << 6  # grows (and moves to the dense table) within the first expansions
     try:
-        for kind, dense_bytes in (("path_cost", dense_max), ("heading_lattice", dense_max), ("path_cost", 0)):
-            DENSE_MAX_BYTES = dense_bytes  # 0: the hash table (large maps) too
+        for kind, dense_from in (("path_cost", 0), ("heading_lattice", 0), ("path_cost", 1 << 40)):
+            DENSE_FROM_SLOTS = dense_from  # 0: the dense table at the first growth; else the hash table
             pl = FootstepPlanner(fm, FootSpec.nao(), FootstepPlannerParams(
                 cell_size=0.02, num_angle_bins=16, heuristic=kind, initial_epsilon=2.0, epsilon_decrease=1.0,
                 time_limit=5.0))
             pl.plan((0.2, 0.3, 0.0), (0.8, 0.3, 0.0))
             pl.replan(start_pose=(0.22, 0.3, 0.0))
     finally:
-        DENSE_MAX_BYTES = dense_max
+        DENSE_FROM_SLOTS, INITIAL_SLOTS = dense_from_slots, initial_slots

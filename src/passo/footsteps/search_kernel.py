@@ -97,13 +97,17 @@ def _claim(tab, ctr, key, i):
 
 @numba.njit(cache=True)
 def rehash(tab, new_tab):
-    """Move every state of ``tab`` into the (larger, empty) ``new_tab``."""
+    """Move every state of the hash table ``tab`` into the (larger, empty) ``new_tab``, a hash
+    table or a dense one (whose stamps must fit its int16)."""
     keys, g, h, bp, flags, closed = tab
     nk, ng, nh, nbp, nfl, ncl = new_tab
+    dense = len(nk) == 0
     for i in range(len(keys)):
         if keys[i] != -1:
             j = -1 - find(new_tab, keys[i])
-            nk[j], ng[j], nh[j], nbp[j], nfl[j], ncl[j] = keys[i], g[i], h[i], bp[i], flags[i], closed[i]
+            ng[j], nbp[j], nfl[j], ncl[j] = g[i], bp[i], flags[i], closed[i]
+            if not dense:
+                nk[j], nh[j] = keys[i], h[i]
 
 
 @numba.njit(cache=True, inline="always")
