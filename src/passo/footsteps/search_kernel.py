@@ -18,8 +18,13 @@ when a kernel asks for it (codes ``GROW_*``). Written by hand: no library offers
 lattice-specific anytime search.
 
 State table (parallel arrays over slots): ``keys`` (state id, -1 empty), ``g``, ``h``, ``bp``
-(the parent's state id), ``flags`` (``OPEN``, ``INCONS``, ``MARK``), ``closed`` (the stamp of
-the search that closed the state). Virtual ids: the root is ``N``, the target ``N + 1``, with
+(the parent's state id), ``flags`` (``OPEN``, ``INCONS``, ``MARK``, ``SEEN``), ``closed`` (the
+stamp of the search that closed the state). Two layouts, the same semantics: an open-addressing
+hash table, or a *dense* table (``keys`` and ``h`` empty: the slot is the state id, present if
+``SEEN``; ``h`` evaluated again where needed), which a large search moves to when the lattice
+fits (no probing, half the bytes per state). :func:`improve` is compiled without numba's
+reference counting (``_nrt=False``; it allocates nothing) and everything it calls is inlined:
+the increfs/decrefs of unpacking the array tuples in the hot loop were ~27 % of its time. Virtual ids: the root is ``N``, the target ``N + 1``, with
 ``N`` the number of lattice states. Heap: 4-ary (half the depth of a binary one, the four
 children in adjacent records), parallel arrays ``(f, h, g, id)``, lexicographic.
 """
