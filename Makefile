@@ -14,6 +14,7 @@ venv: $(BIN)/python
 
 install: venv
 	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/python -m passo.kernels
 
 install-test: venv
 	$(BIN)/python -m pip install --quiet -e ".[test,dev]"

@@ -1,0 +1,65 @@
+"""Compile passo's numba kernels once, ahead of the first run: ``python -m passo.kernels``.
+
+A few inner loops are compiled with numba (``@numba.njit(cache=True)``) because there numpy's
+per-call overhead, not arithmetic, sets the speed: the footstep planner's ARA* loop, the
+many-object collision scene (grid broad phase + GJK), the batched sphere check, the numerical
+leg IK and the planning pair certificates. numba compiles a kernel the first time it is called
+on a machine and caches the machine code next to the module (``__pycache__/*.nbi``, ``*.nbc``);
+later processes load it in milliseconds. The first compilation costs ~1 min on a 2-core machine
+in all, so ``make install`` / ``make demo`` run this module once after installing, and
+``passo demo`` does not pay it. Calling it again only loads the cache.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from passo.progress import stage
+
+
+def _footsteps() -> None:
+    from passo.footsteps.compiled_search import warm_up
+
+    warm_up()
+
+
+def _leg_ik() -> None:
+    from passo.kinematics.leg_ik_numba import warm_up
+
+    warm_up()
+
+
+def _moving_scene() -> None:
+    from passo.collision.moving_scene import _warm_up
+
+    _warm_up()
+
+
+def _sphere_check() -> None:
+    from passo.collision import SphereCollisionChecker
+    from passo.robot import load_robot
+
+    SphereCollisionChecker(load_robot("passo-mini"))  # the compiled path warms up on construction
+
+
+#: (what, function) in the order they are compiled.
+KERNELS: tuple[tuple[str, Callable[[], None]], ...] = (
+    ("footstep search", _footsteps),
+    ("numerical leg IK", _leg_ik),
+    ("sphere collision check", _sphere_check),
+    ("many-object collision scene", _moving_scene),
+)
+
+
+def compile_all() -> float:
+    """Compile (or load from numba's cache) every kernel; returns the seconds it took."""
+    t0 = time.perf_counter()
+    for what, fn in KERNELS:
+        with stage(f"numba kernels: {what}"):
+            fn()
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    print(f"numba kernels ready ({compile_all():.1f} s)")
