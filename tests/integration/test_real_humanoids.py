@@ -301,3 +301,27 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
                 assert corners_z.min() > -1e-3, f"swinging {side} sole dips below the floor at t={plan.time[i]:.3f} s"
                 tilt = float(np.linalg.norm(pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw).T @ T.rotation)))
                 assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
+
+
+SIM_STAND = ("talos", "icub", "g1")  # life-size (scaled servo gains), y-up COLLADA meshes + zero inertias, hip offsets
+
+
+@pytest.mark.parametrize("name", SIM_STAND)
+def test_stands_in_mujoco(cache: dict[str, Any], name: str) -> None:
+    """In MuJoCo the robot holds its standing pose: it does not fall or tilt, its feet stay put and
+    the feet carry its weight. Before the default servo gains were scaled with the robot's weight
+    torque, Talos fell standing still; before zero-inertia links got a bound and passo's turn of
+    y-up COLLADA meshes was applied to MuJoCo's copy, iCub could not be simulated."""
+    from passo.simulation import SimulationParams, simulate_trajectory
+    from passo.simulation.scenarios import standing
+
+    robot = _robot(cache, name)
+    params = SimulationParams(keyframes=0, hold_time=0.0, settle_time=0.0)
+    res, sim = simulate_trajectory(robot, standing(robot, 2.0), params, package_paths=(str(ROBOTS),))
+    assert not res.fell
+    assert res.max_tilt_rad < 0.02
+    assert max(res.foot_slip_m.values()) < 0.005
+    fz = res.samples["foot_fz"][-1].sum()
+    assert fz == pytest.approx(sim.mass * 9.81, rel=0.05)
+    lowest = res.samples["sole"][-1, :, 2]
+    assert np.all(np.abs(lowest) < 0.01), f"soles at z = {lowest} m, not on the floor"

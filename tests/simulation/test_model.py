@@ -134,6 +134,33 @@ def test_package_uri_meshes_are_resolved_and_converted(tmp_path: Path) -> None:
         build_sim_model(robot, None, SimulationParams())
 
 
+@pytest.mark.parametrize("turned", [False, True])
+def test_y_up_collada_meshes_are_turned_as_passo_turned_them(tmp_path: Path, turned: bool) -> None:
+    """A robot whose y-up COLLADA meshes passo turned z-up (``Robot.collada_up_axis``) gets the
+    same turn in MuJoCo; one read raw stays raw. trimesh writes ``<up_axis>Y_UP</up_axis>``."""
+    foot = trimesh.creation.box(extents=[0.09, 0.05, 0.01])
+    foot.export(tmp_path / "foot.dae")
+    assert b"Y_UP" in (tmp_path / "foot.dae").read_bytes()
+    text = make_testbot_urdf().replace(
+        '<collision><origin xyz="0 0 -0.02"/><geometry><box size="0.09 0.05 0.01"/></geometry>',
+        f'<collision><origin xyz="0 0 -0.02"/><geometry><mesh filename="{tmp_path / "foot.dae"}"/></geometry>', 1)
+    urdf = tmp_path / "bot.urdf"
+    urdf.write_text(text)
+    robot = standin_robot(urdf)
+    robot.collada_up_axis = turned
+    sim = build_sim_model(robot, None, SimulationParams())
+    m, d = sim.model, mujoco.MjData(sim.model)
+    mujoco.mj_forward(m, d)
+    (g,) = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH]
+    k = m.geom_dataid[g]
+    v = m.mesh_vert[m.mesh_vertadr[k]:m.mesh_vertadr[k] + m.mesh_vertnum[k]]
+    world = v @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+    body = d.xmat[m.geom_bodyid[g]].reshape(3, 3)  # extents in the foot body's frame
+    ext = np.ptp(world @ body, axis=0)
+    want = [0.09, 0.01, 0.05] if turned else [0.09, 0.05, 0.01]  # R_x(+90°): y → z, z → −y
+    assert np.allclose(ext, want, atol=1e-6)
+
+
 def test_joints_without_urdf_effort_get_the_strongest_servo(tmp_path: Path) -> None:
     text = make_testbot_urdf().replace('effort="1.5"', 'effort="2.5"', 1).replace('effort="1.5"', 'effort="0"', 1)
     path = tmp_path / "bot.urdf"

@@ -22,6 +22,7 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 
 from passo.errors import FrameNotFound, SimulationError, TrajectoryError
 from passo.simulation.params import SimulationParams
@@ -95,6 +96,13 @@ def _foot_link(robot: Any, spec: mujoco.MjSpec, frame: str) -> tuple[str, np.nda
     return model.frames[fid].name, T.translation.copy(), T.rotation.copy()
 
 
+def weight_torque(robot: Any) -> float:
+    """``M g h`` [N m]: the robot's total mass × g × its standing CoM height above the soles."""
+    data = robot.model.createData()
+    com = pin.centerOfMass(robot.model, data, robot.q_standing)
+    return float(pin.computeTotalMass(robot.model) * 9.81 * max(float(com[2]), 0.0))
+
+
 def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = None, *,
                region: np.ndarray | None = None,
                package_paths: tuple[str, ...] = ()) -> tuple[mujoco.MjSpec, dict[str, Any]]:
@@ -115,7 +123,8 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
         SimulationError: the robot is fixed to the world or lacks a joint the robot lists.
     """
     params = params or SimulationParams()
-    spec = urdf_to_spec(robot.urdf_path, package_paths)
+    spec = urdf_to_spec(robot.urdf_path, package_paths,
+                        collada_up_axis=bool(getattr(robot, "collada_up_axis", False)))
     roots = list(spec.worldbody.bodies)
     if len(roots) != 1:
         raise SimulationError(
@@ -153,8 +162,9 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
         fallback = [j for j, ok in zip(robot.joint_names, usable, strict=True) if not ok]
         effort = np.where(usable, effort, effort[usable].max())
     actuators = []
+    scale = params.gain_scale(weight_torque(robot))
     for name, urdf_effort in zip(robot.joint_names, effort, strict=True):
-        kp, kd, lim = params.gains_for(name, float(urdf_effort))
+        kp, kd, lim = params.gains_for(name, float(urdf_effort), scale)
         j = joints[name]
         j.armature = params.armature
         j.damping = [params.joint_damping, 0.0, 0.0]

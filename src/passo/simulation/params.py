@@ -22,6 +22,10 @@ STABILIZERS = ("off", "zmp", "dcm")
 OBSTACLE_SOURCES = ("auto", "boxes", "mesh", "none")
 
 
+
+#: Weight torque M g h [N m] up to which the default servo gains apply unscaled.
+GAIN_REFERENCE_NM = 4.0
+
 @dataclass(frozen=True)
 class JointGains:
     """One joint's servo: ``tau = kp (q_ref - q) + kd (qd_ref - qd) + tau_ff``, clipped.
@@ -51,7 +55,13 @@ class SimulationParams:
         timestep: physics step [s] (1-2 ms).
         control_dt: how often the servo set-points are updated [s] (200 Hz, the walk's own
             control rate; the PD law itself runs inside MuJoCo at every step).
-        kp, kd: default pgain [N m/rad] and dgain [N m s/rad] of every joint servo.
+        kp, kd: default pgain [N m/rad] and dgain [N m s/rad] of every joint servo, for a robot
+            whose weight torque ``M g h`` (total mass × g × standing CoM height) is at most
+            :data:`GAIN_REFERENCE_NM` (the thesis' Robovie-X class: 2.1 N m; passo-mini 3.6 N m).
+        scale_gains: multiply the default ``kp``/``kd`` (not the per-joint overrides) by
+            ``M g h / GAIN_REFERENCE_NM`` for a heavier robot: the servos' stiffness against
+            gravity then stays the same fraction of the load, e.g. Talos (90 kg, 804 N m)
+            gets kp ≈ 2,400 N m/rad. Without it a life-size humanoid falls standing still.
         torque_limit: default torque limit [N m]; ``None`` uses each joint's URDF effort limit.
         joints: per-joint overrides ``{joint: JointGains | {"kp", "kd", "effort"}}``.
         armature: reflected rotor inertia added to every joint [kg m^2].
@@ -87,6 +97,7 @@ class SimulationParams:
     control_dt: float = 0.005
     kp: float = 12.0
     kd: float = 0.15
+    scale_gains: bool = True
     torque_limit: float | None = None
     joints: Mapping[str, JointGains] = field(default_factory=dict)
     armature: float = 0.005
@@ -121,6 +132,9 @@ class SimulationParams:
         for n in ("kp", "kd", "armature", "joint_damping", "stabilizer_gain", "dcm_gain",
                   "stabilizer_max_rad", "settle_time", "hold_time"):
             positive(n, lo_ok=True)
+        for n in ("scale_gains", "render"):
+            if not isinstance(getattr(self, n), bool):
+                raise ScenarioError(f"simulation.{n} must be true or false, got {getattr(self, n)!r}")
         if self.timestep > 0.01:
             raise ScenarioError(f"simulation.timestep {self.timestep} s is too coarse for contacts; use 0.001-0.002")
         if self.torque_limit is not None:
@@ -182,8 +196,9 @@ class SimulationParams:
             out[f.name] = v
         return out
 
-    def gains_for(self, joint: str, urdf_effort: float) -> tuple[float, float, float]:
-        """``(kp, kd, effort)`` of one joint, after the per-joint overrides."""
+    def gains_for(self, joint: str, urdf_effort: float, scale: float = 1.0) -> tuple[float, float, float]:
+        """``(kp, kd, effort)`` of one joint, after the per-joint overrides; ``scale`` multiplies
+        the default gains (see ``scale_gains``)."""
         g = self.joints.get(joint, JointGains())
         effort = g.effort if g.effort is not None else (
             self.torque_limit if self.torque_limit is not None else urdf_effort)
@@ -192,4 +207,9 @@ class SimulationParams:
                 f"joint {joint!r} has no usable torque limit (URDF effort {urdf_effort}); "
                 "set simulation.torque_limit or simulation.joints.<joint>.effort"
             )
-        return (g.kp if g.kp is not None else self.kp, g.kd if g.kd is not None else self.kd, float(effort))
+        return (g.kp if g.kp is not None else scale * self.kp,
+                g.kd if g.kd is not None else scale * self.kd, float(effort))
+
+    def gain_scale(self, weight_torque: float) -> float:
+        """The factor on the default gains for a robot of weight torque ``M g h`` [N m]."""
+        return max(1.0, weight_torque / GAIN_REFERENCE_NM) if self.scale_gains else 1.0

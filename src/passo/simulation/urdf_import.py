@@ -21,26 +21,39 @@ import mujoco
 import trimesh
 
 from passo.errors import FileMissing, SimulationError, URDFError
+from passo.robot.mesh_axes import up_axis_correction
 from passo.robot.packages import package_search_roots, resolve_uri
 
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
 
 
-def _mesh_as_obj(path: Path) -> bytes:
-    """A mesh file in any format trimesh reads, as OBJ bytes (geometry only)."""
+def _mesh_as_obj(path: Path, turn_collada: bool = False) -> bytes:
+    """A mesh file in any format trimesh reads, as OBJ bytes (geometry only).
+
+    With ``turn_collada`` a COLLADA file declared y-up or x-up is turned z-up, as
+    :func:`passo.robot.load_robot` turned it for pinocchio and coal (``Robot.collada_up_axis``),
+    so that MuJoCo's robot has the same geometry as passo's.
+    """
     try:
         loaded = trimesh.load(str(path), force="mesh")
     except Exception as e:  # trimesh raises many kinds on corrupt files
         raise SimulationError(f"mesh {path} cannot be read ({e}); convert it to STL or OBJ") from e
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise SimulationError(f"mesh {path} holds no triangles; fix or replace it")
+    turn = up_axis_correction(str(path)) if turn_collada else None
+    if turn is not None:
+        loaded.apply_transform(turn.homogeneous)
     data = loaded.export(file_type="obj")
     return data.encode() if isinstance(data, str) else bytes(data)
 
 
 def prepare_urdf(urdf_path: str | os.PathLike[str],
-                 package_paths: Iterable[str | os.PathLike[str]] = ()) -> tuple[str, dict[str, bytes]]:
+                 package_paths: Iterable[str | os.PathLike[str]] = (), *,
+                 collada_up_axis: bool = False) -> tuple[str, dict[str, bytes]]:
     """The URDF text MuJoCo can parse, and the converted mesh assets it refers to.
+
+    ``collada_up_axis``: turn COLLADA meshes declared y-up / x-up to z up (pass the robot's
+    ``Robot.collada_up_axis``: passo's own model of the robot did so).
 
     Raises:
         URDFError: the file is not XML or has no ``<robot>`` root.
@@ -68,7 +81,7 @@ def prepare_urdf(urdf_path: str | os.PathLike[str],
             continue
         if path not in converted:
             name = f"passo_mesh_{len(converted)}_{path.stem}.obj"
-            assets[name] = _mesh_as_obj(path)
+            assets[name] = _mesh_as_obj(path, collada_up_axis)
             converted[path] = name
         mesh.set("filename", converted[path])
     for old in root.findall("mujoco"):
@@ -76,20 +89,22 @@ def prepare_urdf(urdf_path: str | os.PathLike[str],
     extension = ET.Element("mujoco")
     ET.SubElement(extension, "compiler", {
         "discardvisual": "false", "fusestatic": "false", "strippath": "false",
-        "balanceinertia": "true", "angle": "radian",
+        "balanceinertia": "true", "angle": "radian", "boundinertia": "1e-9",
     })
     root.insert(0, extension)
     return ET.tostring(root, encoding="unicode"), assets
 
 
 def urdf_to_spec(urdf_path: str | os.PathLike[str],
-                 package_paths: Iterable[str | os.PathLike[str]] = ()) -> mujoco.MjSpec:
-    """Parse a URDF into an editable ``mujoco.MjSpec`` (no free joint yet).
+                 package_paths: Iterable[str | os.PathLike[str]] = (), *,
+                 collada_up_axis: bool = False) -> mujoco.MjSpec:
+    """Parse a URDF into an editable ``mujoco.MjSpec`` (no free joint yet); ``collada_up_axis``
+    as for :func:`prepare_urdf`.
 
     Raises:
         SimulationError: MuJoCo rejects the URDF (its message is kept).
     """
-    text, assets = prepare_urdf(urdf_path, package_paths)
+    text, assets = prepare_urdf(urdf_path, package_paths, collada_up_axis=collada_up_axis)
     try:
         spec = mujoco.MjSpec.from_string(text, assets=assets)
     except Exception as e:  # mujoco raises ValueError with the parser's message
