@@ -303,7 +303,7 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
                 assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
 
 
-SIM_STAND = ("talos", "icub", "g1")  # life-size (scaled servo gains), y-up COLLADA meshes + zero inertias, hip offsets
+SIM_STAND = ("talos", "romeo", "icub", "g1")  # life-size (scaled gains); xacro in the temp folder; y-up COLLADA + zero inertias; hip offsets
 
 
 @pytest.mark.parametrize("name", SIM_STAND)
@@ -311,7 +311,8 @@ def test_stands_in_mujoco(cache: dict[str, Any], name: str) -> None:
     """In MuJoCo the robot holds its standing pose: it does not fall or tilt, its feet stay put and
     the feet carry its weight. Before the default servo gains were scaled with the robot's weight
     torque, Talos fell standing still; before zero-inertia links got a bound and passo's turn of
-    y-up COLLADA meshes was applied to MuJoCo's copy, iCub could not be simulated."""
+    y-up COLLADA meshes was applied to MuJoCo's copy, iCub could not be simulated; before MuJoCo
+    searched the package folders passo's loader used, Romeo (an expanded xacro) could not."""
     from passo.simulation import SimulationParams, simulate_trajectory
     from passo.simulation.scenarios import standing
 

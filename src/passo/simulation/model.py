@@ -123,7 +123,10 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
         SimulationError: the robot is fixed to the world or lacks a joint the robot lists.
     """
     params = params or SimulationParams()
-    spec = urdf_to_spec(robot.urdf_path, package_paths,
+    # the folders passo's loader resolved package:// URIs with: an expanded xacro lives in the
+    # temp folder, far from the packages its URIs name
+    roots = [str(p) for p in getattr(getattr(robot, "description", None), "package_roots", ())]
+    spec = urdf_to_spec(robot.urdf_path, (*package_paths, *roots),
                         collada_up_axis=bool(getattr(robot, "collada_up_axis", False)))
     roots = list(spec.worldbody.bodies)
     if len(roots) != 1:
