@@ -303,7 +303,8 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
                 assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
 
 
-SIM_STAND = ("talos", "romeo", "icub", "g1")  # life-size (scaled gains); xacro in the temp folder; y-up COLLADA + zero inertias; hip offsets
+SIM_STAND = ("talos", "romeo", "icub", "g1", "alexander")  # life-size (scaled gains); xacro in the temp folder;
+# y-up COLLADA + zero inertias; hip offsets; no collision geometry at all (visuals collide)
 
 
 @pytest.mark.parametrize("name", SIM_STAND)

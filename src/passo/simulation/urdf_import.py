@@ -12,6 +12,7 @@ resolved paths (``strippath="false"``).
 
 from __future__ import annotations
 
+import copy
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
@@ -71,6 +72,15 @@ def prepare_urdf(urdf_path: str | os.PathLike[str],
     search = package_search_roots(urdf.parent, list(package_paths))
     assets: dict[str, bytes] = {}
     converted: dict[Path, str] = {}
+    if root.find("link/collision") is None:
+        # no link has collision geometry (e.g. Alexander's lower-body URDF): MuJoCo would let
+        # the robot fall through the floor, so its visual geometry collides instead
+        for link in root.findall("link"):
+            for vis in link.findall("visual"):
+                col = ET.SubElement(link, "collision")
+                for child in vis:
+                    if child.tag in ("origin", "geometry"):
+                        col.append(copy.deepcopy(child))
     for mesh in root.iter("mesh"):
         uri = mesh.get("filename")
         if not uri:
