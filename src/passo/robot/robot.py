@@ -191,6 +191,10 @@ def _build(desc: URDFDescription, package_paths: list[Path], *, collada_up_axis:
         visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
     except Exception as e:
         raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
+    if collision.ngeoms == 0 and visual.ngeoms > 0:
+        # a URDF with visuals only (Alexander's lower body, the human model): check collisions
+        # with what it shows rather than with nothing
+        collision = visual.copy()
     turned = 0
     if collada_up_axis:  # COLLADA meshes declared y-up / x-up turned z-up (see load_robot)
         turned = sum(apply_up_axis(geom) for geom in (collision, visual))
