@@ -156,6 +156,8 @@ class Heuristic:
         self.grid: NDArray[np.float64] | None = None
         # "heading_lattice": the HeadingLattice bound (passo.footsteps.heading_lattice), set by the planner
         self.abstract: Any = None
+        # cut bounds through the path field's bottlenecks (passo.footsteps.cut_bound), set by the planner
+        self.cuts: Any = None
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
@@ -172,6 +174,7 @@ class Heuristic:
 
     def _dijkstra(self, fm: Any, inradius: float, cell: float | None, root: Any) -> None:
         res = float(fm.resolution)
+        self.root = None if root is None else np.asarray(root, dtype=float)
         h, w = fm.shape
         if cell is None:
             k = 1
@@ -206,6 +209,7 @@ class Heuristic:
         if sources and n:
             g = coo_matrix((np.concatenate(wts), (np.concatenate(rows), np.concatenate(cols))),
                            shape=(n, n)).tocsr()
+            self._csgraph, self._csidx = g, idx  # for the root field of passo.footsteps.cut_bound
             limit = np.inf
             root_id = -1
             if root is not None:
@@ -360,6 +364,8 @@ class Heuristic:
             e = np.maximum(e, self._turn[b])
         if self.abstract is not None:
             e = np.maximum(e, self.abstract.at(x, y, k))
+            if self.cuts is not None:
+                e = np.maximum(e, self.cuts.at(ix, iy, x, y, k, self.abstract))
         return e
 
     def kernel_pack(self) -> tuple[Any, ...]:
@@ -394,11 +400,13 @@ class Heuristic:
         ab = self.abstract
         abs_pack = (np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), 0.0, 0.0, False) if ab is None \
             else ab.kernel_pack()
+        cut_pack = (np.full(1, -1, np.int8), np.zeros(1), 1, False) if self.cuts is None or ab is None \
+            else self.cuts.kernel_pack()
         return (np.ascontiguousarray(self._lx, f64), np.ascontiguousarray(self._ly, f64), sx, sy,
                 float(self._m[0]), float(self._m[1]), float(self._rho), float(self.factor), float(self.offset),
                 bool(has_grid), np.ascontiguousarray(G, f64), int(W), np.ascontiguousarray(FX, f64),
                 np.ascontiguousarray(FY, f64), np.ascontiguousarray(SXc, f64), np.ascontiguousarray(SYc, f64),
-                ha, hb, hk, dth, turn, bool(self._turn is not None), *abs_pack)
+                ha, hb, hk, dth, turn, bool(self._turn is not None), *abs_pack, *cut_pack)
 
     def calibrate(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: NDArray[np.int64],
                   side: NDArray[np.int64], cost: NDArray[np.float64]) -> None:
@@ -422,6 +430,9 @@ class Heuristic:
             dth = self._dth[np.asarray(b)]
             self.heading_offsets = np.array([max(0.0, float(np.max(a * d + be * dth - cost)) + 1e-12)
                                              for a, be in self.heading])
+        if self.cuts is not None and self.abstract is not None:
+            self._link_cells = np.asarray(iy, np.int64) * len(self._lx) + np.asarray(ix, np.int64)
+            self.cuts.build(self)
 
     def __call__(self, x: Any, y: Any) -> NDArray[np.float64]:
         """``h`` at positions ``(x, y)`` [m] (arrays of equal shape)."""

@@ -35,6 +35,7 @@ from passo.errors import (
 )
 from passo.footsteps.ara_star import ARAStarOptions, SearchResult, ara_star
 from passo.footsteps.compiled_search import CompiledTree, compiled_ara_star, warm_up
+from passo.footsteps.cut_bound import CutBound
 from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
 from passo.footsteps.footstep_plan import Footstep, FootstepPlan, SolutionRecord
@@ -66,6 +67,8 @@ class FootstepPlannerParams:
             :mod:`~passo.footsteps.heading_lattice`: admissible, the best ε within a second),
             ``"euclidean"``, ``"euclidean_step"``, ``"stance"``, ``"stance_path"`` or
             ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
+        cuts: With ``"heading_lattice"``, raise the bound through the path field's bottlenecks
+            (doorways; :mod:`~passo.footsteps.cut_bound`), still admissible.
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
@@ -96,6 +99,7 @@ class FootstepPlannerParams:
     three_d: bool = False
     flat_tolerance: float = 0.01
     clearance: float = 0.0
+    cuts: bool = False
 
     def __post_init__(self) -> None:
         if self.collision_check not in COLLISION_MODES:
@@ -224,6 +228,8 @@ class FootstepPlanner:
                 assert stance is not None
                 h.abstract = HeadingLattice(relaxed_edges(self.table, p.forward_search, stance[1]), stance[0],
                                             2 * self.lattice.bins)
+                if p.cuts:
+                    h.cuts = CutBound(self.lattice, self.table, self.checker, p.forward_search)
             self._heuristic_cache = {key: h}
         return h
 

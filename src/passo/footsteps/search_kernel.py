@@ -221,7 +221,8 @@ def sole_free(x, y, yaw, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, stac
 def heuristic(ix, iy, b, side, H):
     """``h`` of a lattice state (:meth:`Heuristic.at_cells`, from :meth:`Heuristic.kernel_pack`)."""
     (lx, ly, sx, sy, mx0, my0, rho, factor, offset, has_grid, G, W, FX, FY, SXc, SYc,
-     ha, hb, hk, dth, turn, has_turn, dir_ux, dir_uy, dir_L, dir_alpha, dir_rx, dir_ry, has_dir) = H
+     ha, hb, hk, dth, turn, has_turn, dir_ux, dir_uy, dir_L, dir_alpha, dir_rx, dir_ry, has_dir,
+     cut_idx, cut_T, cut_nx, has_cut) = H
     k = 2 * b + side
     x = lx[ix] + sx[k]
     y = ly[iy] + sy[k]
@@ -255,6 +256,14 @@ def heuristic(ix, iy, b, side, H):
             v = dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k]
             if v > out:
                 out = v
+        if has_cut:  # passo.footsteps.cut_bound: the same potentials through the highest cut below
+            c = cut_idx[iy * cut_nx + ix]
+            if c >= 0:
+                base = c * len(dir_ux) * nn + k
+                for j in range(len(dir_ux)):
+                    v = dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + cut_T[base + j * nn]
+                    if v > out:
+                        out = v
     return out
 
 
