@@ -160,6 +160,7 @@ class CompiledSphereCheck:
         #: pairs of two single unrotated boxes: candidates for the block-wide test
         self._box_pairs = np.flatnonzero(one_box[pa] & one_box[pb]).astype(np.int64)
         self._vpairs = np.zeros(0, dtype=np.int64)
+        self._vpairs_of: dict[bytes, np.ndarray] = {}  # tests → their vpairs (np.isin, cached)
         self._none = self._vpairs
         self._since = 0
         self._recent: list[np.ndarray] = []
@@ -208,6 +209,7 @@ class CompiledSphereCheck:
             d = bc[:, c._pa[k]] - bc[:, c._pb[k]]
             rate = ((d * d).sum(axis=0) < c._pair_r2[k][:, None]).mean(axis=1)
             self._vpairs = k[rate >= VECTOR_RATE]
+            self._vpairs_of = {}
         hits = np.zeros((len(Q), T), dtype=np.bool_)
         status = np.zeros(len(Q), dtype=np.int64)
         _check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
@@ -281,7 +283,15 @@ class CompiledSphereCheck:
                        tests: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per row 0 free, 1 flagged by spheres, 2 by own shapes (deferred items settled);
         ``jmov``: the joints whose placement varies within ``Q``; ``tests``: those run."""
-        vpairs = self._vpairs[np.isin(self.L + self._vpairs, tests)] if len(Q) > 1 else self._none
+        vpairs = self._none
+        if len(Q) > 1 and len(self._vpairs):
+            key = tests.tobytes()
+            got = self._vpairs_of.get(key)
+            if got is None:
+                if len(self._vpairs_of) > 1024:
+                    self._vpairs_of = {}
+                got = self._vpairs_of[key] = self._vpairs[np.isin(self.L + self._vpairs, tests)]
+            vpairs = got
         N = len(Q)
         status = np.zeros(N, dtype=np.int64)
         flag = np.full(N, -1, dtype=np.int64)

@@ -29,6 +29,13 @@ from passo.planning.spaces.joint_group import JointGroupSpace
 
 VALIDITY_MODES = ("spheres", "exact")
 
+#: The limb's sphere model: spheres per geometry at most and grid cells along a mesh (finer
+#: than :class:`~passo.collision.SphereModelOptions`' defaults: on Talos' mesh forearm against
+#: its torso, 32 spheres instead of 12 halve the pairs the spheres send to coal — coal's test
+#: is cheap, the Python around it is not — while the compiled sphere tests stay a small part).
+LIMB_MAX_SPHERES = 32
+LIMB_MESH_CELLS = 16
+
 #: States :attr:`LimbSetup.known_free` holds at most (then it starts again).
 KNOWN_FREE_MAX = 200_000
 
@@ -221,7 +228,7 @@ class LimbSetup:
         # spheres grown by the margin, coal asked for the margin: the planning check demands
         # the clearance the exact one with the margin demands
         model = SphereModel.from_robot(self.reduced, SphereModelOptions(
-            margin=self.margin))
+            margin=self.margin, max_spheres=LIMB_MAX_SPHERES, mesh_cells=LIMB_MESH_CELLS))
         region = group_region(self.reduced.model, model) or (p - reach, p + reach)
         # links that stay still cannot meet the world while the group moves (the start is
         # checked exactly), so only the moving ones are tested against it
