@@ -45,7 +45,10 @@ def main() -> None:
                     help=f"talos_arm_box, arm_box_mesh or arm_box (default here: {dflt})")
     ap.add_argument("--planners", default=",".join(ANCHOR_S))
     a = ap.parse_args()
+    t0, c0 = time.perf_counter(), time.process_time()
     bp = load_problem(a.problem)
+    load_wall, load_cpu = time.perf_counter() - t0, time.process_time() - c0
+    st = bp.info.get("setup_time", {})
     x = bp.problem.space.sample_uniform(np.random.default_rng(0), 400)
     t0 = time.perf_counter()
     for s in x:
@@ -57,6 +60,11 @@ def main() -> None:
     rows = {r["planner"]: r for r in summarize(exps[0])}
     print(f"problem {a.problem}, {a.runs} runs per planner, time limit {a.time_limit} s")
     print(f"exact check here: {per_state * 1e3:.3f} ms per state (anchor: 0.53 ms)")
+    print(f"set-up, not in the solve times (a one-off query pays it): loading the problem "
+          f"{load_wall:.1f} s wall / {load_cpu:.1f} s CPU, of which passo's LimbSetup "
+          f"{st.get('wall_s', float('nan')):.1f} s wall / {st.get('cpu_s', float('nan')):.1f} s CPU "
+          f"(pair certificates {st.get('certificates_s', float('nan')):.1f} s); OMPL's exact "
+          "check needs the robot and its collision matrix only")
     print(f"{'planner':11s} {'passo dflt [s]':>14s} {'OMPL exact [s]':>14s} {'OMPL/passo':>10s} "
           f"{'ok passo':>8s} {'ok OMPL':>8s} {'checks passo/OMPL':>17s} {'anchor OMPL [s]':>15s}"
           "  (target >= 10x)")

@@ -67,3 +67,27 @@ def test_proven_pairs_never_come_near(setup) -> None:
         pytest.skip("no pair proven free on this robot")
     X = setup.space.sample_uniform(np.random.default_rng(6), 200)
     assert not _coal_near(grid, proven | {(b, a) for a, b in proven}, X, setup.margin).any()
+
+
+def test_certificates_saved_and_loaded(setup, tmp_path) -> None:
+    """Tables saved under the model's hash load back identical and answer as coal does; a
+    different margin is another key (tabulated afresh)."""
+    r = setup.reduced
+    names = list(setup.spheres.spheres.link_names)
+    off = {frozenset(p) for p in setup.plan_acm}
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]
+             if frozenset((a, b)) not in off]
+    kw = {"margin": 0.03, "slack": 0.01, "max_points": 400, "max_joints": 3}
+    first = PairDistanceGrid(r.model, r.collision_model, setup.spheres.spheres, pairs,
+                             cache_dir=tmp_path, **kw)
+    second = PairDistanceGrid(r.model, r.collision_model, setup.spheres.spheres, pairs,
+                              cache_dir=tmp_path, **kw)
+    assert not first.from_cache and second.from_cache and second.build_coal_calls == 0
+    assert second.pairs == first.pairs
+    assert np.array_equal(second._D, first._D) and np.array_equal(second._iq, first._iq)
+    X = setup.space.sample_uniform(np.random.default_rng(7), 200)
+    truth = _coal_near(first, set(first.pairs) | {(b, a) for a, b in first.pairs}, X, 0.03)
+    assert np.array_equal(second.check(X), truth)
+    other = PairDistanceGrid(r.model, r.collision_model, setup.spheres.spheres, pairs,
+                             cache_dir=tmp_path, **{**kw, "margin": 0.02})
+    assert not other.from_cache and len(list(tmp_path.glob("pair_grid_*.npz"))) == 2

@@ -11,6 +11,7 @@ the world octree). Pairs of links that all stay still while the group moves are 
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -35,6 +36,9 @@ VALIDITY_MODES = ("spheres", "exact")
 #: is cheap, the Python around it is not — while the compiled sphere tests stay a small part).
 LIMB_MAX_SPHERES = 32
 LIMB_MESH_CELLS = 16
+
+#: Where :class:`LimbSetup` keeps its pair certificates by default (``None``: nowhere).
+_DEFAULT_CACHE = os.environ.get("PASSO_CACHE_DIR") or None
 
 #: States :attr:`LimbSetup.known_free` holds at most (then it starts again).
 KNOWN_FREE_MAX = 200_000
@@ -171,6 +175,10 @@ class LimbSetup:
             on the robot reduced to the group the sphere check's fixed cost per call is a few
             tenths of a millisecond, so by default every call goes through it (a constant,
             not a timing, so that the same seed gives the same path).
+        certificate_cache: directory where the pair certificates are saved and looked up
+            (:mod:`passo.planning.pair_grid_cache`, keyed by a hash of the reduced robot, its
+            geometry, sphere model and margin); default: the environment variable
+            ``PASSO_CACHE_DIR`` if set, else none (tabulated at every set-up).
     """
 
     def __init__(
@@ -185,7 +193,10 @@ class LimbSetup:
         floor_z: float | None = 0.0,
         margin: float = 0.005,
         sphere_min_batch: int = 1,
+        certificate_cache: str | os.PathLike[str] | None = _DEFAULT_CACHE,
     ) -> None:
+        import time
+
         from passo.collision import (
             RobotCollisionChecker,
             SphereCollisionChecker,
@@ -193,6 +204,7 @@ class LimbSetup:
             SphereModelOptions,
         )
 
+        t_wall, t_cpu = time.perf_counter(), time.process_time()
         self.robot = robot
         self.group = group
         self.joint_names = group_joints(robot, group)
@@ -239,13 +251,20 @@ class LimbSetup:
         names = model.link_names
         candidates = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]
                       if frozenset((a, b)) not in disabled]
+        t_grid = time.perf_counter()
         self.pair_grid = PairDistanceGrid(self.reduced.model, self.reduced.collision_model, model,
-                                          candidates, margin=self.margin)
+                                          candidates, margin=self.margin,
+                                          cache_dir=certificate_cache)
+        t_grid = time.perf_counter() - t_grid
         sphere_acm = self.plan_acm + [tuple(p) for p in self.pair_grid.pairs]
         self.spheres = SphereCollisionChecker(self.reduced, world, sphere_acm, spheres=model,
                                               floor_z=floor_z, region=region,
                                               world_links=moving, refine_exact=True,
                                               refine_margin=self.margin)
+        #: the set-up's cost (a one-off query pays it): wall and CPU seconds of this
+        #: constructor, and the wall seconds of the pair certificates among them
+        self.setup_time = {"wall_s": time.perf_counter() - t_wall,
+                           "cpu_s": time.process_time() - t_cpu, "certificates_s": t_grid}
 
     # --- configurations ----------------------------------------------------------------------
 

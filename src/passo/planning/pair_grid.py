@@ -33,6 +33,7 @@ a dozen operations) would exceed the check itself.
 from __future__ import annotations
 
 import itertools
+import os
 from collections.abc import Iterable
 from typing import Any
 
@@ -41,6 +42,7 @@ import numba as nb
 import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
+from passo.planning.pair_grid_cache import certificate_key, load_tables, save_tables
 
 #: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
 EPS = 1e-5
@@ -97,11 +99,14 @@ class PairDistanceGrid:
         slack: target of ``ρ_k h_k / 2`` [m], the most a grid point's distance can drop to
             the farthest state it answers for along one joint (sets the grid step ``h_k``).
         max_points: grid points per joint subset at most (the step grows to fit).
+        cache_dir: a directory where the tables are saved and looked up
+            (:mod:`passo.planning.pair_grid_cache`; ``None``: tabulated every time).
     """
 
     def __init__(self, model: Any, geom_model: Any, spheres: SphereModel,
                  pairs: Iterable[tuple[str, str]], *, margin: float, max_joints: int = 3,
-                 slack: float = 0.003, max_points: int = 32768) -> None:
+                 slack: float = 0.003, max_points: int = 32768,
+                 cache_dir: str | os.PathLike[str] | None = None) -> None:
         self.model = model
         self.geom_model = geom_model
         self.margin = float(margin)
@@ -118,6 +123,21 @@ class PairDistanceGrid:
         self.pairs: list[tuple[str, str]] = []
         self._tables: list[dict[str, Any]] = []
         self.build_coal_calls = 0
+        pairs = [(str(a), str(b)) for a, b in pairs]
+        key = None
+        if cache_dir is not None:
+            key = certificate_key(model, geom_model, spheres, pairs, {
+                "margin": self.margin, "max_joints": max_joints, "slack": slack,
+                "max_points": max_points})
+            loaded = load_tables(cache_dir, key)
+            #: the tables came from :mod:`passo.planning.pair_grid_cache` (no coal at set-up)
+            self.from_cache = loaded is not None
+            if loaded is not None:
+                self._tables, self.pairs = loaded
+                self._pack()
+                self.coal_calls = 0
+                return
+        self.from_cache = False
         for name_a, name_b in pairs:
             if name_a not in names or name_b not in names:
                 continue
@@ -128,6 +148,8 @@ class PairDistanceGrid:
             rho = np.array([self._reach(k, b if k in supp[b] else a) for k in J])
             self._tables.append(self._tabulate(J, a, b, rho, slack, max_points))
             self.pairs.append((name_a, name_b))
+        if key is not None and cache_dir is not None:
+            save_tables(cache_dir, key, self._tables, self.pairs)
         self._pack()
         self.coal_calls = 0
 

@@ -113,7 +113,8 @@ def limb_problem(
         return bool(setup.full.is_free(setup.to_q(x)[0]))
 
     return BenchProblem(name, p, setup.valid_exact_one, default, one_full,
-                        {"robot": robot.name, "group": group, "dof": len(setup.joint_names)})
+                        {"robot": robot.name, "group": group, "dof": len(setup.joint_names),
+                         "setup_time": setup.setup_time})
 
 
 def arm_box() -> BenchProblem:
