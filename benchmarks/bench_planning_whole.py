@@ -6,7 +6,10 @@ contacts whose spheres overlap; the full exact check, with a 5 mm margin, only f
 states coal has not found touching), only the link pairs that can change while the group
 moves, those whose relative pose depends on at most three group joints through distance
 certificates tabulated at set-up (passo.planning.pair_grid; coal where they fall short), then the re-check of the final path at 2× finer resolution (the exact check's answer
-for every state: spheres first, the exact check on what they flag). OMPL: its planner with the
+for every state: spheres first, the exact check on what they flag) — timed to the re-checked
+path (``LimbPlan.path_time_s``: the ~1 ms time parameterization left out, as OMPL's solve has
+none). The set-up (robot reduced to the group, sphere model, distance field, pair certificates)
+is printed apart: a one-off query pays it. OMPL: its planner with the
 plain exact pinocchio + coal check of the whole robot written in Python, one state at a time
 (every pair of the self-collision matrix and the world).
 

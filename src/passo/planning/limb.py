@@ -85,7 +85,9 @@ class LimbPlan:
         setup: the :class:`LimbSetup`; result: the planner's :class:`PlanResult`;
         path: the final (simplified) path ``(K, k)`` or ``None``; exact_valid: the final path
         passed the exact re-check; trajectory: the timed :class:`JointTrajectory` or ``None``;
-        time_s: total time (planning, simplification, re-check) [s].
+        time_s: total time (planning, simplification, re-check, time parameterization) [s];
+        path_time_s: the time to the re-checked path, before time parameterization [s] (what
+        compares with an OMPL solve).
     """
 
     setup: LimbSetup
@@ -94,6 +96,7 @@ class LimbPlan:
     exact_valid: bool
     trajectory: JointTrajectory | None
     time_s: float
+    path_time_s: float = 0.0
 
     @property
     def status(self) -> PlannerStatus:
@@ -168,6 +171,7 @@ def plan_limb_motion(
         problem = setup.problem(start, goal, mode)
         left = max(1e-3, o.time_limit - (time.perf_counter() - t0))
         result = make_planner(o.planner, rng=gen).solve(problem, Termination(left))
+    t_path = time.perf_counter() - t0
     traj = None
     if path is not None and ok:
         vel = np.where(np.isnan(setup.velocity_limit), o.default_velocity, setup.velocity_limit)
@@ -179,7 +183,8 @@ def plan_limb_motion(
                                  difference=setup.space.difference)
         traj = to_joint_trajectory(t, setup.space.enforce_bounds(q), setup.joint_names,
                                    base=setup.q_fixed[:7], fixed=setup.fixed_joints())
-    return LimbPlan(setup, result, path if ok else None, ok, traj, time.perf_counter() - t0)
+    return LimbPlan(setup, result, path if ok else None, ok, traj, time.perf_counter() - t0,
+                    t_path)
 
 
 __all__ = [

@@ -107,7 +107,8 @@ def limb_problem(
     def default(planner: str, time_limit: float, seed: int) -> tuple[bool, float, int]:
         plan = plan_limb_motion(setup, start, goal, LimbOptions(
             planner=planner, time_limit=time_limit, simplify=False), rng=seed)
-        return plan.status.value == "exact", plan.time_s, plan.result.stats.state_checks
+        # to the re-checked path (an OMPL solve has no time parameterization either)
+        return plan.status.value == "exact", plan.path_time_s, plan.result.stats.state_checks
 
     def one_full(x: np.ndarray) -> bool:
         return bool(setup.full.is_free(setup.to_q(x)[0]))
