@@ -43,12 +43,23 @@ def _sphere_check() -> None:
     SphereCollisionChecker(load_robot("passo-mini"))  # the compiled path warms up on construction
 
 
+def _pair_certificates() -> None:
+    import numpy as np
+
+    from passo.planning.pair_grid import _uncertified
+
+    ints, floats = np.zeros((1, 1), dtype=np.int64), np.ones((1, 1))  # the set-up's dtypes
+    _uncertified(np.zeros((2, 1)), ints, floats, floats, floats, ints, np.zeros(1, dtype=np.int64),
+                 floats, np.ones(1), 0.0)
+
+
 #: (what, function) in the order they are compiled.
 KERNELS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("footstep search", _footsteps),
     ("numerical leg IK", _leg_ik),
     ("sphere collision check", _sphere_check),
     ("many-object collision scene", _moving_scene),
+    ("planning pair certificates", _pair_certificates),
 )
 
 

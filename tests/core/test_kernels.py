@@ -15,9 +15,10 @@ def test_every_kernel_module_is_warmed_up_and_named() -> None:
     from passo.collision import _convex_kernels, _sphere_kernels
     from passo.footsteps import search_kernel
     from passo.kinematics import leg_ik_numba
+    from passo.planning import pair_grid
 
     for dispatcher in (search_kernel.improve, leg_ik_numba.solve_numerical_batch,
-                       _convex_kernels.scene_frame, _sphere_kernels.check_rows):
+                       _convex_kernels.scene_frame, _sphere_kernels.check_rows, pair_grid._uncertified):
         assert dispatcher.signatures, f"{dispatcher.__name__} was not compiled"
 
 
