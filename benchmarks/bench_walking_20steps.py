@@ -18,22 +18,9 @@ import time
 import numpy as np
 import pinocchio as pin
 
+from passo.footsteps import arc_footsteps
+
 TARGET_S = 0.5
-
-
-def footsteps(n: int, stride: float, width: float, turn: float) -> list[dict]:
-    def foot(side: str, c: np.ndarray, yaw: float) -> dict:
-        o = width / 2 if side == "left" else -width / 2
-        return {"side": side, "x": c[0] - np.sin(yaw) * o, "y": c[1] + np.cos(yaw) * o, "z": 0.0, "yaw": yaw}
-
-    c, yaw = np.zeros(2), 0.0
-    out = [foot("right", c, 0.0), foot("left", c, 0.0)]
-    for i in range(n):
-        yaw += turn
-        c = c + stride * np.array([np.cos(yaw), np.sin(yaw)])
-        out.append(foot("right" if i % 2 == 0 else "left", c, yaw))
-    out.append(foot("left" if out[-1]["side"] == "right" else "right", c, yaw))
-    return out
 
 
 def numerical_anchor(robot, wb, plan, q0: np.ndarray, ticks: int = 100) -> float:
@@ -63,7 +50,7 @@ def main() -> None:
         robot = load_robot(name)
         spec = robot.humanoid
         turn = 0.1 if spec.step_limits.has_yaw else 0.0
-        fs = footsteps(20, 0.8 * spec.step_limits.max_forward, spec.foot_separation, turn)
+        fs = arc_footsteps(20, 0.8 * spec.step_limits.max_forward, spec.foot_separation, turn)
         for gen in ("lipm", "preview"):
             params = WalkingParams(generator=gen)
             wb = WholeBodyIK(robot, params)

@@ -13,8 +13,7 @@ import argparse
 import os
 from pathlib import Path
 
-import numpy as np
-
+from passo.footsteps import arc_footsteps
 from passo.report import plot_com_zmp_plane, plot_com_zmp_time
 from passo.robot import load_robot
 from passo.walking import (
@@ -26,23 +25,6 @@ from passo.walking import (
     generate,
 )
 from passo.walking.lip import primitive_end_velocity, time_constant
-
-
-def arc_footsteps(n: int, stride: float, width: float, turn: float) -> list[dict]:
-    """``n`` alternating sole-centre poses along an arc, between two side-by-side stances."""
-
-    def foot(side: str, c: np.ndarray, yaw: float) -> dict:
-        o = width / 2 if side == "left" else -width / 2
-        return {"side": side, "x": c[0] - np.sin(yaw) * o, "y": c[1] + np.cos(yaw) * o, "z": 0.0, "yaw": yaw}
-
-    c, yaw = np.zeros(2), 0.0
-    steps = [foot("right", c, 0.0), foot("left", c, 0.0)]
-    for i in range(n):
-        yaw += turn
-        c = c + stride * np.array([np.cos(yaw), np.sin(yaw)])
-        steps.append(foot("right" if i % 2 == 0 else "left", c, yaw))
-    steps.append(foot("left" if steps[-1]["side"] == "right" else "right", c, yaw))
-    return steps
 
 
 def main() -> None:

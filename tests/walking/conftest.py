@@ -7,26 +7,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from passo.footsteps import arc_footsteps
+
 SOLE = np.array([[0.05, 0.03], [-0.05, 0.03], [-0.05, -0.03], [0.05, -0.03]])
 
 
-def walk_footsteps(n: int, stride: float, width: float, turn: float = 0.0) -> list[dict]:
-    """``n`` alternating steps along an arc (``turn`` rad per step), starting with the right foot,
-    closed by the left foot stepping beside the last one: sole-centre poses as dicts."""
-
-    def foot(side: str, c: np.ndarray, yaw: float) -> dict:
-        o = width / 2 if side == "left" else -width / 2
-        return {"side": side, "x": c[0] - np.sin(yaw) * o, "y": c[1] + np.cos(yaw) * o, "z": 0.0, "yaw": yaw}
-
-    c, yaw = np.zeros(2), 0.0
-    steps = [foot("right", c, 0.0), foot("left", c, 0.0)]
-    for i in range(n):
-        side = "right" if i % 2 == 0 else "left"
-        yaw += turn
-        c = c + stride * np.array([np.cos(yaw), np.sin(yaw)])
-        steps.append(foot(side, c, yaw))
-    steps.append(foot("left" if steps[-1]["side"] == "right" else "right", c, yaw))
-    return steps
+walk_footsteps = arc_footsteps  # the walking tests' name for it
 
 
 @pytest.fixture(scope="session")

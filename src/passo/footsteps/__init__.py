@@ -11,7 +11,13 @@ alternating footholds with anytime search. Start with :class:`FootstepPlanner`::
 from passo.footsteps.ara_star import ARAStarOptions, SearchResult, SearchTree, Solution, ara_star
 from passo.footsteps.environment import GOAL, START, FootstepGraph, foot_poses
 from passo.footsteps.foot_spec import SIDES, FootSpec
-from passo.footsteps.footstep_plan import STATUSES, Footstep, FootstepPlan, SolutionRecord
+from passo.footsteps.footstep_plan import (
+    STATUSES,
+    Footstep,
+    FootstepPlan,
+    SolutionRecord,
+    arc_footsteps,
+)
 from passo.footsteps.footstep_set import (
     FootstepSet,
     footstep_set_from_limits,
@@ -48,6 +54,7 @@ __all__ = [
     "SolutionRecord",
     "StepTable",
     "ara_star",
+    "arc_footsteps",
     "foot_poses",
     "footstep_set_from_limits",
     "load_footstep_set",

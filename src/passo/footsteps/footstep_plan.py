@@ -36,6 +36,27 @@ class Footstep:
         return {"side": self.side, "x": self.x, "y": self.y, "z": self.z, "yaw": self.yaw}
 
 
+def arc_footsteps(n: int, stride: float, width: float, turn: float = 0.0) -> list[dict[str, Any]]:
+    """``n`` alternating steps along an arc (``turn`` rad per step, ``stride`` [m] between stance
+    centres, feet ``width`` [m] apart), starting with the right foot from a side-by-side stance at
+    the origin and closed by the other foot stepping beside the last one: sole-centre poses as
+    :meth:`Footstep.to_dict` dicts (a footstep list without a planner, for walking tests,
+    examples and benchmarks)."""
+
+    def foot(side: str, cx: float, cy: float, yaw: float) -> dict[str, Any]:
+        o = width / 2 if side == "left" else -width / 2
+        return Footstep(side, cx - math.sin(yaw) * o, cy + math.cos(yaw) * o, 0.0, yaw).to_dict()
+
+    cx = cy = yaw = 0.0
+    steps = [foot("right", cx, cy, 0.0), foot("left", cx, cy, 0.0)]
+    for i in range(n):
+        yaw += turn
+        cx, cy = cx + stride * math.cos(yaw), cy + stride * math.sin(yaw)
+        steps.append(foot("right" if i % 2 == 0 else "left", cx, cy, yaw))
+    steps.append(foot("left" if steps[-1]["side"] == "right" else "right", cx, cy, yaw))
+    return steps
+
+
 @dataclass(frozen=True)
 class SolutionRecord:
     """One solution of the anytime search: ε, cost, time [s] and expansions so far."""
