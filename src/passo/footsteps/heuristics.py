@@ -264,9 +264,7 @@ class Heuristic:
                 # enough that every stance centre indexes it without clipping
                 pad = math.ceil(float(self.stance[1]) / self.cell) + 2
                 H, W = self.grid.shape
-                gp = np.where(np.isfinite(self.grid), self.grid, -1e9)
-                gp = np.where(gp > -1e9, gp, ndimage.grey_dilation(gp, size=3)) - 0.5 * self.cell * math.sqrt(2)
-                gp = np.pad(gp, pad, mode="edge")
+                gp = np.pad(self._filled_grid(), pad, mode="edge")
                 self._spW = W + 2 * pad
                 self._spG = gp.ravel()
                 self._spFX = (self._lx - self.origin[0]) / self.cell - 0.5 + pad
@@ -277,9 +275,7 @@ class Heuristic:
             # column): a piecewise-constant h would leave plateaus of equal f that weighted A*
             # floods breadth first. Unreached cells take their neighbours' largest value.
             H, W = self.grid.shape
-            g = np.where(np.isfinite(self.grid), self.grid, -1e9)
-            g = np.where(g > -1e9, g, ndimage.grey_dilation(g, size=3)) - 0.5 * self.cell * math.sqrt(2)
-            self._gflat = g.ravel()
+            self._gflat = self._filled_grid().ravel()
             fx = (self._lx - self.origin[0]) / self.cell - 0.5
             fy = (self._ly - self.origin[1]) / self.cell - 0.5
             i0 = np.clip(np.floor(fx), 0, W - 1).astype(np.int64)
@@ -288,6 +284,17 @@ class Heuristic:
             self._j0, self._j1 = j0 * W, np.minimum(j0 + 1, H - 1) * W
             self._wx = np.clip(fx - i0, 0.0, 1.0)
             self._wy = np.clip(fy - j0, 0.0, 1.0)
+
+    def _filled_grid(self) -> NDArray[np.float64]:
+        """The 2D grid as the lookups use it, made once per grid: unreached cells take their
+        neighbours' largest value, and every value is lowered by half a cell diagonal (a point
+        anywhere in a cell is at most that far from its centre)."""
+        assert self.grid is not None
+        if getattr(self, "_filled_of", None) is not self.grid:
+            g = np.where(np.isfinite(self.grid), self.grid, -1e9)
+            self._filled = np.where(g > -1e9, g, ndimage.grey_dilation(g, size=3)) - 0.5 * self.cell * math.sqrt(2)
+            self._filled_of = self.grid
+        return self._filled
 
     def at_cells(self, ix: NDArray[np.int64], iy: NDArray[np.int64],
                  b: NDArray[np.int64] | None = None, side: NDArray[np.int64] | int | None = None
@@ -383,9 +390,7 @@ class Heuristic:
             assert self.grid is not None
             pad = 2
             _H, Wg = self.grid.shape
-            gp = np.where(np.isfinite(self.grid), self.grid, -1e9)
-            gp = np.where(gp > -1e9, gp, ndimage.grey_dilation(gp, size=3)) - 0.5 * self.cell * math.sqrt(2)
-            G, W = np.pad(gp, pad, mode="edge").ravel(), Wg + 2 * pad
+            G, W = np.pad(self._filled_grid(), pad, mode="edge").ravel(), Wg + 2 * pad
             FX = (self._lx - self.origin[0]) / self.cell - 0.5 + pad
             FY = (self._ly - self.origin[1]) / self.cell - 0.5 + pad
             SXc, SYc = np.zeros(2 * B), np.zeros(2 * B)
