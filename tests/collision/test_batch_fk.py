@@ -101,3 +101,28 @@ def test_compiled_kinematics_match_pinocchio(name, request):
         for i in range(1, model.njoints):
             assert np.abs(M[i, :9].reshape(3, 3) - data.oMi[i].rotation).max() < 1e-12
             assert np.abs(M[i, 9:] - data.oMi[i].translation).max() < 1e-12
+
+
+def test_compiled_kinematics_match_pinocchio_on_every_joint_kind():
+    """Unaligned, negative-axis, prismatic, planar and spherical joints through the compiled
+    kernel's forward kinematics, against pinocchio (a planar joint turns about z)."""
+    from passo.collision._sphere_kernels import forward_kinematics_py
+    from passo.collision.compiled_sphere_check import kinematic_plan
+
+    model = pin.Model()
+    rot = pin.SE3(pin.utils.rpyToMatrix(0.3, -0.2, 0.5), np.array([0.1, 0.0, 0.2]))
+    j1 = model.addJoint(0, pin.JointModelRevoluteUnaligned(0.0, -1.0, 0.0), rot, "neg_y")
+    j2 = model.addJoint(j1, pin.JointModelRevoluteUnaligned(0.6, 0.0, 0.8), rot, "tilted")
+    j3 = model.addJoint(j2, pin.JointModelPrismaticUnaligned(0.0, 0.6, 0.8), rot, "slide")
+    j4 = model.addJoint(j3, pin.JointModelPlanar(), rot, "planar")
+    model.addJoint(j4, pin.JointModelSpherical(), rot, "ball")
+    plan = kinematic_plan(model)
+    assert plan is not None
+    data = model.createData()
+    for _ in range(20):
+        q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+        M = forward_kinematics_py(q, plan)
+        pin.forwardKinematics(model, data, q)
+        for i in range(1, model.njoints):
+            assert np.abs(M[i, :9].reshape(3, 3) - data.oMi[i].rotation).max() < 1e-12, model.names[i]
+            assert np.abs(M[i, 9:] - data.oMi[i].translation).max() < 1e-12, model.names[i]

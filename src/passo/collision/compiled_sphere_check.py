@@ -68,10 +68,12 @@ def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
         n = float(np.linalg.norm(ax))
         if name in ("revolute", "continuous") and n > 0:
             ax = ax / n
+        elif name == "planar":  # x, y, cos θ, sin θ: the turn is about the joint's z axis
+            ax = np.array([0.0, 0.0, 1.0])
         parent[i], kind[i], iq[i] = int(model.parents[i]), _KINDS[name], int(j.idx_q)
         axis[i] = ax
         hits = np.flatnonzero(np.abs(ax) > 1 - 1e-12)
-        aligned[i] = int(hits[0]) if len(hits) == 1 and name in ("revolute", "continuous") else -1
+        aligned[i] = int(hits[0]) if len(hits) == 1 and name in ("revolute", "continuous", "planar") else -1
         M = model.jointPlacements[i]
         MR[i], Mp[i] = M.rotation, M.translation
         ident[i] = bool(np.array_equal(M.rotation, np.eye(3)))
