@@ -38,9 +38,10 @@ def _moving_scene() -> None:
 
 def _sphere_check() -> None:
     from passo.collision import SphereCollisionChecker
-    from passo.robot import load_robot
+    from passo.robot import BUILTIN_ROBOTS, load_robot
 
-    SphereCollisionChecker(load_robot("passo-mini"))  # the compiled path warms up on construction
+    # any robot will do: the compiled path warms up on construction
+    SphereCollisionChecker(load_robot(next(iter(BUILTIN_ROBOTS))))
 
 
 def _pair_certificates() -> None:

@@ -22,9 +22,9 @@ from typing import Any
 
 import mujoco
 import numpy as np
-import pinocchio as pin
 
 from passo.errors import FrameNotFound, SimulationError, TrajectoryError
+from passo.kinematics.com import com, total_mass
 from passo.simulation.params import SimulationParams
 from passo.simulation.urdf_import import urdf_to_spec
 from passo.simulation.world_geoms import ROBOT_CONAFFINITY, ROBOT_CONTYPE, add_world
@@ -98,9 +98,7 @@ def _foot_link(robot: Any, spec: mujoco.MjSpec, frame: str) -> tuple[str, np.nda
 
 def weight_torque(robot: Any) -> float:
     """``M g h`` [N m]: the robot's total mass × g × its standing CoM height above the soles."""
-    data = robot.model.createData()
-    com = pin.centerOfMass(robot.model, data, robot.q_standing)
-    return float(pin.computeTotalMass(robot.model) * 9.81 * max(float(com[2]), 0.0))
+    return total_mass(robot) * 9.81 * max(float(com(robot, robot.q_standing)[2]), 0.0)
 
 
 def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = None, *,
