@@ -36,6 +36,8 @@ from typing import Any
 import numba as nb
 import numpy as np
 
+from passo.collision._gjk import APART, gjk_pair
+
 #: Kinds of joints in the compiled plan.
 REVOLUTE, CONTINUOUS, PRISMATIC, FREE, TRANSLATION, SPHERICAL, PLANAR = range(7)
 
@@ -704,3 +706,118 @@ def sat_lanes_py(RB: np.ndarray, ja: int, gpa: np.ndarray, ha: np.ndarray, jb: i
                  gpb: np.ndarray, hb: np.ndarray, out: np.ndarray) -> None:
     """:func:`_sat_lanes` over all lanes of ``RB`` (for tests)."""
     _sat_lanes(RB, ja, gpa, ha, jb, gpb, hb, RB.shape[2], out)
+
+
+@nb.njit(cache=True, inline="always")
+def _pose_geometry(items_f: np.ndarray, k: int, o: int, g: int, gR: np.ndarray, gp: np.ndarray,
+                   Rs: np.ndarray, ps: np.ndarray) -> None:
+    """``Rs[g], ps[g]``: geometry ``g`` placed by the joint placement at ``items_f[k, o:]``."""
+    for r in range(3):
+        for c in range(3):
+            Rs[g, r, c] = (items_f[k, o + 3 * r] * gR[g, 0, c]
+                           + items_f[k, o + 3 * r + 1] * gR[g, 1, c]
+                           + items_f[k, o + 3 * r + 2] * gR[g, 2, c])
+        ps[g, r] = (items_f[k, o + 9 + r] + items_f[k, o + 3 * r] * gp[g, 0]
+                    + items_f[k, o + 3 * r + 1] * gp[g, 1]
+                    + items_f[k, o + 3 * r + 2] * gp[g, 2])
+
+
+@nb.njit(cache=True)
+def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndarray,
+                 gR: np.ndarray, gp: np.ndarray, tol: float, Rs: np.ndarray, ps: np.ndarray,
+                 hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
+                 cedge: float, clo: np.ndarray, chi: np.ndarray, W: np.ndarray, T: np.ndarray,
+                 IA: np.ndarray, IB: np.ndarray) -> bool:
+    """Geometry ``g`` (placed by item ``k``) is proved more than ``tol`` from every world
+    chunk (the boxes ``clo, chi`` around the occupied voxels of a chunk, looked up in the
+    grid ``cgrid`` of edge ``cedge`` from ``corigin``): GJK against each chunk box its
+    bounding sphere ``(hc[g], hr[g])`` comes within ``tol`` of. The world slot is row ``G − 1``
+    of ``V`` (a box's 8 corners about its centre)."""
+    _pose_geometry(items_f, k, 0, g, gR, gp, Rs, ps)
+    w = V.shape[0] - 1
+    c = np.empty(3)
+    for r in range(3):
+        c[r] = Rs[g, r, 0] * hc[g, 0] + Rs[g, r, 1] * hc[g, 1] + Rs[g, r, 2] * hc[g, 2] + ps[g, r]
+    reach = hr[g] + tol
+    i0 = np.empty(3, dtype=np.int64)
+    i1 = np.empty(3, dtype=np.int64)
+    for r in range(3):
+        i0[r] = max(0, int(np.floor((c[r] - reach - corigin[r]) / cedge)))
+        i1[r] = min(cgrid.shape[r] - 1, int(np.floor((c[r] + reach - corigin[r]) / cedge)))
+        if i1[r] < i0[r]:
+            return True  # no chunk near: the whole world is farther
+    for ix in range(i0[0], i1[0] + 1):
+        for iy in range(i0[1], i1[1] + 1):
+            for iz in range(i0[2], i1[2] + 1):
+                q = cgrid[ix, iy, iz]
+                if q < 0:
+                    continue
+                e2 = 0.0
+                for r in range(3):
+                    d = max(clo[q, r] - c[r], 0.0, c[r] - chi[q, r])
+                    e2 += d * d
+                if e2 > reach * reach:
+                    continue
+                for r in range(3):
+                    ps[w, r] = 0.5 * (clo[q, r] + chi[q, r])
+                    h = 0.5 * (chi[q, r] - clo[q, r])
+                    for v in range(8):
+                        V[w, v, r] = h if (v >> r) & 1 else -h
+                st, _, _ = gjk_pair(V, nV, Rs, ps, g, w, IA, IB, 0, tol, W, T)
+                if st != APART:
+                    return False
+    return True
+
+
+@nb.njit(cache=True)
+def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
+                nV: np.ndarray, gR: np.ndarray, gp: np.ndarray, tol: float, Rs: np.ndarray,
+                ps: np.ndarray, keep: np.ndarray, lg0: np.ndarray, lg1: np.ndarray,
+                hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
+                cedge: float, clo: np.ndarray, chi: np.ndarray) -> int:
+    """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
+    GJK (:func:`passo.collision._gjk.gjk_pair`) on vertex sets ``V (G + 1, m, 3)`` (``nV[g]``
+    vertices of geometry ``g`` in its own frame, 0 when it has none: a shape that is not a
+    polytope) that contain the geometries (a mesh's convex hull, a box's corners), and for a
+    world item on the boxes around the world's chunks of occupied voxels
+    (:func:`_world_apart`; an empty ``cgrid`` keeps every world item). A geometry lies inside
+    its polytope, so a slab wider than ``tol`` between the polytopes keeps the geometries more
+    than ``tol`` apart: coal with that security margin would find them free. ``keep[k]`` is
+    False for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
+    (``Rs[G]`` the identity). Returns the number kept."""
+    W = np.empty((4, 3))
+    T = np.empty((4, 3))
+    IA = np.zeros(4, dtype=np.int64)
+    IB = np.zeros(4, dtype=np.int64)
+    kept = 0
+    for k in range(n):
+        ga, gb = items_i[k, 2], items_i[k, 3]
+        keep[k] = True
+        if ga < 0:
+            if cgrid.size == 0:
+                kept += 1
+                continue
+            t = items_i[k, 1]
+            apart = True
+            for g in range(lg0[t], lg1[t]):
+                if nV[g] == 0 or not _world_apart(items_f, k, g, V, nV, gR, gp, tol, Rs, ps,
+                                                  hc, hr, cgrid, corigin, cedge, clo, chi,
+                                                  W, T, IA, IB):
+                    apart = False
+                    break
+            if apart:
+                keep[k] = False
+            else:
+                kept += 1
+            continue
+        if nV[ga] == 0 or nV[gb] == 0:
+            kept += 1
+            continue
+        _pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
+        _pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
+        st, _, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
+        if st == APART:
+            keep[k] = False
+        else:
+            kept += 1
+    return kept

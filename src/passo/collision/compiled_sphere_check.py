@@ -34,6 +34,7 @@ _KINDS = {"revolute": K.REVOLUTE, "continuous": K.CONTINUOUS, "prismatic": K.PRI
 
 #: the kernel, untyped for mypy (numba's dispatcher hides the signature)
 _check_rows: Any = K.check_rows
+_hulls_apart: Any = K.hulls_apart
 
 #: Configurations the order is learnt on (the warm-up batch, then a sample of those seen).
 SAMPLE = 256
@@ -42,11 +43,95 @@ SAMPLE = 256
 #: tested for a whole block at once (vectorized), not row by row.
 VECTOR_RATE = 0.5
 
+#: Added to coal's security margin for a GJK proof that two hulls are apart [m] (so that
+#: coal, whose own tolerance is ~1e-6 m, would certainly find the geometries free).
+HULL_TOL_PAD = 1e-5
+
 #: Re-learn the order on a call of at least this many configurations…
 LEARN_BATCH = 1000
 
 #: … or after this many configurations in all (small batches).
 LEARN_EVERY = 20_000
+
+
+#: Sides of the prism a cylinder's hull test uses (circumscribed: it contains the cylinder).
+CYLINDER_SIDES = 16
+
+
+def hull_vertices(geom: Any) -> np.ndarray | None:
+    """Vertices ``(m, 3)`` in the geometry's frame whose convex hull contains ``geom`` (a
+    mesh's hull vertices, a convex's points, a box's corners, a prism around a cylinder), or
+    ``None`` for a shape without one (spheres, capsules, inflated shapes: coal settles those)."""
+    ssr = getattr(geom, "getSweptSphereRadius", None)
+    if ssr is not None and float(ssr()) > 0.0:
+        return None
+    if isinstance(geom, coal.Box):
+        h = np.asarray(geom.halfSide, dtype=float)
+        return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+    if isinstance(geom, coal.Cylinder):
+        a = 2 * np.pi * np.arange(CYLINDER_SIDES) / CYLINDER_SIDES
+        r = float(geom.radius) / np.cos(np.pi / CYLINDER_SIDES)
+        ring = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
+        h = float(geom.halfLength)
+        return np.concatenate([np.c_[ring, np.full(len(a), -h)], np.c_[ring, np.full(len(a), h)]])
+    if isinstance(geom, coal.Convex):
+        v = np.asarray(geom.points(), dtype=float)
+    elif callable(getattr(geom, "vertices", None)) and getattr(geom, "num_vertices", 0) > 3:
+        v = np.asarray(geom.vertices(), dtype=float)
+    else:
+        return None
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return np.ascontiguousarray(v[ConvexHull(v).vertices])
+    except (QhullError, ValueError):  # flat or degenerate: every vertex
+        return np.ascontiguousarray(v)
+
+
+#: Voxels per edge of a world chunk (the boxes GJK tests a link's polytope against).
+CHUNK_VOXELS = 4
+
+#: Chunk grid cells at most (the chunk edge doubles until the grid fits).
+CHUNK_GRID_MAX = 4_000_000
+
+
+def world_chunks(checker: Any) -> tuple[np.ndarray, np.ndarray, float, np.ndarray, np.ndarray]:
+    """The world's occupied voxels (the leaf boxes of the checker's ``coal.OcTree``, within
+    its distance field's box) gathered into cubic chunks of :data:`CHUNK_VOXELS` voxels a
+    side: ``(grid, origin, edge, lo, hi)`` — ``grid[i, j, k]`` the chunk at cell ``(i, j, k)``
+    of edge ``edge`` from ``origin`` (−1: none), ``lo, hi (C, 3)`` the box around each chunk's
+    voxels. An empty grid when there is no octree (world items then always go to coal)."""
+    none = (np.full((0, 0, 0), -1, dtype=np.int64), np.zeros(3), 1.0, np.zeros((0, 3)),
+            np.zeros((0, 3)))
+    octree, field = checker._octree, checker.field
+    if octree is None or field is None:
+        return none
+    b = np.asarray(octree.toBoxes(), dtype=float).reshape(-1, 6)
+    lo_f = np.asarray(field.origin, dtype=float)
+    hi_f = lo_f + np.asarray(field.shape, dtype=float) * float(field.cell)
+    half = 0.5 * b[:, 3:4]
+    lo, hi = b[:, :3] - half, b[:, :3] + half
+    inside = np.all((hi >= lo_f) & (lo <= hi_f), axis=1)
+    lo, hi = lo[inside], hi[inside]
+    if len(lo) == 0:
+        return none
+    origin = lo.min(axis=0)
+    edge = CHUNK_VOXELS * float(octree.getResolution())
+    while True:
+        dims = np.floor((hi.max(axis=0) - origin) / edge).astype(np.int64) + 1
+        if int(np.prod(dims)) <= CHUNK_GRID_MAX:
+            break
+        edge *= 2
+    cell = np.floor((0.5 * (lo + hi) - origin) / edge).astype(np.int64)
+    key = np.ravel_multi_index(cell.T, dims)
+    uniq, inv = np.unique(key, return_inverse=True)
+    clo = np.full((len(uniq), 3), np.inf)
+    chi = np.full((len(uniq), 3), -np.inf)
+    np.minimum.at(clo, inv, lo)
+    np.maximum.at(chi, inv, hi)
+    grid = np.full(int(np.prod(dims)), -1, dtype=np.int64)
+    grid[uniq] = np.arange(len(uniq))
+    return grid.reshape(tuple(dims)), origin, edge, clo, chi
 
 
 def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
@@ -168,6 +253,29 @@ class CompiledSphereCheck:
         self._recent: list[np.ndarray] = []
         self._one: tuple[Any, np.ndarray, np.ndarray] | None = None  # N = 1: (key, tests, order)
         self._all_moving = np.ones(checker.model.njoints, dtype=bool)
+        # polytopes around the geometries: pair items proved apart by GJK skip coal
+        # (the last row of the vertex sets: the world chunk being tested, a box)
+        hulls = [hull_vertices(g[0]) for g in self._coal_geoms]
+        G = len(hulls)
+        m = max([8] + [len(h) for h in hulls if h is not None])
+        self._hull_V = np.zeros((G + 1, m, 3))
+        self._hull_n = np.zeros(G + 1, dtype=np.int64)
+        self._hull_c, self._hull_r = np.zeros((G + 1, 3)), np.zeros(G + 1)
+        for g, h in enumerate(hulls):
+            if h is not None:
+                self._hull_V[g, :len(h)], self._hull_n[g] = h, len(h)
+                self._hull_c[g] = 0.5 * (h.min(axis=0) + h.max(axis=0))
+                self._hull_r[g] = float(np.max(np.linalg.norm(h - self._hull_c[g], axis=1)))
+        self._hull_n[G] = 8
+        self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
+        self._hull_p = np.zeros((G + 1, 3))
+        self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
+        self._keep = np.ones(cap, dtype=np.bool_)
+        self._chunks = world_chunks(checker)
+        _hulls_apart(self._items_i, self._items_f, 0, self._hull_V, self._hull_n,
+                     self._args[12], self._args[13], self._hull_tol, self._hull_R,
+                     self._hull_p, self._keep, self._lg0, self._lg1, self._hull_c,
+                     self._hull_r, *self._chunks)  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -309,19 +417,30 @@ class CompiledSphereCheck:
 
     def _settle(self, status: np.ndarray, flag: np.ndarray, n: int) -> None:
         """Settle the deferred rows with coal: a row collides at its first colliding item."""
+        if n == 0:
+            return
         c = self.checker
         items, F = self._items_i[:n], self._items_f[:n]
+        keep = self._keep
+        if len(keep) < n:
+            keep = self._keep = np.ones(len(self._items_i), dtype=np.bool_)
+        kept = _hulls_apart(self._items_i, self._items_f, n, self._hull_V, self._hull_n,
+                            self._args[12], self._args[13], self._hull_tol, self._hull_R,
+                            self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
+                            self._hull_r, *self._chunks)
+        status[items[:, 0]] = 0
+        if kept == 0:
+            return
         req, res = c._coal_req, c._coal_res
-        i = 0
-        while i < n:
+        last = -1
+        for i in np.flatnonzero(keep[:n]).tolist():
             row = int(items[i, 0])
-            hit = False
-            while i < n and items[i, 0] == row:
-                if not hit and self._collides(items[i], F[i], req, res):
-                    hit = True
-                    flag[row] = items[i, 1]
-                i += 1
-            status[row] = 2 if hit else 0
+            if row == last:  # the row already collides
+                continue
+            if self._collides(items[i], F[i], req, res):
+                last = row
+                status[row] = 2
+                flag[row] = items[i, 1]
 
     def _collides(self, item: np.ndarray, f: np.ndarray, req: Any, res: Any) -> bool:
         Ra, pa = f[:9].reshape(3, 3), f[9:12]

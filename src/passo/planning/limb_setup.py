@@ -132,6 +132,27 @@ def planning_acm(robot: Any, acm: Any, joints: Sequence[str]) -> list[tuple[str,
     return sorted(p for p in disabled if len(p) == 2)  # type: ignore[misc]
 
 
+def static_pairs_free(full: Any, q: np.ndarray, plan_acm: Sequence[tuple[str, str]],
+                      moving: set[str]) -> bool:
+    """True when the pairs of the exact checker ``full`` (the robot's whole matrix and the
+    world) that no group joint moves are free at ``q``: its self pairs that ``plan_acm``
+    disables (their relative pose cannot change) and its world pairs of links outside
+    ``moving``. Those pairs are the same at every group state, so they are checked once, here
+    (the other pairs deactivated for the call)."""
+    from passo.collision.report import WORLD
+
+    skip = {frozenset(p) for p in plan_acm}
+    off = [k for k, (a, b) in enumerate(full._pair_links)
+           if not (a not in moving if b == WORLD else frozenset((a, b)) in skip)]
+    for k in off:
+        full.geom_data.deactivateCollisionPair(k)
+    try:
+        return bool(full.is_free(q))
+    finally:
+        for k in off:
+            full.geom_data.activateCollisionPair(k)
+
+
 def group_region(model: Any, spheres: Any) -> tuple[np.ndarray, np.ndarray] | None:
     """A box [m] that the spheres of the robot reduced to a group (``model``, every joint a
     group joint; ``spheres`` its :class:`~passo.collision.SphereModel`) cannot leave: around
@@ -220,6 +241,11 @@ class LimbSetup:
         # links that all stay still cannot change, so the planning checks skip them
         self.full = RobotCollisionChecker(robot, world, self.acm, floor_z=floor_z)
         self.plan_acm = planning_acm(robot, self.acm, self.joint_names)
+        #: the pairs no group joint moves (the matrix's pairs the planning checks skip, the
+        #: still links against the world) are free at the stance: then a start or goal the
+        #: planning check finds free is free under the full check too
+        self.static_free = static_pairs_free(self.full, self.q_fixed, self.plan_acm,
+                                             moving_links(robot, self.joint_names))
         self.exact = RobotCollisionChecker(robot, world, self.plan_acm, floor_z=floor_z)
         self.margin = float(margin)
         self.sphere_min_batch = int(sphere_min_batch)
@@ -365,6 +391,16 @@ class LimbSetup:
         """The :class:`MotionProblem`; raises when start or goal is outside the limits or collides."""
         s = check_group_values(self.space, start, "start")
         g = check_group_values(self.space, goal, "goal")
+        # the fast question: the pairs no group joint moves were free at set-up, and the
+        # planning check (the others, with the margin: stricter than both checks below) finds
+        # start and goal free; only otherwise the checks that name what is wrong
+        if not (self.static_free and bool(np.all(self.valid_spheres(np.stack([s, g]))))):
+            self._check_ends(s, g)
+        return MotionProblem(self.space, self.validity(mode), s, g, cost_threshold=np.inf,
+                             name=f"{self.robot.name}:{self.group}")
+
+    def _check_ends(self, s: np.ndarray, g: np.ndarray) -> None:
+        """Raise when start or goal collides under the full check, or is within the margin."""
         for what, x, err in (("start", s, StartInCollision), ("goal", g, GoalInCollision)):
             q = self.to_q(x)[0]
             if self.full.is_free(q):  # the fast question; the report only to name the pairs
@@ -380,7 +416,5 @@ class LimbSetup:
                 f"goal of {self.group} is closer than the planning margin ({self.margin} m) "
                 "to an obstacle or another link"
             )
-        return MotionProblem(self.space, self.validity(mode), s, g, cost_threshold=np.inf,
-                             name=f"{self.robot.name}:{self.group}")
 
 

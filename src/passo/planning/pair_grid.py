@@ -42,6 +42,8 @@ import numba as nb
 import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
+from passo.collision._gjk import APART, gjk_pair
+from passo.collision.compiled_sphere_check import HULL_TOL_PAD, hull_vertices
 from passo.planning.pair_grid_cache import certificate_key, load_tables, save_tables
 
 #: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
@@ -65,6 +67,54 @@ def _uncertified(X: np.ndarray, iq: np.ndarray, lo: np.ndarray, h: np.ndarray,
                 flat += int(i) * stride[t, k]
                 slack += rho[t, k] * abs(q - (lo[t, k] + i * h[t, k]))
             out[n, t] = D[flat] - slack <= limit
+    return out
+
+
+@nb.njit(cache=True)
+def _hulls_apart(n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray, joint: np.ndarray,
+                 g0: np.ndarray, g1: np.ndarray, gR: np.ndarray, gp: np.ndarray,
+                 V: np.ndarray, nV: np.ndarray, where: np.ndarray, R: np.ndarray,
+                 p: np.ndarray, tol: float) -> np.ndarray:
+    """``(len(n_bad),)`` True where state ``n_bad[i]``'s tabulated pair ``t_bad[i]`` may be
+    within ``tol``: False only when GJK proves every geometry of one link more than ``tol``
+    from every geometry of the other, on polytopes containing them (``V, nV``: a mesh's hull,
+    a box's corners; ``nV = 0``: no polytope, never proved). ``R, p``: joint placements
+    ``(nj, 3, 3, m), (nj, 3, m)`` of the rows ``where[n]``."""
+    G = V.shape[0]
+    Rs = np.zeros((G, 3, 3))
+    ps = np.zeros((G, 3))
+    W = np.empty((4, 3))
+    T = np.empty((4, 3))
+    IA = np.zeros(4, dtype=np.int64)
+    IB = np.zeros(4, dtype=np.int64)
+    out = np.ones(n_bad.shape[0], dtype=np.bool_)
+    for i in range(n_bad.shape[0]):
+        k = where[n_bad[i]]
+        la, lb = pair[t_bad[i], 0], pair[t_bad[i], 1]
+        ok = True
+        for li in (la, lb):
+            j = joint[li]
+            for g in range(g0[li], g1[li]):
+                if nV[g] == 0:
+                    ok = False
+                for r in range(3):
+                    for c in range(3):
+                        Rs[g, r, c] = (R[j, r, 0, k] * gR[g, 0, c] + R[j, r, 1, k] * gR[g, 1, c]
+                                       + R[j, r, 2, k] * gR[g, 2, c])
+                    ps[g, r] = (p[j, r, k] + R[j, r, 0, k] * gp[g, 0] + R[j, r, 1, k] * gp[g, 1]
+                                + R[j, r, 2, k] * gp[g, 2])
+        if not ok:
+            continue
+        apart = True
+        for ga in range(g0[la], g1[la]):
+            for gb in range(g0[lb], g1[lb]):
+                st, _, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
+                if st != APART:
+                    apart = False
+                    break
+            if not apart:
+                break
+        out[i] = not apart
     return out
 
 
@@ -116,9 +166,11 @@ class PairDistanceGrid:
         for go in geom_model.geometryObjects:
             li = names.index(model.frames[go.parentFrame].name)
             self._geoms[li].append((go.geometry, go.placement))
+        self._polytopes()
         bj, self._bound_c, self._bound_r = spheres.link_bounds()
         supp = [set(int(k) for k in model.supports[int(j)]) - {0} for j in bj]
         self._joint = bj
+        self._joint_i = np.asarray(bj, dtype=np.int64)
         self._spheres = spheres
         self.pairs: list[tuple[str, str]] = []
         self._tables: list[dict[str, Any]] = []
@@ -248,6 +300,28 @@ class PairDistanceGrid:
             gap[g] = (d - ra - rb).min(axis=(0, 1))
         return gap
 
+    def _polytopes(self) -> None:
+        """Per link its geometries (``_g0[l] … _g1[l]``) with their placements and the
+        polytopes around them (:func:`~passo.collision.compiled_sphere_check.hull_vertices`),
+        for the GJK proofs that spare coal."""
+        order = [(li, g, M) for li, gs in self._geoms.items() for g, M in gs]
+        order.sort(key=lambda e: e[0])
+        L = len(self._geoms)
+        self._g0, self._g1 = np.zeros(L, dtype=np.int64), np.zeros(L, dtype=np.int64)
+        for k, (li, _, _) in enumerate(order):  # sorted by link: one range each
+            if self._g1[li] == 0:
+                self._g0[li] = k
+            self._g1[li] = k + 1
+        hulls = [hull_vertices(g) for _, g, _ in order]
+        m = max([1] + [len(h) for h in hulls if h is not None])
+        G = max(1, len(order))
+        self._hull_V, self._hull_n = np.zeros((G, m, 3)), np.zeros(G, dtype=np.int64)
+        self._gR, self._gp = np.tile(np.eye(3), (G, 1, 1)), np.zeros((G, 3))
+        for k, ((_, _, M), h) in enumerate(zip(order, hulls, strict=True)):
+            self._gR[k], self._gp[k] = M.rotation, M.translation
+            if h is not None:
+                self._hull_V[k, :len(h)], self._hull_n[k] = h, len(h)
+
     def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
         j = int(self._joint[li])
         return [(g, coal.Transform3s(R[j] @ M.rotation, R[j] @ M.translation + p[j]))
@@ -299,9 +373,13 @@ class PairDistanceGrid:
             self._offset[r] = start
             start += len(t["D"])
         self._D = np.concatenate([t["D"] for t in keep]) if keep else np.zeros(0)
-        if keep:  # compile (or load) the query once here, not in the first plan
+        if keep:  # compile (or load) the queries once here, not in the first plan
             _uncertified(np.zeros((1, self.model.nq)), self._iq, self._lo, self._h,
                          self._nmax, self._stride, self._offset, self._rho, self._D, 0.0)
+            none = np.zeros(0, dtype=np.int64)
+            R, p = self.fk.joint_placements(np.zeros((1, self.model.nq)))
+            _hulls_apart(none, none, self._pair, self._joint_i, self._g0, self._g1, self._gR,
+                         self._gp, self._hull_V, self._hull_n, none, R, p, 1.0)
 
     def check(self, X: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
@@ -319,6 +397,10 @@ class PairDistanceGrid:
         R, p = self.fk.joint_placements(X[rows])
         where = np.full(len(X), -1)
         where[rows] = np.arange(len(rows))
+        near = _hulls_apart(n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1,
+                            self._gR, self._gp, self._hull_V, self._hull_n, where, R, p,
+                            self.margin + HULL_TOL_PAD)
+        n_bad, t_bad = n_bad[near], t_bad[near]
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         req.security_margin = self.margin
         for n, t in zip(n_bad.tolist(), t_bad.tolist()):
