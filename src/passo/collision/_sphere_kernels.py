@@ -36,7 +36,7 @@ from typing import Any
 import numba as nb
 import numpy as np
 
-from passo.collision._gjk import APART, gjk_pair
+from passo.collision._gjk import AMBIGUOUS, APART, gjk_pair
 
 #: Kinds of joints in the compiled plan.
 REVOLUTE, CONTINUOUS, PRISMATIC, FREE, TRANSLATION, SPHERICAL, PLANAR = range(7)
@@ -441,7 +441,8 @@ def check_rows(Q: np.ndarray, row0: int,
                lj: np.ndarray, lbc: np.ndarray, lbr: np.ndarray, ls0: np.ndarray, ls1: np.ndarray,
                lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
                gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
-               gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, pa: np.ndarray, pb: np.ndarray,
+               gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, gbc: np.ndarray, gbr: np.ndarray,
+               pa: np.ndarray, pb: np.ndarray,
                pr2: np.ndarray, origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
                outside: float, slack: float, defer_world: bool, defer_pairs: bool,
                order: np.ndarray,
@@ -517,7 +518,7 @@ def check_rows(Q: np.ndarray, row0: int,
             ga, gb_ = lg0[pa[k]], lg0[pb[k]]
             _sat_lanes(RB, lj[pa[k]], gp[ga], gh[ga], lj[pb[k]], gp[gb_], gh[gb_], nb, VS[v])
         row, n_items = _test_block(b0, nb, order, L, RB, BC, OV, VS, vslot, R, p, X, stamp, jstamp, lj, lbr, ls0,
-                                   ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, gid, pa, pb,
+                                   ls1, lg0, lg1, sc, sr, gbox, gs0, gs1, gR, gp, gh, gid, gbc, gbr, pa, pb,
                                    pr2, origin, cell, shape, flat, outside, slack, defer_world,
                                    defer_pairs, status, flag, items_i, items_f, n_items,
                                    row_items, Rw, cw, every, hits)
@@ -532,7 +533,8 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                 jstamp: np.ndarray, lj: np.ndarray, lbr: np.ndarray, ls0: np.ndarray,
                 ls1: np.ndarray, lg0: np.ndarray, lg1: np.ndarray, sc: np.ndarray, sr: np.ndarray,
                 gbox: np.ndarray, gs0: np.ndarray, gs1: np.ndarray, gR: np.ndarray,
-                gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, pa: np.ndarray, pb: np.ndarray,
+                gp: np.ndarray, gh: np.ndarray, gid: np.ndarray, gbc: np.ndarray, gbr: np.ndarray,
+               pa: np.ndarray, pb: np.ndarray,
                 pr2: np.ndarray, origin: np.ndarray, cell: float, shape: np.ndarray, flat: np.ndarray,
                 outside: float, slack: float, defer_world: bool, defer_pairs: bool,
                 status: np.ndarray,
@@ -542,6 +544,7 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
     """The tests of one block's configurations (lanes ``0 … nb − 1``), each in ``order`` until
     its first flag; ``(next row, items)``. One call a block (a call passes ~50 arrays)."""
     cap = items_i.shape[0]
+    GB = np.empty((2, 3))
     for n in range(nb):
         row = b0 + n
         if n_items + row_items > cap:
@@ -609,6 +612,13 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                             own = 2
                             break
                         continue
+                    # the two geometries' bounding spheres (around their covering spheres)
+                    _place(R, p, ja, gbc[ga], GB, 0)
+                    _place(R, p, jb, gbc[gb_], GB, 1)
+                    lim = gbr[ga] + gbr[gb_]
+                    if ((GB[0, 0] - GB[1, 0]) ** 2 + (GB[0, 1] - GB[1, 1]) ** 2
+                            + (GB[0, 2] - GB[1, 2]) ** 2) >= lim * lim:
+                        continue
                     if gbox[ga] or gbox[gb_]:
                         gx, gs, jx, js, ls = (ga, gb_, ja, jb, b) if gbox[ga] else (gb_, ga, jb, ja, a)
                         _box_world(R, p, jx, gR[gx], gp[gx], Rw, cw)
@@ -634,7 +644,12 @@ def _test_block(b0: int, nb: int, order: np.ndarray, L: int, RB: np.ndarray, BC:
                                 for s in range(ls0[ls], ls1[ls]):
                                     _place(R, p, js, sc[s], X, s)
                                 stamp[ls] = row
+                        rb = gbr[gb_]
                         for s in range(gs0[ga], gs1[ga]):
+                            lim = sr[s] + rb  # sphere s against gb's bounding sphere first
+                            if ((X[s, 0] - GB[1, 0]) ** 2 + (X[s, 1] - GB[1, 1]) ** 2
+                                    + (X[s, 2] - GB[1, 2]) ** 2) >= lim * lim:
+                                continue
                             for u in range(gs0[gb_], gs1[gb_]):
                                 lim = sr[s] + sr[u]
                                 if ((X[s, 0] - X[u, 0]) ** 2 + (X[s, 1] - X[u, 1]) ** 2
@@ -774,7 +789,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 nV: np.ndarray, gR: np.ndarray, gp: np.ndarray, tol: float, Rs: np.ndarray,
                 ps: np.ndarray, keep: np.ndarray, lg0: np.ndarray, lg1: np.ndarray,
                 hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
-                cedge: float, clo: np.ndarray, chi: np.ndarray) -> int:
+                cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
+                warm_n: np.ndarray) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`passo.collision._gjk.gjk_pair`) on vertex sets ``V (G + 1, m, 3)`` (``nV[g]``
     vertices of geometry ``g`` in its own frame, 0 when it has none: a shape that is not a
@@ -784,7 +800,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     its polytope, so a slab wider than ``tol`` between the polytopes keeps the geometries more
     than ``tol`` apart: coal with that security margin would find them free. ``keep[k]`` is
     False for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
-    (``Rs[G]`` the identity). Returns the number kept."""
+    (``Rs[G]`` the identity); ``warm, warm_n``: the pairs' last simplices
+    (:func:`_pair_apart`). Returns the number kept."""
     W = np.empty((4, 3))
     T = np.empty((4, 3))
     IA = np.zeros(4, dtype=np.int64)
@@ -815,9 +832,36 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
             continue
         _pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
         _pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
-        st, _, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
-        if st == APART:
+        if _pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W, T):
             keep[k] = False
         else:
             kept += 1
     return kept
+
+
+@nb.njit(cache=True)
+def _pair_apart(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, ga: int,
+                gb: int, tol: float, hc: np.ndarray, hr: np.ndarray, warm: np.ndarray,
+                warm_n: np.ndarray, IA: np.ndarray, IB: np.ndarray, W: np.ndarray,
+                T: np.ndarray) -> bool:
+    """Placed geometries ``ga, gb`` proved more than ``tol`` apart: their bounding spheres
+    ``(hc, hr)`` first, then GJK warm-started from the pair's last simplex (``warm (G, G, 8)``
+    vertex indices, ``warm_n (G, G)`` their count; from scratch when that ends ambiguous)."""
+    e2 = 0.0
+    for r in range(3):
+        ca = Rs[ga, r, 0] * hc[ga, 0] + Rs[ga, r, 1] * hc[ga, 1] + Rs[ga, r, 2] * hc[ga, 2] + ps[ga, r]
+        cb = Rs[gb, r, 0] * hc[gb, 0] + Rs[gb, r, 1] * hc[gb, 1] + Rs[gb, r, 2] * hc[gb, 2] + ps[gb, r]
+        e2 += (ca - cb) ** 2
+    reach = hr[ga] + hr[gb] + tol
+    if e2 > reach * reach:
+        return True
+    ns = warm_n[ga, gb]
+    for t in range(ns):
+        IA[t], IB[t] = warm[ga, gb, t], warm[ga, gb, 4 + t]
+    st, ns1, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, ns, tol, W, T)
+    if st == AMBIGUOUS and ns > 0:
+        st, ns1, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
+    warm_n[ga, gb] = ns1
+    for t in range(ns1):
+        warm[ga, gb, t], warm[ga, gb, 4 + t] = IA[t], IB[t]
+    return st == APART

@@ -89,7 +89,7 @@ def hull_vertices(geom: Any) -> np.ndarray | None:
 
 
 #: Voxels per edge of a world chunk (the boxes GJK tests a link's polytope against).
-CHUNK_VOXELS = 4
+CHUNK_VOXELS = 8
 
 #: Chunk grid cells at most (the chunk edge doubles until the grid fits).
 CHUNK_GRID_MAX = 4_000_000
@@ -228,7 +228,7 @@ class CompiledSphereCheck:
             np.asarray(gs1, dtype=np.int64), np.asarray(gR, dtype=float).reshape(-1, 3, 3),
             np.asarray(gp, dtype=float).reshape(-1, 3), np.asarray(gh, dtype=float).reshape(-1, 3),
             np.array([np.array_equal(R, np.eye(3)) for R in gR], dtype=np.bool_),
-            pa, pb, (r[pa] + r[pb]) ** 2, *field,
+            *self._geometry_bounds(sm, idx, gs0, gs1, gbox, gp, gh, eps), pa, pb, (r[pa] + r[pb]) ** 2, *field,
             checker._octree is not None, bool(checker._refine_exact),
         )
         self.L = L
@@ -272,12 +272,32 @@ class CompiledSphereCheck:
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
         self._keep = np.ones(cap, dtype=np.bool_)
         self._chunks = world_chunks(checker)
+        self._warm = np.zeros((G + 1, G + 1, 8), dtype=np.int64)  # GJK's last simplex per pair
+        self._warm_n = np.zeros((G + 1, G + 1), dtype=np.int64)
         _hulls_apart(self._items_i, self._items_f, 0, self._hull_V, self._hull_n,
                      self._args[12], self._args[13], self._hull_tol, self._hull_R,
                      self._hull_p, self._keep, self._lg0, self._lg1, self._hull_c,
-                     self._hull_r, *self._chunks)  # compile (or load) it here
+                     self._hull_r, *self._chunks, self._warm, self._warm_n)  # compile it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
+
+    @staticmethod
+    def _geometry_bounds(sm: Any, idx: np.ndarray, gs0: list[int], gs1: list[int],
+                         gbox: list[bool], gp: list[np.ndarray], gh: list[np.ndarray],
+                         eps: float) -> tuple[np.ndarray, np.ndarray]:
+        """Per geometry a sphere (joint frame) around its covering spheres (a box: around
+        the box, grown like it): the kernel's first test of a geometry pair."""
+        c = np.zeros((len(gbox), 3))
+        r = np.zeros(len(gbox))
+        for g in range(len(gbox)):
+            sel = idx[gs0[g]:gs1[g]]
+            if gbox[g] or len(sel) == 0:
+                c[g], r[g] = gp[g], float(np.linalg.norm(gh[g])) + eps
+                continue
+            X, rad = sm.center_joint[sel], sm.radius[sel] + eps
+            c[g] = 0.5 * (np.min(X - rad[:, None], axis=0) + np.max(X + rad[:, None], axis=0))
+            r[g] = float(np.max(np.linalg.norm(X - c[g], axis=1) + rad)) + eps
+        return c, r
 
     # ------------------------------------------------------------------------------------
 
@@ -427,7 +447,7 @@ class CompiledSphereCheck:
         kept = _hulls_apart(self._items_i, self._items_f, n, self._hull_V, self._hull_n,
                             self._args[12], self._args[13], self._hull_tol, self._hull_R,
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
-                            self._hull_r, *self._chunks)
+                            self._hull_r, *self._chunks, self._warm, self._warm_n)
         status[items[:, 0]] = 0
         if kept == 0:
             return

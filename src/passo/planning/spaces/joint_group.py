@@ -55,6 +55,7 @@ class JointGroupSpace(StateSpace):
             )
         self.low, self.high = lo, hi
         self.dim = n
+        self._wraps = bool(self.continuous.any())  # else no wrapping at all (the common arm)
         k = max(2, int(np.ceil(np.log(n)))) if n > 2 else n
         self._proj = random_linear_projection(n, k) if n > 2 else None
 
@@ -66,7 +67,7 @@ class JointGroupSpace(StateSpace):
     def difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``b - a`` with continuous joints the short way round."""
         d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
-        return np.where(self.continuous, wrap_angle(d), d)
+        return np.where(self.continuous, wrap_angle(d), d) if self._wraps else d
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         d = self.difference(a, b)
@@ -75,7 +76,7 @@ class JointGroupSpace(StateSpace):
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: np.ndarray | float) -> np.ndarray:
         a = np.asarray(a, dtype=float)
         x = a + np.asarray(t, dtype=float)[..., None] * self.difference(a, b)
-        return np.where(self.continuous, wrap_angle(x), x)
+        return np.where(self.continuous, wrap_angle(x), x) if self._wraps else x
 
     def sample_uniform(self, rng: np.random.Generator, n: int) -> np.ndarray:
         return rng.uniform(self.low, self.high, size=(n, self.dim))
@@ -94,12 +95,14 @@ class JointGroupSpace(StateSpace):
 
     def enforce_bounds(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
+        if not self._wraps:
+            return np.clip(x, self.low, self.high)
         return np.where(self.continuous, wrap_angle(x), np.clip(x, self.low, self.high))
 
     def satisfies_bounds(self, x: np.ndarray, tol: float = 1e-9) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         ok = (x >= self.low - tol) & (x <= self.high + tol)
-        return np.all(ok | self.continuous, axis=-1)
+        return np.all(ok | self.continuous if self._wraps else ok, axis=-1)
 
     def project(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
