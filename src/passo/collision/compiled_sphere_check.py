@@ -247,11 +247,10 @@ class CompiledSphereCheck:
         #: pairs of two single unrotated boxes: candidates for the block-wide test
         self._box_pairs = np.flatnonzero(one_box[pa] & one_box[pb]).astype(np.int64)
         self._vpairs = np.zeros(0, dtype=np.int64)
-        self._vpairs_of: dict[bytes, np.ndarray] = {}  # tests → their vpairs (np.isin, cached)
         self._none = self._vpairs
         self._since = 0
         self._recent: list[np.ndarray] = []
-        self._one: tuple[Any, np.ndarray, np.ndarray] | None = None  # N = 1: (key, tests, order)
+        self._one: tuple[Any, np.ndarray] | None = None  # N = 1: (key, order)
         self._all_moving = np.ones(checker.model.njoints, dtype=bool)
         # polytopes around the geometries: pair items proved apart by GJK skip coal
         # (the last row of the vertex sets: the world chunk being tested, a box)
@@ -339,7 +338,6 @@ class CompiledSphereCheck:
             d = bc[:, c._pa[k]] - bc[:, c._pb[k]]
             rate = ((d * d).sum(axis=0) < c._pair_r2[k][:, None]).mean(axis=1)
             self._vpairs = k[rate >= VECTOR_RATE]
-            self._vpairs_of = {}
         hits = np.zeros((len(Q), T), dtype=np.bool_)
         status = np.zeros(len(Q), dtype=np.int64)
         _check_rows(np.ascontiguousarray(Q, dtype=float), 0, *self._plan, self._joints_all,
@@ -357,6 +355,7 @@ class CompiledSphereCheck:
             left &= ~hits[:, best]
         rest = self._order[~np.isin(self._order, picked)]
         self._order = np.concatenate([np.asarray(picked, dtype=np.int64), rest])
+        self._plans: dict[tuple[int, int, bytes], tuple[np.ndarray, ...]] = {}
 
     def _observe(self, Q: np.ndarray) -> None:
         """Keep a sample of the configurations seen (newest first) and re-learn the order on
@@ -391,9 +390,27 @@ class CompiledSphereCheck:
             if self._one is None or self._one[0] != key:
                 tests = np.concatenate([np.asarray(links, dtype=np.int64),
                                         self.L + np.asarray(pairs, dtype=np.int64)])
-                self._one = (key, tests, self._active(tests))
-            s, _ = self._evaluate_rows(Q, self._one[2], self._all_moving, self._one[1])
+                self._one = (key, self._active(tests))
+            s, _ = self._evaluate_rows(Q, self._one[1], self._joints_all, self._none)
             return s > 0, s == 2
+        plan = self._plan_of(links, pairs, joint_moves)
+        still_order, moving_order, joints, _, moving_v = plan
+        if len(still_order):
+            s, _ = self._evaluate_rows(Q[:1], still_order, joints, self._none)
+            if s[0]:
+                return np.ones(N, dtype=bool), np.full(N, s[0] == 2)
+        s, _ = self._evaluate_rows(Q, moving_order, joints, moving_v)
+        return s > 0, s == 2
+
+    def _plan_of(self, links: np.ndarray, pairs: np.ndarray,
+                 joint_moves: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The tests of a batch split by whether their links move within it (each in the
+        learnt order), the joints that vary, and the box pairs tested block-wide: cached per
+        (links, pairs, moving joints) until the order is learnt again."""
+        key = (id(links), id(pairs), joint_moves.tobytes())
+        got = self._plans.get(key)
+        if got is not None:
+            return got
         c = self.checker
         tests_l = np.asarray(links, dtype=np.int64)
         tests_p = np.asarray(pairs, dtype=np.int64)
@@ -402,31 +419,25 @@ class CompiledSphereCheck:
         jmov = (self._supports & joint_moves).any(axis=1)
         moving = np.concatenate([tests_l[link_moves], self.L + tests_p[pair_moves]])
         still = np.concatenate([tests_l[~link_moves], self.L + tests_p[~pair_moves]])
-        if len(still):
-            s, _ = self._evaluate_rows(Q[:1], self._active(still), jmov, still)
-            if s[0]:
-                return np.ones(N, dtype=bool), np.full(N, s[0] == 2)
-        s, _ = self._evaluate_rows(Q, self._active(moving), jmov, moving)
-        return s > 0, s == 2
+        vp = self._vpairs
+        got = (self._active(still), self._active(moving), self._joints_all[jmov[1:]],
+               vp[np.isin(self.L + vp, still)], vp[np.isin(self.L + vp, moving)])
+        if len(self._plans) > 1024:
+            self._plans = {}
+        self._plans[key] = got
+        return got
 
-    def _evaluate_rows(self, Q: np.ndarray, order: np.ndarray, jmov: np.ndarray,
-                       tests: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _evaluate_rows(self, Q: np.ndarray, order: np.ndarray, moving: np.ndarray,
+                       vpairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per row 0 free, 1 flagged by spheres, 2 by own shapes (deferred items settled);
-        ``jmov``: the joints whose placement varies within ``Q``; ``tests``: those run."""
-        vpairs = self._none
-        if len(Q) > 1 and len(self._vpairs):
-            key = tests.tobytes()
-            got = self._vpairs_of.get(key)
-            if got is None:
-                if len(self._vpairs_of) > 1024:
-                    self._vpairs_of = {}
-                got = self._vpairs_of[key] = self._vpairs[np.isin(self.L + self._vpairs, tests)]
-            vpairs = got
+        ``order``: the tests run; ``moving``: the joints whose placement varies within ``Q``;
+        ``vpairs``: the box pairs among the tests settled block-wide (none for one row)."""
         N = len(Q)
         status = np.zeros(N, dtype=np.int64)
         flag = np.full(N, -1, dtype=np.int64)
         Qt = np.ascontiguousarray(Q, dtype=float)
-        moving = self._joints_all[jmov[1:]]
+        if N == 1:
+            vpairs = self._none
         row = 0
         while row < N:
             row, n = _check_rows(Qt, row, *self._plan, self._joints_all, moving, *self._args,
