@@ -724,7 +724,7 @@ def sat_lanes_py(RB: np.ndarray, ja: int, gpa: np.ndarray, ha: np.ndarray, jb: i
 
 
 @nb.njit(cache=True, inline="always")
-def _pose_geometry(items_f: np.ndarray, k: int, o: int, g: int, gR: np.ndarray, gp: np.ndarray,
+def pose_geometry(items_f: np.ndarray, k: int, o: int, g: int, gR: np.ndarray, gp: np.ndarray,
                    Rs: np.ndarray, ps: np.ndarray) -> None:
     """``Rs[g], ps[g]``: geometry ``g`` placed by the joint placement at ``items_f[k, o:]``."""
     for r in range(3):
@@ -748,7 +748,7 @@ def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndar
     grid ``cgrid`` of edge ``cedge`` from ``corigin``): GJK against each chunk box its
     bounding sphere ``(hc[g], hr[g])`` comes within ``tol`` of. The world slot is row ``G − 1``
     of ``V`` (a box's 8 corners about its centre)."""
-    _pose_geometry(items_f, k, 0, g, gR, gp, Rs, ps)
+    pose_geometry(items_f, k, 0, g, gR, gp, Rs, ps)
     w = V.shape[0] - 1
     c = np.empty(3)
     for r in range(3):
@@ -790,7 +790,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 ps: np.ndarray, keep: np.ndarray, lg0: np.ndarray, lg1: np.ndarray,
                 hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
                 cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
-                warm_n: np.ndarray) -> int:
+                warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
+                oorigin: np.ndarray, ocell: float) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`passo.collision._gjk.gjk_pair`) on vertex sets ``V (G + 1, m, 3)`` (``nV[g]``
     vertices of geometry ``g`` in its own frame, 0 when it has none: a shape that is not a
@@ -799,17 +800,23 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     (:func:`_world_apart`; an empty ``cgrid`` keeps every world item). A geometry lies inside
     its polytope, so a slab wider than ``tol`` between the polytopes keeps the geometries more
     than ``tol`` apart: coal with that security margin would find them free. ``keep[k]`` is
-    False for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
+    0 for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
     (``Rs[G]`` the identity); ``warm, warm_n``: the pairs' last simplices
-    (:func:`_pair_apart`). Returns the number kept."""
+    (:func:`pair_apart`). A world item not proved apart is proved colliding when a surface
+    point lies in an occupied voxel (:func:`_in_voxel`): ``keep[k]`` is then 2 and the row's
+    later items 0. Returns the number kept (``keep`` 1: for coal)."""
     W = np.empty((4, 3))
     T = np.empty((4, 3))
     IA = np.zeros(4, dtype=np.int64)
     IB = np.zeros(4, dtype=np.int64)
     kept = 0
+    dead = -1  # a row found colliding: its other items are not asked
     for k in range(n):
         ga, gb = items_i[k, 2], items_i[k, 3]
-        keep[k] = True
+        keep[k] = 1
+        if items_i[k, 0] == dead:
+            keep[k] = 0
+            continue
         if ga < 0:
             if cgrid.size == 0:
                 kept += 1
@@ -823,24 +830,58 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                     apart = False
                     break
             if apart:
-                keep[k] = False
+                keep[k] = 0
+            elif _in_voxel(items_f, k, lg0[t], lg1[t], gR, gp, Rs, ps, VC, nVC, occ, oorigin,
+                           ocell):
+                keep[k] = 2
+                dead = items_i[k, 0]
             else:
                 kept += 1
             continue
         if nV[ga] == 0 or nV[gb] == 0:
             kept += 1
             continue
-        _pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
-        _pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
-        if _pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W, T):
-            keep[k] = False
+        pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
+        pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
+        if pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W, T):
+            keep[k] = 0
         else:
             kept += 1
     return kept
 
 
 @nb.njit(cache=True)
-def _pair_apart(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, ga: int,
+def _in_voxel(items_f: np.ndarray, k: int, g0: int, g1: int, gR: np.ndarray, gp: np.ndarray,
+              Rs: np.ndarray, ps: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
+              oorigin: np.ndarray, ocell: float) -> bool:
+    """A point of the surface of one of geometries ``g0 … g1 − 1`` (``VC[g, :nVC[g]]``: mesh
+    vertices that belong to a triangle, a box's corners) lies in an occupied voxel (the grid
+    ``occ`` of cells ``ocell`` from ``oorigin``): then a triangle or face of the geometry
+    meets that voxel's box, which coal's test of the geometry against the octree finds."""
+    if occ.size == 0:
+        return False
+    for g in range(g0, g1):
+        if nVC[g] == 0:
+            continue
+        pose_geometry(items_f, k, 0, g, gR, gp, Rs, ps)
+        for v in range(nVC[g]):
+            inside = True
+            idx = np.empty(3, dtype=np.int64)
+            for r in range(3):
+                x = (Rs[g, r, 0] * VC[g, v, 0] + Rs[g, r, 1] * VC[g, v, 1]
+                     + Rs[g, r, 2] * VC[g, v, 2] + ps[g, r])
+                f = np.floor((x - oorigin[r]) / ocell)
+                if f < 0 or f >= occ.shape[r]:
+                    inside = False
+                    break
+                idx[r] = int(f)
+            if inside and occ[idx[0], idx[1], idx[2]]:
+                return True
+    return False
+
+
+@nb.njit(cache=True)
+def pair_apart(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, ga: int,
                 gb: int, tol: float, hc: np.ndarray, hr: np.ndarray, warm: np.ndarray,
                 warm_n: np.ndarray, IA: np.ndarray, IB: np.ndarray, W: np.ndarray,
                 T: np.ndarray) -> bool:

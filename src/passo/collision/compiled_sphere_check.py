@@ -134,6 +134,61 @@ def world_chunks(checker: Any) -> tuple[np.ndarray, np.ndarray, float, np.ndarra
     return grid.reshape(tuple(dims)), origin, edge, clo, chi
 
 
+def surface_points(geom: Any) -> np.ndarray | None:
+    """Points ``(m, 3)`` on the surface coal tests of ``geom`` (a mesh's hull vertices that
+    belong to a triangle, a box's corners, a convex's points), or ``None``."""
+    ssr = getattr(geom, "getSweptSphereRadius", None)
+    if ssr is not None and float(ssr()) > 0.0:
+        return None
+    if isinstance(geom, (coal.Box, coal.Convex)):
+        return hull_vertices(geom)
+    if not (callable(getattr(geom, "vertices", None)) and getattr(geom, "num_tris", 0) > 0):
+        return None
+    from scipy.spatial import ConvexHull, QhullError
+
+    v = np.asarray(geom.vertices(), dtype=float)
+    used = np.unique([geom.tri_indices(i)[k] for i in range(geom.num_tris) for k in range(3)])
+    try:
+        on_hull = ConvexHull(v).vertices
+    except (QhullError, ValueError):
+        on_hull = np.arange(len(v))
+    return np.ascontiguousarray(v[np.intersect1d(on_hull, used)])
+
+
+#: Occupancy grid cells at most (for the voxel test of world contacts; else none).
+OCCUPANCY_MAX = 16_000_000
+
+
+def world_occupancy(checker: Any) -> tuple[np.ndarray, np.ndarray, float]:
+    """The occupied leaf boxes of the checker's ``coal.OcTree`` (those coal counts as
+    occupied) within its distance field's box, rasterized at the octree's resolution:
+    ``(occ, origin, cell)``; an empty grid without octree or when it would be too large."""
+    none = (np.zeros((0, 0, 0), dtype=np.bool_), np.zeros(3), 1.0)
+    octree, field = checker._octree, checker.field
+    if octree is None or field is None:
+        return none
+    b = np.asarray(octree.toBoxes(), dtype=float).reshape(-1, 6)
+    b = b[b[:, 4] >= b[:, 5]]
+    r = float(octree.getResolution())
+    lo_f = np.asarray(field.origin, dtype=float)
+    hi_f = lo_f + np.asarray(field.shape, dtype=float) * float(field.cell)
+    lo, hi = b[:, :3] - 0.5 * b[:, 3:4], b[:, :3] + 0.5 * b[:, 3:4]
+    keep = np.all((hi >= lo_f) & (lo <= hi_f), axis=1)
+    lo, hi = lo[keep], hi[keep]
+    if len(lo) == 0:
+        return none
+    origin = lo.min(axis=0)
+    dims = np.ceil((hi.max(axis=0) - origin) / r - 1e-9).astype(np.int64)
+    if int(np.prod(dims)) > OCCUPANCY_MAX:
+        return none
+    occ = np.zeros(tuple(dims), dtype=np.bool_)
+    i0 = np.rint((lo - origin) / r).astype(np.int64)
+    i1 = np.rint((hi - origin) / r).astype(np.int64)
+    for a, z in zip(i0.tolist(), i1.tolist(), strict=True):
+        occ[a[0]:z[0], a[1]:z[1], a[2]:z[2]] = True
+    return occ, origin, r
+
+
 def kinematic_plan(model: Any) -> tuple[np.ndarray, ...] | None:
     """The kernel's joint plan of a pinocchio model, ``None`` when a joint kind is not handled."""
     nj = model.njoints
@@ -269,14 +324,27 @@ class CompiledSphereCheck:
         self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
         self._hull_p = np.zeros((G + 1, 3))
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
-        self._keep = np.ones(cap, dtype=np.bool_)
+        self._keep = np.ones(cap, dtype=np.int8)
         self._chunks = world_chunks(checker)
+        # surface points of the geometries tested against the world (with an octree)
+        surf: list[np.ndarray | None] = [None] * G
+        if checker._octree is not None:
+            for li in np.flatnonzero(checker._world_link).tolist():
+                for g in range(int(lg0[li]), int(lg1[li])):
+                    surf[g] = surface_points(self._coal_geoms[g][0])
+        self._surf_V = np.zeros((G + 1, max([1] + [len(v) for v in surf if v is not None]), 3))
+        self._surf_n = np.zeros(G + 1, dtype=np.int64)
+        for g, v in enumerate(surf):
+            if v is not None:
+                self._surf_V[g, :len(v)], self._surf_n[g] = v, len(v)
+        self._occupancy = world_occupancy(checker)
         self._warm = np.zeros((G + 1, G + 1, 8), dtype=np.int64)  # GJK's last simplex per pair
         self._warm_n = np.zeros((G + 1, G + 1), dtype=np.int64)
         _hulls_apart(self._items_i, self._items_f, 0, self._hull_V, self._hull_n,
                      self._args[12], self._args[13], self._hull_tol, self._hull_R,
                      self._hull_p, self._keep, self._lg0, self._lg1, self._hull_c,
-                     self._hull_r, *self._chunks, self._warm, self._warm_n)  # compile it here
+                     self._hull_r, *self._chunks, self._warm, self._warm_n,
+                            self._surf_V, self._surf_n, *self._occupancy)  # compile it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -454,19 +522,24 @@ class CompiledSphereCheck:
         items, F = self._items_i[:n], self._items_f[:n]
         keep = self._keep
         if len(keep) < n:
-            keep = self._keep = np.ones(len(self._items_i), dtype=np.bool_)
+            keep = self._keep = np.ones(len(self._items_i), dtype=np.int8)
         kept = _hulls_apart(self._items_i, self._items_f, n, self._hull_V, self._hull_n,
                             self._args[12], self._args[13], self._hull_tol, self._hull_R,
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
-                            self._hull_r, *self._chunks, self._warm, self._warm_n)
+                            self._hull_r, *self._chunks, self._warm, self._warm_n,
+                            self._surf_V, self._surf_n, *self._occupancy)
         status[items[:, 0]] = 0
+        sure = np.flatnonzero(keep[:n] == 2)  # a surface point in an occupied voxel
+        status[items[sure, 0]] = 2
+        flag[items[sure, 0]] = items[sure, 1]
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res
         last = -1
-        for i in np.flatnonzero(keep[:n]).tolist():
+        done = set(items[sure, 0].tolist())
+        for i in np.flatnonzero(keep[:n] == 1).tolist():
             row = int(items[i, 0])
-            if row == last:  # the row already collides
+            if row == last or row in done:  # the row already collides
                 continue
             if self._collides(items[i], F[i], req, res):
                 last = row

@@ -42,8 +42,8 @@ import numba as nb
 import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
-from passo.collision._gjk import APART, gjk_pair
-from passo.collision.compiled_sphere_check import HULL_TOL_PAD, hull_vertices
+from passo.collision._sphere_kernels import fk_block, pair_apart, pose_geometry
+from passo.collision.compiled_sphere_check import HULL_TOL_PAD, hull_vertices, kinematic_plan
 from passo.planning.pair_grid_cache import certificate_key, load_tables, save_tables
 
 #: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
@@ -71,45 +71,59 @@ def _uncertified(X: np.ndarray, iq: np.ndarray, lo: np.ndarray, h: np.ndarray,
 
 
 @nb.njit(cache=True)
-def _hulls_apart(n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray, joint: np.ndarray,
-                 g0: np.ndarray, g1: np.ndarray, gR: np.ndarray, gp: np.ndarray,
-                 V: np.ndarray, nV: np.ndarray, where: np.ndarray, R: np.ndarray,
-                 p: np.ndarray, tol: float) -> np.ndarray:
+def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray,
+           joint: np.ndarray, g0: np.ndarray, g1: np.ndarray, gR: np.ndarray, gp: np.ndarray,
+           V: np.ndarray, nV: np.ndarray, hc: np.ndarray, hr: np.ndarray, warm: np.ndarray,
+           warm_n: np.ndarray, tol: float, parent: np.ndarray, kind: np.ndarray,
+           axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray,
+           Mp: np.ndarray, ident: np.ndarray, P: np.ndarray) -> np.ndarray:
     """``(len(n_bad),)`` True where state ``n_bad[i]``'s tabulated pair ``t_bad[i]`` may be
-    within ``tol``: False only when GJK proves every geometry of one link more than ``tol``
-    from every geometry of the other, on polytopes containing them (``V, nV``: a mesh's hull,
-    a box's corners; ``nV = 0``: no polytope, never proved). ``R, p``: joint placements
-    ``(nj, 3, 3, m), (nj, 3, m)`` of the rows ``where[n]``."""
-    G = V.shape[0]
-    Rs = np.zeros((G, 3, 3))
-    ps = np.zeros((G, 3))
-    W = np.empty((4, 3))
-    T = np.empty((4, 3))
-    IA = np.zeros(4, dtype=np.int64)
-    IB = np.zeros(4, dtype=np.int64)
+    within ``tol``: False only when GJK (:func:`passo.collision._sphere_kernels.pair_apart`)
+    proves every geometry of one link more than ``tol`` from every geometry of the other, on
+    polytopes containing them (``V, nV``: a mesh's hull, a box's corners; ``nV = 0``: no
+    polytope, never proved). The joint placements of the rows asked (the compiled kinematics
+    of :mod:`passo.collision._sphere_kernels`, one row at a time) are left in ``P (N, nj,
+    12)`` for coal."""
+    nj, G = parent.shape[0], V.shape[0]
+    Rs, ps = np.zeros((G, 3, 3)), np.zeros((G, 3))
+    W, T = np.empty((4, 3)), np.empty((4, 3))
+    IA, IB = np.zeros(4, dtype=np.int64), np.zeros(4, dtype=np.int64)
+    RB = np.zeros((nj, 12, 1))
+    RB[0, 0, 0] = RB[0, 4, 0] = RB[0, 8, 0] = 1.0
+    Qt = np.empty((X.shape[1], 1))
+    TT, cs, R0, M = np.empty((9, 1)), np.empty((2, 1)), np.empty((3, 3)), np.empty((3, 3))
+    R1, p1 = np.zeros((nj, 3, 3)), np.zeros((nj, 3))
+    joints = np.arange(1, nj)
+    F = np.empty((1, 24))
     out = np.ones(n_bad.shape[0], dtype=np.bool_)
+    last = -1
     for i in range(n_bad.shape[0]):
-        k = where[n_bad[i]]
+        n = n_bad[i]
+        if n != last:
+            for k in range(X.shape[1]):
+                Qt[k, 0] = X[n, k]
+            fk_block(Qt, 0, 1, joints, parent, kind, axis, aligned, iq, MR, Mp, ident, RB, TT,
+                     cs, R0, M, R1, p1)
+            for j in range(nj):
+                for e in range(12):
+                    P[n, j, e] = RB[j, e, 0]
+            last = n
         la, lb = pair[t_bad[i], 0], pair[t_bad[i], 1]
         ok = True
         for li in (la, lb):
-            j = joint[li]
+            for e in range(12):
+                F[0, e] = P[n, joint[li], e]
             for g in range(g0[li], g1[li]):
                 if nV[g] == 0:
                     ok = False
-                for r in range(3):
-                    for c in range(3):
-                        Rs[g, r, c] = (R[j, r, 0, k] * gR[g, 0, c] + R[j, r, 1, k] * gR[g, 1, c]
-                                       + R[j, r, 2, k] * gR[g, 2, c])
-                    ps[g, r] = (p[j, r, k] + R[j, r, 0, k] * gp[g, 0] + R[j, r, 1, k] * gp[g, 1]
-                                + R[j, r, 2, k] * gp[g, 2])
+                pose_geometry(F, 0, 0, g, gR, gp, Rs, ps)
         if not ok:
             continue
         apart = True
         for ga in range(g0[la], g1[la]):
             for gb in range(g0[lb], g1[lb]):
-                st, _, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
-                if st != APART:
+                if not pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB,
+                                  W, T):
                     apart = False
                     break
             if not apart:
@@ -317,10 +331,16 @@ class PairDistanceGrid:
         G = max(1, len(order))
         self._hull_V, self._hull_n = np.zeros((G, m, 3)), np.zeros(G, dtype=np.int64)
         self._gR, self._gp = np.tile(np.eye(3), (G, 1, 1)), np.zeros((G, 3))
+        self._hull_c, self._hull_r = np.zeros((G, 3)), np.zeros(G)
         for k, ((_, _, M), h) in enumerate(zip(order, hulls, strict=True)):
             self._gR[k], self._gp[k] = M.rotation, M.translation
             if h is not None:
                 self._hull_V[k, :len(h)], self._hull_n[k] = h, len(h)
+                self._hull_c[k] = 0.5 * (h.min(axis=0) + h.max(axis=0))
+                self._hull_r[k] = float(np.max(np.linalg.norm(h - self._hull_c[k], axis=1)))
+        self._warm = np.zeros((G, G, 8), dtype=np.int64)  # GJK's last simplex per pair
+        self._warm_n = np.zeros((G, G), dtype=np.int64)
+        self._kplan = kinematic_plan(self.model)
 
     def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
         j = int(self._joint[li])
@@ -376,10 +396,12 @@ class PairDistanceGrid:
         if keep:  # compile (or load) the queries once here, not in the first plan
             _uncertified(np.zeros((1, self.model.nq)), self._iq, self._lo, self._h,
                          self._nmax, self._stride, self._offset, self._rho, self._D, 0.0)
-            none = np.zeros(0, dtype=np.int64)
-            R, p = self.fk.joint_placements(np.zeros((1, self.model.nq)))
-            _hulls_apart(none, none, self._pair, self._joint_i, self._g0, self._g1, self._gR,
-                         self._gp, self._hull_V, self._hull_n, none, R, p, 1.0)
+            if self._kplan is not None:
+                none = np.zeros(0, dtype=np.int64)
+                _prove(np.zeros((1, self.model.nq)), none, none, self._pair, self._joint_i,
+                       self._g0, self._g1, self._gR, self._gp, self._hull_V, self._hull_n,
+                       self._hull_c, self._hull_r, self._warm, self._warm_n, 1.0, *self._kplan,
+                       np.zeros((1, self.model.njoints, 12)))
 
     def check(self, X: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
@@ -393,21 +415,23 @@ class PairDistanceGrid:
         n_bad, t_bad = np.nonzero(bad)
         if len(n_bad) == 0:
             return hit
-        rows = np.unique(n_bad)
-        R, p = self.fk.joint_placements(X[rows])
-        where = np.full(len(X), -1)
-        where[rows] = np.arange(len(rows))
-        near = _hulls_apart(n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1,
-                            self._gR, self._gp, self._hull_V, self._hull_n, where, R, p,
-                            self.margin + HULL_TOL_PAD)
+        nj = self.model.njoints
+        P = np.empty((len(X), nj, 12))
+        if self._kplan is None:  # a joint kind the compiled kinematics lacks: coal for all
+            R, p = self.fk.joint_placements(X)
+            P[:, :, :9] = R.transpose(3, 0, 1, 2).reshape(len(X), nj, 9)
+            P[:, :, 9:] = p.transpose(2, 0, 1)
+        near = np.ones(len(n_bad), dtype=bool) if self._kplan is None else _prove(X, n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1, self._gR,
+                      self._gp, self._hull_V, self._hull_n, self._hull_c, self._hull_r,
+                      self._warm, self._warm_n, self.margin + HULL_TOL_PAD, *self._kplan, P)
         n_bad, t_bad = n_bad[near], t_bad[near]
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         req.security_margin = self.margin
         for n, t in zip(n_bad.tolist(), t_bad.tolist()):
             if hit[n]:
                 continue
-            k = where[n]
             a, b = self._pair[t]
             self.coal_calls += 1
-            hit[n] = self._collide(int(a), int(b), R[..., k], p[..., k], req, res)
+            hit[n] = self._collide(int(a), int(b), P[n, :, :9].reshape(nj, 3, 3), P[n, :, 9:],
+                                   req, res)
         return hit
