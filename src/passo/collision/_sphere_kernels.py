@@ -761,6 +761,18 @@ def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndar
         i1[r] = min(cgrid.shape[r] - 1, int(np.floor((c[r] + reach - corigin[r]) / cedge)))
         if i1[r] < i0[r]:
             return True  # no chunk near: the whole world is farther
+    # the polytope's box in the world frame (one pass over its vertices): a chunk box more
+    # than tol from it along an axis is more than tol from the polytope
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for v in range(nV[g]):
+        for r in range(3):
+            x = Rs[g, r, 0] * V[g, v, 0] + Rs[g, r, 1] * V[g, v, 1] + Rs[g, r, 2] * V[g, v, 2]
+            lo[r] = min(lo[r], x)
+            hi[r] = max(hi[r], x)
+    for r in range(3):
+        lo[r] += ps[g, r] - tol
+        hi[r] += ps[g, r] + tol
     for ix in range(i0[0], i1[0] + 1):
         for iy in range(i0[1], i1[1] + 1):
             for iz in range(i0[2], i1[2] + 1):
@@ -772,6 +784,9 @@ def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndar
                     d = max(clo[q, r] - c[r], 0.0, c[r] - chi[q, r])
                     e2 += d * d
                 if e2 > reach * reach:
+                    continue
+                if (clo[q, 0] > hi[0] or chi[q, 0] < lo[0] or clo[q, 1] > hi[1]
+                        or chi[q, 1] < lo[1] or clo[q, 2] > hi[2] or chi[q, 2] < lo[2]):
                     continue
                 for r in range(3):
                     ps[w, r] = 0.5 * (clo[q, r] + chi[q, r])
@@ -791,7 +806,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
                 cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
                 warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
-                oorigin: np.ndarray, ocell: float) -> int:
+                oorigin: np.ndarray, ocell: float, status: np.ndarray,
+                flag: np.ndarray) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`passo.collision._gjk.gjk_pair`) on vertex sets ``V (G + 1, m, 3)`` (``nV[g]``
     vertices of geometry ``g`` in its own frame, 0 when it has none: a shape that is not a
@@ -803,17 +819,23 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     0 for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
     (``Rs[G]`` the identity); ``warm, warm_n``: the pairs' last simplices
     (:func:`pair_apart`). A world item not proved apart is proved colliding when a surface
-    point lies in an occupied voxel (:func:`_in_voxel`): ``keep[k]`` is then 2 and the row's
-    later items 0. Returns the number kept (``keep`` 1: for coal)."""
+    point lies in an occupied voxel (:func:`_in_voxel`): the row's ``status`` is then 2 (its
+    ``flag`` the item's test) and its other items are not for coal; the ``status`` of the other
+    rows with items is 0 until coal finds one. Returns the number of items for coal
+    (``keep[k]`` 1; 0 for the others)."""
     W = np.empty((4, 3))
     T = np.empty((4, 3))
     IA = np.zeros(4, dtype=np.int64)
     IB = np.zeros(4, dtype=np.int64)
     kept = 0
     dead = -1  # a row found colliding: its other items are not asked
+    last = -1
     for k in range(n):
         ga, gb = items_i[k, 2], items_i[k, 3]
         keep[k] = 1
+        if items_i[k, 0] != last:
+            last = items_i[k, 0]
+            status[last] = 0
         if items_i[k, 0] == dead:
             keep[k] = 0
             continue
@@ -833,8 +855,10 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 keep[k] = 0
             elif _in_voxel(items_f, k, lg0[t], lg1[t], gR, gp, Rs, ps, VC, nVC, occ, oorigin,
                            ocell):
-                keep[k] = 2
+                keep[k] = 0
                 dead = items_i[k, 0]
+                status[dead] = 2
+                flag[dead] = items_i[k, 1]
             else:
                 kept += 1
             continue

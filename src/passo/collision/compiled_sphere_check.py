@@ -343,8 +343,9 @@ class CompiledSphereCheck:
         _hulls_apart(self._items_i, self._items_f, 0, self._hull_V, self._hull_n,
                      self._args[12], self._args[13], self._hull_tol, self._hull_R,
                      self._hull_p, self._keep, self._lg0, self._lg1, self._hull_c,
-                     self._hull_r, *self._chunks, self._warm, self._warm_n,
-                            self._surf_V, self._surf_n, *self._occupancy)  # compile it here
+                     self._hull_r, *self._chunks, self._warm, self._warm_n, self._surf_V,
+                     self._surf_n, *self._occupancy, np.zeros(1, dtype=np.int64),
+                     np.zeros(1, dtype=np.int64))  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -527,22 +528,15 @@ class CompiledSphereCheck:
                             self._args[12], self._args[13], self._hull_tol, self._hull_R,
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
                             self._hull_r, *self._chunks, self._warm, self._warm_n,
-                            self._surf_V, self._surf_n, *self._occupancy)
-        status[items[:, 0]] = 0
-        sure = np.flatnonzero(keep[:n] == 2)  # a surface point in an occupied voxel
-        status[items[sure, 0]] = 2
-        flag[items[sure, 0]] = items[sure, 1]
+                            self._surf_V, self._surf_n, *self._occupancy, status, flag)
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res
-        last = -1
-        done = set(items[sure, 0].tolist())
-        for i in np.flatnonzero(keep[:n] == 1).tolist():
+        for i in np.flatnonzero(keep[:n]).tolist():
             row = int(items[i, 0])
-            if row == last or row in done:  # the row already collides
+            if status[row] == 2:  # the row already collides
                 continue
             if self._collides(items[i], F[i], req, res):
-                last = row
                 status[row] = 2
                 flag[row] = items[i, 1]
 

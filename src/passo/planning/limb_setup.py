@@ -336,15 +336,15 @@ class LimbSetup:
         which the exact check settles; two geometries found within the margin of each other (coal on
         the pair, or two boxes) already fail the margin."""
         x = np.atleast_2d(np.asarray(states, dtype=float))
-        q = self.to_q(x)
-        if len(q) < self.sphere_min_batch:
+        if len(x) < self.sphere_min_batch:
+            q = self.to_q(x)
             return np.fromiter((self.exact_margin.is_free(c) for c in q), dtype=bool, count=len(q))
         maybe, touching = self.check_batch_touching(x)
         free = ~maybe
         if self.margin >= self.spheres.touch_distance:  # touching fails the margin
             maybe &= ~touching
-        for i in np.flatnonzero(maybe):
-            free[i] = self.exact_margin.is_free(q[i])
+        for i in np.flatnonzero(maybe).tolist():
+            free[i] = self.exact_margin.is_free(self.to_q(x[i])[0])
         if len(self.known_free) > KNOWN_FREE_MAX:
             self.known_free.clear()
         self.known_free.update(r.tobytes() for r in x[free])
