@@ -4,16 +4,47 @@ States are projected (the space's default projection) and binned into cells of
 ``projection_cell_sizes()``. A cell is *interior* when all its ``2k`` axis neighbours exist,
 *exterior* otherwise. A cell's importance is OMPL's
 ``score / ((neighbours + 1) · coverage · selections)``; a new cell starts with score
-``(1 + ln iteration) / (1 + distance to goal)``.
+``(1 + ln iteration) / (1 + distance to goal)``. The choice of a cell runs every iteration
+and is compiled with numba (:func:`_select_cell`: one pass instead of a dozen numpy calls).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numba as nb
 import numpy as np
 
 from passo.planning.spaces.base import StateSpace
+
+
+@nb.njit(cache=True)
+def _select_cell(score: np.ndarray, coverage: np.ndarray, selections: np.ndarray,
+                 neighbors: np.ndarray, n: int, full: int, u: float, border: float) -> int:
+    """:meth:`ProjectionGrid.select_cell`'s choice in one pass over the cells (compiled: the
+    grid planners call it every iteration, where a dozen numpy calls on small arrays cost
+    more than the choice): the first cell of highest importance among the exterior cells
+    (fewer than ``full`` neighbours) when ``u < max(border, exterior share)``, else among the
+    interior ones (either pool when the other is empty); cells without coverage never."""
+    best_e, best_i = -1, -1
+    imp_e, imp_i = -np.inf, -np.inf
+    n_e, n_i = 0, 0
+    for c in range(n):
+        if coverage[c] <= 0:
+            continue
+        imp = score[c] / ((neighbors[c] + 1.0) * max(coverage[c], 1e-12) * selections[c])
+        if neighbors[c] >= full:
+            n_i += 1
+            if imp > imp_i:
+                imp_i, best_i = imp, c
+        else:
+            n_e += 1
+            if imp > imp_e:
+                imp_e, best_e = imp, c
+    use_ext = u < max(border, n_e / max(1, n_e + n_i))
+    if (use_ext and n_e > 0) or n_i == 0:
+        return best_e if best_e >= 0 else 0
+    return best_i
 
 
 class ProjectionGrid:
@@ -32,6 +63,7 @@ class ProjectionGrid:
         self.selections = np.ones(cap)
         self.neighbors = np.zeros(cap)
         self.iteration = 1
+        _select_cell(self.score, self.coverage, self.selections, self.neighbors, 0, 2, 0.0, 0.0)
 
     def __len__(self) -> int:
         return len(self.coords)
@@ -93,14 +125,8 @@ class ProjectionGrid:
         """The most important exterior cell with probability ``max(border, exterior share)``,
         else the most important interior one; counts the selection."""
         n = len(self.coords)
-        imp = self.importance()
-        interior = self.neighbors[:n] >= 2 * self.k
-        ext = ~interior & np.isfinite(imp)
-        inn = interior & np.isfinite(imp)
-        frac_ext = ext.sum() / max(1, ext.sum() + inn.sum())
-        use_ext = rng.random() < max(border_fraction, frac_ext)
-        pool = ext if (use_ext and ext.any()) or not inn.any() else inn
-        cid = int(np.argmax(np.where(pool, imp, -np.inf)))
+        cid = int(_select_cell(self.score, self.coverage, self.selections, self.neighbors, n,
+                               2 * self.k, rng.random(), border_fraction))
         if self.score[cid] < 1e-300:
             self.score[:n] *= 1e100
         self.selections[cid] += 1.0
