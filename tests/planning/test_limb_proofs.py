@@ -18,6 +18,17 @@ def setup(request):
     return bp.problem.is_valid.__self__
 
 
+def _mesh(v: np.ndarray) -> coal.BVHModelOBBRSS:
+    """The hull of ``v`` as a coal triangle mesh."""
+    tri = ConvexHull(v).simplices
+    mesh = coal.BVHModelOBBRSS()
+    mesh.beginModel(len(tri), len(v))
+    mesh.addVertices(v)
+    mesh.addTriangles(tri.astype(np.int64))
+    mesh.endModel()
+    return mesh
+
+
 def _inside(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     eq = ConvexHull(vertices).equations
     return np.all(points @ eq[:, :3].T + eq[:, 3] <= 1e-9, axis=1)
@@ -34,13 +45,7 @@ def test_polytopes_contain_their_shapes() -> None:
     assert np.all(_inside(rim, hull_vertices(cyl)))
     # a mesh: every vertex inside (or on) its polytope; a sphere has none
     v = rng.normal(size=(200, 3))
-    tri = ConvexHull(v).simplices
-    mesh = coal.BVHModelOBBRSS()
-    mesh.beginModel(len(tri), len(v))
-    mesh.addVertices(v)
-    mesh.addTriangles(tri.astype(np.int64))
-    mesh.endModel()
-    assert np.all(_inside(v, hull_vertices(mesh)))
+    assert np.all(_inside(v, hull_vertices(_mesh(v))))
     assert hull_vertices(coal.Sphere(0.1)) is None
 
 
@@ -94,3 +99,40 @@ def test_start_goal_fast_path_is_the_full_check(setup) -> None:
     assert fast.any() and not np.any(fast & ~full)
     assert not np.any(fast & ~setup.valid_exact(x))
     setup.problem(ARM_START, ARM_GOAL)  # accepted (free with the margin)
+
+
+def test_climbing_gjk_proves_only_true_separations() -> None:
+    """gjk_apart (supports by hill climbing over the hull's edges) on random polytopes in
+    random poses: every pair it proves apart is farther than tol by coal's distance, and it
+    proves most of the pairs that are clearly apart."""
+    from scipy.spatial.transform import Rotation
+
+    from passo.collision._sphere_kernels import gjk_apart
+    from passo.collision.compiled_sphere_check import polytope_graph
+
+    rng = np.random.default_rng(3)
+    G, m = 2, 120
+    V, nV = np.zeros((G, m, 3)), np.zeros(G, dtype=np.int64)
+    shapes = []
+    for g in range(G):
+        pts = rng.normal(size=(300, 3)) * rng.uniform(0.02, 0.1, 3)
+        h = pts[ConvexHull(pts).vertices][:m]
+        h = h[ConvexHull(h).vertices]
+        V[g, :len(h)], nV[g] = h, len(h)
+        shapes.append(_mesh(h))
+    aoff, adj = polytope_graph(V, nV)
+    tol, proved, clear = 0.005, 0, 0
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    for _ in range(400):
+        R = Rotation.random(2, random_state=rng).as_matrix()
+        p = np.stack([np.zeros(3), rng.uniform(-0.25, 0.25, 3)])
+        IA, IB = np.zeros(4, dtype=np.int64), np.zeros(4, dtype=np.int64)
+        apart, _ = gjk_apart(V, aoff, adj, R, p, 0, 1, tol, IA, IB, 0, np.empty((4, 3)))
+        res.clear()
+        d = coal.distance(shapes[0], coal.Transform3s(R[0], p[0]), shapes[1],
+                          coal.Transform3s(R[1], p[1]), req, res)
+        if apart:
+            assert d > tol
+            proved += 1
+        clear += d > 2 * tol
+    assert proved > 0.9 * clear

@@ -36,7 +36,7 @@ from typing import Any
 import numba as nb
 import numpy as np
 
-from passo.collision._gjk import AMBIGUOUS, APART, gjk_pair
+from passo.collision._gjk import _diff, _reduce
 
 #: Kinds of joints in the compiled plan.
 REVOLUTE, CONTINUOUS, PRISMATIC, FREE, TRANSLATION, SPHERICAL, PLANAR = range(7)
@@ -737,12 +737,74 @@ def pose_geometry(items_f: np.ndarray, k: int, o: int, g: int, gR: np.ndarray, g
                     + items_f[k, o + 3 * r + 2] * gp[g, 2])
 
 
+@nb.njit(cache=True, inline="always")
+def _climb(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, R: np.ndarray, g: int, k: int,
+           d0: float, d1: float, d2: float) -> int:
+    """The vertex of polytope ``g`` farthest along the world direction ``d``, by hill climbing
+    from vertex ``k`` over the hull's edges (``adj[aoff[g, v, 0]:aoff[g, v, 1]]``: the
+    neighbours of vertex ``v``): on a convex polytope a vertex no neighbour of which lies
+    farther is the farthest — a few steps instead of a scan of every vertex."""
+    l0 = R[g, 0, 0] * d0 + R[g, 1, 0] * d1 + R[g, 2, 0] * d2
+    l1 = R[g, 0, 1] * d0 + R[g, 1, 1] * d1 + R[g, 2, 1] * d2
+    l2 = R[g, 0, 2] * d0 + R[g, 1, 2] * d1 + R[g, 2, 2] * d2
+    best = V[g, k, 0] * l0 + V[g, k, 1] * l1 + V[g, k, 2] * l2
+    while True:
+        nxt = k
+        for e in range(aoff[g, k, 0], aoff[g, k, 1]):
+            u = adj[e]
+            s = V[g, u, 0] * l0 + V[g, u, 1] * l1 + V[g, u, 2] * l2
+            if s > best:
+                best, nxt = s, u
+        if nxt == k:
+            return k
+        k = nxt
+
+
+@nb.njit(cache=True)
+def gjk_apart(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, R: np.ndarray,
+              p: np.ndarray, i: int, j: int, tol: float, IA: np.ndarray, IB: np.ndarray,
+              ns: int, W: np.ndarray) -> tuple[bool, int]:
+    """Polytopes ``i`` and ``j`` (posed by ``R, p``) proved more than ``tol`` apart:
+    ``(apart, simplex size)``. GJK (Gilbert, Johnson & Keerthi 1988) towards the origin of
+    ``A − B`` with :func:`passo.collision._gjk._reduce` for the closest point of the simplex
+    and :func:`_climb` for the support points; it proves only *apart* — a slab wider than
+    ``tol``, ``v̂·w > tol`` for the support point ``w`` along ``−v`` — and gives up (False)
+    when the simplex holds the origin, converges or stalls. Warm-started from the ``ns``
+    vertex-index pairs ``IA, IB`` (the last simplex of the pair), which it leaves behind."""
+    if ns == 0:  # any point of A − B starts it: the first vertex of each
+        IA[0], IB[0], ns = 0, 0, 1
+    for k in range(ns):
+        W[k, 0], W[k, 1], W[k, 2] = _diff(V, R, p, i, j, IA[k], IB[k])
+    ns, _, v0, v1, v2 = _reduce(W, IA, IB, ns)
+    for _ in range(64):
+        if ns == 4:
+            return False, ns  # the origin inside: they overlap
+        vv = v0 * v0 + v1 * v1 + v2 * v2
+        if not vv > 1e-28:
+            return False, ns
+        ia = _climb(V, aoff, adj, R, i, IA[0], -v0, -v1, -v2)
+        ib = _climb(V, aoff, adj, R, j, IB[0], v0, v1, v2)
+        w0, w1, w2 = _diff(V, R, p, i, j, ia, ib)
+        vw = v0 * w0 + v1 * w1 + v2 * w2
+        if vw > tol * np.sqrt(vv):
+            return True, ns
+        if vv - vw <= 1e-12 * vv:
+            return False, ns  # converged within tol
+        for k in range(ns):
+            if IA[k] == ia and IB[k] == ib:
+                return False, ns  # no progress
+        W[ns, 0], W[ns, 1], W[ns, 2] = w0, w1, w2
+        IA[ns], IB[ns] = ia, ib
+        ns, _, v0, v1, v2 = _reduce(W, IA, IB, ns + 1)
+    return False, ns
+
+
 @nb.njit(cache=True)
 def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndarray,
                  gR: np.ndarray, gp: np.ndarray, tol: float, Rs: np.ndarray, ps: np.ndarray,
                  hc: np.ndarray, hr: np.ndarray, cgrid: np.ndarray, corigin: np.ndarray,
-                 cedge: float, clo: np.ndarray, chi: np.ndarray, W: np.ndarray, T: np.ndarray,
-                 IA: np.ndarray, IB: np.ndarray) -> bool:
+                 cedge: float, clo: np.ndarray, chi: np.ndarray, W: np.ndarray,
+                 aoff: np.ndarray, adj: np.ndarray, IA: np.ndarray, IB: np.ndarray) -> bool:
     """Geometry ``g`` (placed by item ``k``) is proved more than ``tol`` from every world
     chunk (the boxes ``clo, chi`` around the occupied voxels of a chunk, looked up in the
     grid ``cgrid`` of edge ``cedge`` from ``corigin``): GJK against each chunk box its
@@ -793,8 +855,8 @@ def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndar
                     h = 0.5 * (chi[q, r] - clo[q, r])
                     for v in range(8):
                         V[w, v, r] = h if (v >> r) & 1 else -h
-                st, _, _ = gjk_pair(V, nV, Rs, ps, g, w, IA, IB, 0, tol, W, T)
-                if st != APART:
+                apart, _ = gjk_apart(V, aoff, adj, Rs, ps, g, w, tol, IA, IB, 0, W)
+                if not apart:
                     return False
     return True
 
@@ -807,9 +869,10 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
                 warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
                 oorigin: np.ndarray, ocell: float, status: np.ndarray,
-                flag: np.ndarray) -> int:
+                flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
-    GJK (:func:`passo.collision._gjk.gjk_pair`) on vertex sets ``V (G + 1, m, 3)`` (``nV[g]``
+    GJK (:func:`gjk_apart`, supports climbing the hull's edges ``aoff, adj``) on vertex sets
+    ``V (G + 1, m, 3)`` (``nV[g]``
     vertices of geometry ``g`` in its own frame, 0 when it has none: a shape that is not a
     polytope) that contain the geometries (a mesh's convex hull, a box's corners), and for a
     world item on the boxes around the world's chunks of occupied voxels
@@ -824,7 +887,6 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     rows with items is 0 until coal finds one. Returns the number of items for coal
     (``keep[k]`` 1; 0 for the others)."""
     W = np.empty((4, 3))
-    T = np.empty((4, 3))
     IA = np.zeros(4, dtype=np.int64)
     IB = np.zeros(4, dtype=np.int64)
     kept = 0
@@ -848,7 +910,7 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
             for g in range(lg0[t], lg1[t]):
                 if nV[g] == 0 or not _world_apart(items_f, k, g, V, nV, gR, gp, tol, Rs, ps,
                                                   hc, hr, cgrid, corigin, cedge, clo, chi,
-                                                  W, T, IA, IB):
+                                                  W, aoff, adj, IA, IB):
                     apart = False
                     break
             if apart:
@@ -867,7 +929,7 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
             continue
         pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
         pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
-        if pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W, T):
+        if pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W):
             keep[k] = 0
         else:
             kept += 1
@@ -905,13 +967,14 @@ def _in_voxel(items_f: np.ndarray, k: int, g0: int, g1: int, gR: np.ndarray, gp:
 
 
 @nb.njit(cache=True)
-def pair_apart(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, ga: int,
-                gb: int, tol: float, hc: np.ndarray, hr: np.ndarray, warm: np.ndarray,
-                warm_n: np.ndarray, IA: np.ndarray, IB: np.ndarray, W: np.ndarray,
-                T: np.ndarray) -> bool:
+def pair_apart(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, Rs: np.ndarray,
+               ps: np.ndarray, ga: int, gb: int, tol: float, hc: np.ndarray, hr: np.ndarray,
+               warm: np.ndarray, warm_n: np.ndarray, IA: np.ndarray, IB: np.ndarray,
+               W: np.ndarray) -> bool:
     """Placed geometries ``ga, gb`` proved more than ``tol`` apart: their bounding spheres
-    ``(hc, hr)`` first, then GJK warm-started from the pair's last simplex (``warm (G, G, 8)``
-    vertex indices, ``warm_n (G, G)`` their count; from scratch when that ends ambiguous)."""
+    ``(hc, hr)`` first, then :func:`gjk_apart` warm-started from the pair's last simplex
+    (``warm (G, G, 8)`` vertex indices, ``warm_n (G, G)`` their count; from scratch when that
+    proves nothing)."""
     e2 = 0.0
     for r in range(3):
         ca = Rs[ga, r, 0] * hc[ga, 0] + Rs[ga, r, 1] * hc[ga, 1] + Rs[ga, r, 2] * hc[ga, 2] + ps[ga, r]
@@ -923,10 +986,10 @@ def pair_apart(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, ga
     ns = warm_n[ga, gb]
     for t in range(ns):
         IA[t], IB[t] = warm[ga, gb, t], warm[ga, gb, 4 + t]
-    st, ns1, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, ns, tol, W, T)
-    if st == AMBIGUOUS and ns > 0:
-        st, ns1, _ = gjk_pair(V, nV, Rs, ps, ga, gb, IA, IB, 0, tol, W, T)
+    apart, ns1 = gjk_apart(V, aoff, adj, Rs, ps, ga, gb, tol, IA, IB, ns, W)
+    if not apart and ns > 0:  # the warm start may have led astray: once more from scratch
+        apart, ns1 = gjk_apart(V, aoff, adj, Rs, ps, ga, gb, tol, IA, IB, 0, W)
     warm_n[ga, gb] = ns1
     for t in range(ns1):
         warm[ga, gb, t], warm[ga, gb, 4 + t] = IA[t], IB[t]
-    return st == APART
+    return apart

@@ -88,6 +88,47 @@ def hull_vertices(geom: Any) -> np.ndarray | None:
         return np.ascontiguousarray(v)
 
 
+def polytope_graph(V: np.ndarray, nV: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The edges of each polytope's hull, for the support points' hill climbing
+    (:func:`passo.collision._sphere_kernels.gjk_apart`): ``aoff (G, m, 2)`` and ``adj``, the
+    neighbours of vertex ``v`` of polytope ``g`` being ``adj[aoff[g, v, 0]:aoff[g, v, 1]]``.
+    A vertex inside the hull neighbours every hull vertex (one step puts the climb on the
+    hull); a flat or degenerate set shares one list of all its vertices."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    G, m = V.shape[0], V.shape[1]
+    aoff = np.zeros((G, m, 2), dtype=np.int64)
+    parts: list[np.ndarray] = []
+    base = 0
+
+    def put(g: int, v: int, nb: np.ndarray) -> None:
+        nonlocal base
+        aoff[g, v] = base, base + len(nb)
+        parts.append(nb.astype(np.int64))
+        base += len(nb)
+
+    for g in range(G):
+        n = int(nV[g])
+        if n == 0:
+            continue
+        try:
+            hull = ConvexHull(V[g, :n])
+        except (QhullError, ValueError):
+            put(g, 0, np.arange(n))
+            aoff[g, 1:n] = aoff[g, 0]
+            continue
+        nbrs: list[set[int]] = [set() for _ in range(n)]
+        for a, b, c in hull.simplices.tolist():
+            nbrs[a] |= {b, c}
+            nbrs[b] |= {a, c}
+            nbrs[c] |= {a, b}
+        on = np.asarray(hull.vertices, dtype=np.int64)
+        for v in range(n):
+            put(g, v, np.array(sorted(nbrs[v]), dtype=np.int64) if nbrs[v] else on)
+    adj = np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+    return aoff, adj
+
+
 #: Voxels per edge of a world chunk (the boxes GJK tests a link's polytope against).
 CHUNK_VOXELS = 8
 
@@ -321,6 +362,9 @@ class CompiledSphereCheck:
                 self._hull_c[g] = 0.5 * (h.min(axis=0) + h.max(axis=0))
                 self._hull_r[g] = float(np.max(np.linalg.norm(h - self._hull_c[g], axis=1)))
         self._hull_n[G] = 8
+        for v in range(8):  # the world slot's box (corners rewritten per chunk, same order)
+            self._hull_V[G, v] = [1.0 if (v >> r) & 1 else -1.0 for r in range(3)]
+        self._hull_aoff, self._hull_adj = polytope_graph(self._hull_V, self._hull_n)
         self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
         self._hull_p = np.zeros((G + 1, 3))
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
@@ -345,7 +389,8 @@ class CompiledSphereCheck:
                      self._hull_p, self._keep, self._lg0, self._lg1, self._hull_c,
                      self._hull_r, *self._chunks, self._warm, self._warm_n, self._surf_V,
                      self._surf_n, *self._occupancy, np.zeros(1, dtype=np.int64),
-                     np.zeros(1, dtype=np.int64))  # compile (or load) it here
+                     np.zeros(1, dtype=np.int64), self._hull_aoff,
+                     self._hull_adj)  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -528,7 +573,8 @@ class CompiledSphereCheck:
                             self._args[12], self._args[13], self._hull_tol, self._hull_R,
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
                             self._hull_r, *self._chunks, self._warm, self._warm_n,
-                            self._surf_V, self._surf_n, *self._occupancy, status, flag)
+                            self._surf_V, self._surf_n, *self._occupancy, status, flag,
+                            self._hull_aoff, self._hull_adj)
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res

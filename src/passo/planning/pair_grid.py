@@ -43,7 +43,12 @@ import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
 from passo.collision._sphere_kernels import fk_block, pair_apart, pose_geometry
-from passo.collision.compiled_sphere_check import HULL_TOL_PAD, hull_vertices, kinematic_plan
+from passo.collision.compiled_sphere_check import (
+    HULL_TOL_PAD,
+    hull_vertices,
+    kinematic_plan,
+    polytope_graph,
+)
 from passo.planning.pair_grid_cache import certificate_key, load_tables, save_tables
 
 #: Added to the margin the certificates must clear [m] (coal's and pinocchio's round-off).
@@ -76,7 +81,8 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
            V: np.ndarray, nV: np.ndarray, hc: np.ndarray, hr: np.ndarray, warm: np.ndarray,
            warm_n: np.ndarray, tol: float, parent: np.ndarray, kind: np.ndarray,
            axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray,
-           Mp: np.ndarray, ident: np.ndarray, P: np.ndarray) -> np.ndarray:
+           Mp: np.ndarray, ident: np.ndarray, P: np.ndarray, aoff: np.ndarray,
+           adj: np.ndarray) -> np.ndarray:
     """``(len(n_bad),)`` True where state ``n_bad[i]``'s tabulated pair ``t_bad[i]`` may be
     within ``tol``: False only when GJK (:func:`passo.collision._sphere_kernels.pair_apart`)
     proves every geometry of one link more than ``tol`` from every geometry of the other, on
@@ -86,7 +92,7 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
     12)`` for coal."""
     nj, G = parent.shape[0], V.shape[0]
     Rs, ps = np.zeros((G, 3, 3)), np.zeros((G, 3))
-    W, T = np.empty((4, 3)), np.empty((4, 3))
+    W = np.empty((4, 3))
     IA, IB = np.zeros(4, dtype=np.int64), np.zeros(4, dtype=np.int64)
     RB = np.zeros((nj, 12, 1))
     RB[0, 0, 0] = RB[0, 4, 0] = RB[0, 8, 0] = 1.0
@@ -122,8 +128,8 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
         apart = True
         for ga in range(g0[la], g1[la]):
             for gb in range(g0[lb], g1[lb]):
-                if not pair_apart(V, nV, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB,
-                                  W, T):
+                if not pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n,
+                                  IA, IB, W):
                     apart = False
                     break
             if not apart:
@@ -341,6 +347,7 @@ class PairDistanceGrid:
         self._warm = np.zeros((G, G, 8), dtype=np.int64)  # GJK's last simplex per pair
         self._warm_n = np.zeros((G, G), dtype=np.int64)
         self._kplan = kinematic_plan(self.model)
+        self._aoff, self._adj = polytope_graph(self._hull_V, self._hull_n)
 
     def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
         j = int(self._joint[li])
@@ -401,7 +408,7 @@ class PairDistanceGrid:
                 _prove(np.zeros((1, self.model.nq)), none, none, self._pair, self._joint_i,
                        self._g0, self._g1, self._gR, self._gp, self._hull_V, self._hull_n,
                        self._hull_c, self._hull_r, self._warm, self._warm_n, 1.0, *self._kplan,
-                       np.zeros((1, self.model.njoints, 12)))
+                       np.zeros((1, self.model.njoints, 12)), self._aoff, self._adj)
 
     def check(self, X: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
@@ -423,7 +430,8 @@ class PairDistanceGrid:
             P[:, :, 9:] = p.transpose(2, 0, 1)
         near = np.ones(len(n_bad), dtype=bool) if self._kplan is None else _prove(X, n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1, self._gR,
                       self._gp, self._hull_V, self._hull_n, self._hull_c, self._hull_r,
-                      self._warm, self._warm_n, self.margin + HULL_TOL_PAD, *self._kplan, P)
+                      self._warm, self._warm_n, self.margin + HULL_TOL_PAD, *self._kplan, P,
+                      self._aoff, self._adj)
         n_bad, t_bad = n_bad[near], t_bad[near]
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         req.security_margin = self.margin
