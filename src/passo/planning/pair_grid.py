@@ -419,7 +419,7 @@ class PairDistanceGrid:
             return hit
         bad = _uncertified(X, self._iq, self._lo, self._h, self._nmax, self._stride,
                            self._offset, self._rho, self._D, self.margin + EPS)
-        n_bad, t_bad = np.nonzero(bad)
+        n_bad, t_bad = (np.ascontiguousarray(a) for a in np.nonzero(bad))  # as compiled
         if len(n_bad) == 0:
             return hit
         nj = self.model.njoints
