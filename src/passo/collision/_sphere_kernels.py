@@ -818,9 +818,9 @@ def _world_apart(items_f: np.ndarray, k: int, g: int, V: np.ndarray, nV: np.ndar
     reach = hr[g] + tol
     i0 = np.empty(3, dtype=np.int64)
     i1 = np.empty(3, dtype=np.int64)
-    for r in range(3):
-        i0[r] = max(0, int(np.floor((c[r] - reach - corigin[r]) / cedge)))
-        i1[r] = min(cgrid.shape[r] - 1, int(np.floor((c[r] + reach - corigin[r]) / cedge)))
+    for r in range(3):  # one cell more each way: a chunk's box pokes out of its cell
+        i0[r] = max(0, int(np.floor((c[r] - reach - corigin[r]) / cedge)) - 1)
+        i1[r] = min(cgrid.shape[r] - 1, int(np.floor((c[r] + reach - corigin[r]) / cedge)) + 1)
         if i1[r] < i0[r]:
             return True  # no chunk near: the whole world is farther
     # the polytope's box in the world frame (one pass over its vertices): a chunk box more

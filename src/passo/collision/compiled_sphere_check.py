@@ -137,8 +137,8 @@ CHUNK_GRID_MAX = 4_000_000
 
 
 def world_chunks(checker: Any) -> tuple[np.ndarray, np.ndarray, float, np.ndarray, np.ndarray]:
-    """The world's occupied voxels (the leaf boxes of the checker's ``coal.OcTree``, within
-    its distance field's box) gathered into cubic chunks of :data:`CHUNK_VOXELS` voxels a
+    """The world's occupied voxels (every leaf box of the checker's ``coal.OcTree``, so that a
+    proof of clearance sees all that coal sees) gathered into cubic chunks of :data:`CHUNK_VOXELS` voxels a
     side: ``(grid, origin, edge, lo, hi)`` — ``grid[i, j, k]`` the chunk at cell ``(i, j, k)``
     of edge ``edge`` from ``origin`` (−1: none), ``lo, hi (C, 3)`` the box around each chunk's
     voxels. An empty grid when there is no octree (world items then always go to coal)."""
@@ -148,16 +148,13 @@ def world_chunks(checker: Any) -> tuple[np.ndarray, np.ndarray, float, np.ndarra
     if octree is None or field is None:
         return none
     b = np.asarray(octree.toBoxes(), dtype=float).reshape(-1, 6)
-    lo_f = np.asarray(field.origin, dtype=float)
-    hi_f = lo_f + np.asarray(field.shape, dtype=float) * float(field.cell)
     half = 0.5 * b[:, 3:4]
-    lo, hi = b[:, :3] - half, b[:, :3] + half
-    inside = np.all((hi >= lo_f) & (lo <= hi_f), axis=1)
-    lo, hi = lo[inside], hi[inside]
+    lo, hi = b[:, :3] - half, b[:, :3] + half  # all of them: a proof must see every voxel
     if len(lo) == 0:
         return none
     origin = lo.min(axis=0)
-    edge = CHUNK_VOXELS * float(octree.getResolution())
+    # no box larger than a chunk: a box then lies within one cell of its centre's chunk cell
+    edge = max(CHUNK_VOXELS * float(octree.getResolution()), float(b[:, 3].max()))
     while True:
         dims = np.floor((hi.max(axis=0) - origin) / edge).astype(np.int64) + 1
         if int(np.prod(dims)) <= CHUNK_GRID_MAX:
