@@ -324,9 +324,18 @@ class LimbSetup:
         but the tabulated ones (:class:`~passo.planning.pair_grid.PairDistanceGrid`), and
         those through their distance certificates (coal where a certificate falls short).
         ``maybe`` False: free of every planning pair with the margin; ``touching``: found
-        within the margin exactly (coal or two boxes)."""
+        within the margin exactly (coal, a voxel or two boxes; the tabulated pairs are not asked
+        about a state already found touching)."""
         maybe, touching = self.spheres.check_batch_touching(states)
-        near = self.pair_grid.check(states)  # coal found a tabulated pair within the margin
+        # coal found a tabulated pair within the margin; not asked where the spheres (coal or
+        # a voxel) have already found two geometries touching
+        rest = ~touching
+        if rest.all():
+            near = self.pair_grid.check(states)
+        else:
+            near = np.zeros(len(rest), dtype=bool)
+            if rest.any():
+                near[rest] = self.pair_grid.check(np.asarray(states)[rest])
         return maybe | near, touching | near
 
     def valid_spheres(self, states: np.ndarray) -> np.ndarray:
