@@ -111,6 +111,10 @@ class MotionValidator:
         if len(states) == 0:
             return np.zeros(0, bool)
         ok = self.space.satisfies_bounds(states)
+        if ok.all():  # the common case, without the masking
+            self.calls += 1
+            self.state_checks += len(states)
+            return np.array(self.is_valid_fn(states), dtype=bool).reshape(-1)
         if np.any(ok):
             self.calls += 1
             self.state_checks += int(ok.sum())

@@ -56,6 +56,7 @@ class JointGroupSpace(StateSpace):
         self.low, self.high = lo, hi
         self.dim = n
         self._wraps = bool(self.continuous.any())  # else no wrapping at all (the common arm)
+        self._lo_tol, self._hi_tol = lo - 1e-9, hi + 1e-9  # satisfies_bounds' default tol
         k = max(2, int(np.ceil(np.log(n)))) if n > 2 else n
         self._proj = random_linear_projection(n, k) if n > 2 else None
 
@@ -101,8 +102,11 @@ class JointGroupSpace(StateSpace):
 
     def satisfies_bounds(self, x: np.ndarray, tol: float = 1e-9) -> np.ndarray:
         x = np.asarray(x, dtype=float)
-        ok = (x >= self.low - tol) & (x <= self.high + tol)
-        return np.all(ok | self.continuous if self._wraps else ok, axis=-1)
+        if tol == 1e-9:
+            ok = (x >= self._lo_tol) & (x <= self._hi_tol)
+        else:
+            ok = (x >= self.low - tol) & (x <= self.high + tol)
+        return (ok | self.continuous if self._wraps else ok).all(axis=-1)
 
     def project(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
