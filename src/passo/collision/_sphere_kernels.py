@@ -869,7 +869,7 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
                 warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
                 oorigin: np.ndarray, ocell: float, status: np.ndarray,
-                flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray) -> int:
+                flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray, near: float) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`gjk_apart`, supports climbing the hull's edges ``aoff, adj``) on vertex sets
     ``V (G + 1, m, 3)`` (``nV[g]``
@@ -882,7 +882,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     0 for the items proved apart; ``Rs, ps (G + 1, 3, 3), (G + 1, 3)`` are scratch poses
     (``Rs[G]`` the identity); ``warm, warm_n``: the pairs' last simplices
     (:func:`pair_apart`). A world item not proved apart is proved colliding when a surface
-    point lies in an occupied voxel (:func:`_in_voxel`): the row's ``status`` is then 2 (its
+    point lies in an occupied voxel or less than ``near`` from one (:func:`_in_voxel`;
+    ``near`` just under coal's security margin): the row's ``status`` is then 2 (its
     ``flag`` the item's test) and its other items are not for coal; the ``status`` of the other
     rows with items is 0 until coal finds one. Returns the number of items for coal
     (``keep[k]`` 1; 0 for the others)."""
@@ -916,7 +917,7 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
             if apart:
                 keep[k] = 0
             elif _in_voxel(items_f, k, lg0[t], lg1[t], gR, gp, Rs, ps, VC, nVC, occ, oorigin,
-                           ocell):
+                           ocell, near):
                 keep[k] = 0
                 dead = items_i[k, 0]
                 status[dead] = 2
@@ -939,30 +940,57 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
 @nb.njit(cache=True)
 def _in_voxel(items_f: np.ndarray, k: int, g0: int, g1: int, gR: np.ndarray, gp: np.ndarray,
               Rs: np.ndarray, ps: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
-              oorigin: np.ndarray, ocell: float) -> bool:
+              oorigin: np.ndarray, ocell: float, near: float) -> bool:
     """A point of the surface of one of geometries ``g0 … g1 − 1`` (``VC[g, :nVC[g]]``: mesh
     vertices that belong to a triangle, a box's corners) lies in an occupied voxel (the grid
-    ``occ`` of cells ``ocell`` from ``oorigin``): then a triangle or face of the geometry
-    meets that voxel's box, which coal's test of the geometry against the octree finds."""
+    ``occ`` of cells ``ocell`` from ``oorigin``) or less than ``near`` from one (the voxel
+    cell's neighbours on its near side, by the exact point–box distance): then a triangle or
+    face of the geometry comes within ``near`` of that voxel's box, which coal's test of the
+    geometry against the octree with a security margin above ``near`` finds."""
     if occ.size == 0:
         return False
+    idx = np.empty(3, dtype=np.int64)
+    side = np.empty(3, dtype=np.int64)
+    gap = np.empty(3)
+    n2 = near * near
     for g in range(g0, g1):
         if nVC[g] == 0:
             continue
         pose_geometry(items_f, k, 0, g, gR, gp, Rs, ps)
         for v in range(nVC[g]):
             inside = True
-            idx = np.empty(3, dtype=np.int64)
             for r in range(3):
                 x = (Rs[g, r, 0] * VC[g, v, 0] + Rs[g, r, 1] * VC[g, v, 1]
                      + Rs[g, r, 2] * VC[g, v, 2] + ps[g, r])
-                f = np.floor((x - oorigin[r]) / ocell)
+                u = (x - oorigin[r]) / ocell
+                f = np.floor(u)
                 if f < 0 or f >= occ.shape[r]:
                     inside = False
                     break
                 idx[r] = int(f)
-            if inside and occ[idx[0], idx[1], idx[2]]:
+                w = u - f  # where in the cell, 0 … 1
+                side[r] = -1 if w < 0.5 else 1
+                gap[r] = (w if w < 0.5 else 1.0 - w) * ocell
+            if not inside:
+                continue
+            if occ[idx[0], idx[1], idx[2]]:
                 return True
+            for m in range(1, 8):  # the near-side neighbours: faces, edges, the corner
+                d2 = 0.0
+                ok = True
+                for r in range(3):
+                    if (m >> r) & 1:
+                        d2 += gap[r] * gap[r]
+                        j = idx[r] + side[r]
+                        if j < 0 or j >= occ.shape[r]:
+                            ok = False
+                if not ok or d2 >= n2:
+                    continue
+                a = idx[0] + (side[0] if m & 1 else 0)
+                b = idx[1] + (side[1] if m & 2 else 0)
+                c = idx[2] + (side[2] if m & 4 else 0)
+                if occ[a, b, c]:
+                    return True
     return False
 
 

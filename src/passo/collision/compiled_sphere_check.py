@@ -365,6 +365,8 @@ class CompiledSphereCheck:
         self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
         self._hull_p = np.zeros((G + 1, 3))
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
+        #: a surface point nearer than this to an occupied voxel fails coal's margin
+        self._near = max(0.0, float(checker._coal_req.security_margin) - HULL_TOL_PAD)
         self._keep = np.ones(cap, dtype=np.int8)
         self._chunks = world_chunks(checker)
         # surface points of the geometries tested against the world (with an octree)
@@ -387,7 +389,7 @@ class CompiledSphereCheck:
                      self._hull_r, *self._chunks, self._warm, self._warm_n, self._surf_V,
                      self._surf_n, *self._occupancy, np.zeros(1, dtype=np.int64),
                      np.zeros(1, dtype=np.int64), self._hull_aoff,
-                     self._hull_adj)  # compile (or load) it here
+                     self._hull_adj, self._near)  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -571,7 +573,7 @@ class CompiledSphereCheck:
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
                             self._hull_r, *self._chunks, self._warm, self._warm_n,
                             self._surf_V, self._surf_n, *self._occupancy, status, flag,
-                            self._hull_aoff, self._hull_adj)
+                            self._hull_aoff, self._hull_adj, self._near)
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res
