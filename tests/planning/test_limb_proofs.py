@@ -73,6 +73,7 @@ def test_proofs_change_no_answer(setup, monkeypatch) -> None:
     monkeypatch.setattr(C, "_hulls_apart", counting)
     with_proofs = setup.check_batch_touching(x)
     assert seen["kept"] < seen["items"]  # the proofs settled some items
+    assert c._convex[:-1].all()  # boxes, and meshes of boxes: convex solids (overlap proofs)
     small = [setup.check_batch_touching(x[i:i + 3]) for i in range(0, 300, 3)]
     n, chunks, grid_n = c._hull_n.copy(), c._chunks, setup.pair_grid._hull_n.copy()
     try:

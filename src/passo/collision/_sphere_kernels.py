@@ -50,6 +50,9 @@ BLOCK = 64
 #: Floats stored per deferred item: two joint placements (R row-major, p).
 ITEM_FLOATS = 24
 
+#: :func:`pair_apart`'s answers besides 0 (nothing proved).
+PROVED_APART, PROVED_OVERLAP = 1, 2
+
 
 @nb.njit(cache=True, inline="always")
 def _rot_mul(A: np.ndarray, B: np.ndarray, out: np.ndarray) -> None:
@@ -869,7 +872,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 cedge: float, clo: np.ndarray, chi: np.ndarray, warm: np.ndarray,
                 warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
                 oorigin: np.ndarray, ocell: float, status: np.ndarray,
-                flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray, near: float) -> int:
+                flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray, near: float,
+                convex: np.ndarray) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`gjk_apart`, supports climbing the hull's edges ``aoff, adj``) on vertex sets
     ``V (G + 1, m, 3)`` (``nV[g]``
@@ -883,7 +887,10 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     (``Rs[G]`` the identity); ``warm, warm_n``: the pairs' last simplices
     (:func:`pair_apart`). A world item not proved apart is proved colliding when a surface
     point lies in an occupied voxel or less than ``near`` from one (:func:`_in_voxel`;
-    ``near`` just under coal's security margin): the row's ``status`` is then 2 (its
+    ``near`` just under coal's security margin), and a self-pair item when both geometries
+    are ``convex`` (a box, or a mesh whose triangles tile its hull) and GJK finds them
+    overlapping with neither inside the other (their surfaces then cross, which coal's
+    triangle tests find): the row's ``status`` is then 2 (its
     ``flag`` the item's test) and its other items are not for coal; the ``status`` of the other
     rows with items is 0 until coal finds one. Returns the number of items for coal
     (``keep[k]`` 1; 0 for the others)."""
@@ -930,8 +937,17 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
             continue
         pose_geometry(items_f, k, 0, ga, gR, gp, Rs, ps)
         pose_geometry(items_f, k, 12, gb, gR, gp, Rs, ps)
-        if pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W):
+        st = pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W)
+        if st == PROVED_APART:
             keep[k] = 0
+        elif (st == PROVED_OVERLAP and convex[ga] and convex[gb]
+              and _sticks_out(V, nV, Rs, ps, ga, gb, hc, hr)
+              and _sticks_out(V, nV, Rs, ps, gb, ga, hc, hr)):
+            # two convex solids that overlap, neither inside the other: their surfaces cross
+            keep[k] = 0
+            dead = items_i[k, 0]
+            status[dead] = 2
+            flag[dead] = items_i[k, 1]
         else:
             kept += 1
     return kept
@@ -998,11 +1014,12 @@ def _in_voxel(items_f: np.ndarray, k: int, g0: int, g1: int, gR: np.ndarray, gp:
 def pair_apart(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, Rs: np.ndarray,
                ps: np.ndarray, ga: int, gb: int, tol: float, hc: np.ndarray, hr: np.ndarray,
                warm: np.ndarray, warm_n: np.ndarray, IA: np.ndarray, IB: np.ndarray,
-               W: np.ndarray) -> bool:
+               W: np.ndarray) -> int:
     """Placed geometries ``ga, gb`` proved more than ``tol`` apart: their bounding spheres
     ``(hc, hr)`` first, then :func:`gjk_apart` warm-started from the pair's last simplex
     (``warm (G, G, 8)`` vertex indices, ``warm_n (G, G)`` their count; from scratch when that
-    proves nothing)."""
+    proves nothing). Returns :data:`PROVED_APART`, :data:`PROVED_OVERLAP` (a tetrahedron of
+    support points holds the origin: the polytopes overlap) or 0 (neither proved)."""
     e2 = 0.0
     for r in range(3):
         ca = Rs[ga, r, 0] * hc[ga, 0] + Rs[ga, r, 1] * hc[ga, 1] + Rs[ga, r, 2] * hc[ga, 2] + ps[ga, r]
@@ -1010,7 +1027,7 @@ def pair_apart(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, Rs: np.ndarray,
         e2 += (ca - cb) ** 2
     reach = hr[ga] + hr[gb] + tol
     if e2 > reach * reach:
-        return True
+        return PROVED_APART
     ns = warm_n[ga, gb]
     for t in range(ns):
         IA[t], IB[t] = warm[ga, gb, t], warm[ga, gb, 4 + t]
@@ -1020,4 +1037,24 @@ def pair_apart(V: np.ndarray, aoff: np.ndarray, adj: np.ndarray, Rs: np.ndarray,
     warm_n[ga, gb] = ns1
     for t in range(ns1):
         warm[ga, gb, t], warm[ga, gb, 4 + t] = IA[t], IB[t]
-    return apart
+    return PROVED_APART if apart else (PROVED_OVERLAP if ns1 == 4 else 0)
+
+
+@nb.njit(cache=True)
+def _sticks_out(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, a: int,
+                b: int, hc: np.ndarray, hr: np.ndarray) -> bool:
+    """A vertex of placed polytope ``a`` lies outside the bounding sphere of ``b``: ``a`` is
+    not inside ``b``."""
+    c = np.empty(3)
+    for r in range(3):
+        c[r] = Rs[b, r, 0] * hc[b, 0] + Rs[b, r, 1] * hc[b, 1] + Rs[b, r, 2] * hc[b, 2] + ps[b, r]
+    r2 = hr[b] * hr[b]
+    for v in range(nV[a]):
+        e2 = 0.0
+        for r in range(3):
+            x = (Rs[a, r, 0] * V[a, v, 0] + Rs[a, r, 1] * V[a, v, 1] + Rs[a, r, 2] * V[a, v, 2]
+                 + ps[a, r])
+            e2 += (x - c[r]) ** 2
+        if e2 > r2:
+            return True
+    return False

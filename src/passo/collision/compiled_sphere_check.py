@@ -193,6 +193,32 @@ def surface_points(geom: Any) -> np.ndarray | None:
     return np.ascontiguousarray(v[np.intersect1d(on_hull, used)])
 
 
+def tiles_hull(geom: Any) -> bool:
+    """``geom`` is a convex solid as coal tests it: a box, or a mesh whose triangles tile its
+    convex hull (every vertex on a triangle, every triangle on a hull facet — its centroid on
+    the hull's boundary — and their area the hull's)."""
+    if isinstance(geom, coal.Box):
+        return True
+    if not (callable(getattr(geom, "vertices", None)) and getattr(geom, "num_tris", 0) > 0):
+        return False
+    from scipy.spatial import ConvexHull, QhullError
+
+    v = np.asarray(geom.vertices(), dtype=float)
+    T = np.array([[geom.tri_indices(i)[k] for k in range(3)] for i in range(geom.num_tris)])
+    if len(np.unique(T)) != len(v):
+        return False
+    try:
+        hull = ConvexHull(v)
+    except (QhullError, ValueError):
+        return False
+    tri = v[T]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    eq = hull.equations
+    scale = max(1.0, float(np.ptp(v, axis=0).max()))
+    on_facet = (tri.mean(axis=1) @ eq[:, :3].T + eq[:, 3]).max(axis=1) > -1e-9 * scale
+    return bool(on_facet.all()) and abs(float(area.sum()) - float(hull.area)) <= 1e-6 * float(hull.area)
+
+
 #: Occupancy grid cells at most (for the voxel test of world contacts; else none).
 OCCUPANCY_MAX = 16_000_000
 
@@ -362,6 +388,8 @@ class CompiledSphereCheck:
         for v in range(8):  # the world slot's box (corners rewritten per chunk, same order)
             self._hull_V[G, v] = [1.0 if (v >> r) & 1 else -1.0 for r in range(3)]
         self._hull_aoff, self._hull_adj = polytope_graph(self._hull_V, self._hull_n)
+        self._convex = np.array([tiles_hull(g[0]) for g in self._coal_geoms] + [False],
+                                dtype=np.bool_)
         self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
         self._hull_p = np.zeros((G + 1, 3))
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
@@ -389,7 +417,7 @@ class CompiledSphereCheck:
                      self._hull_r, *self._chunks, self._warm, self._warm_n, self._surf_V,
                      self._surf_n, *self._occupancy, np.zeros(1, dtype=np.int64),
                      np.zeros(1, dtype=np.int64), self._hull_aoff,
-                     self._hull_adj, self._near)  # compile (or load) it here
+                     self._hull_adj, self._near, self._convex)  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -573,7 +601,7 @@ class CompiledSphereCheck:
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
                             self._hull_r, *self._chunks, self._warm, self._warm_n,
                             self._surf_V, self._surf_n, *self._occupancy, status, flag,
-                            self._hull_aoff, self._hull_adj, self._near)
+                            self._hull_aoff, self._hull_adj, self._near, self._convex)
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res

@@ -42,7 +42,12 @@ import numba as nb
 import numpy as np
 
 from passo.collision import BatchKinematics, SphereModel
-from passo.collision._sphere_kernels import fk_block, pair_apart, pose_geometry
+from passo.collision._sphere_kernels import (
+    PROVED_APART,
+    fk_block,
+    pair_apart,
+    pose_geometry,
+)
 from passo.collision.compiled_sphere_check import (
     HULL_TOL_PAD,
     hull_vertices,
@@ -128,8 +133,8 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
         apart = True
         for ga in range(g0[la], g1[la]):
             for gb in range(g0[lb], g1[lb]):
-                if not pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n,
-                                  IA, IB, W):
+                if pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n,
+                              IA, IB, W) != PROVED_APART:
                     apart = False
                     break
             if not apart:
