@@ -36,6 +36,7 @@ def _both(fm, nao, nao_set, params, start=START, goal=GOAL):
     for compiled in (True, False):
         planner = FootstepPlanner(fm, nao, params, footstep_set=nao_set)
         planner.compiled = compiled
+        planner.slack_thread = False  # the slack field before the search starts, as the Python loop has it
         out.append((planner, planner.plan(start, goal)))
     return out
 

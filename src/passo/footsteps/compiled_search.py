@@ -11,18 +11,22 @@ heights stay in :class:`FootstepGraph`'s Python path).
 from __future__ import annotations
 
 import math
+import threading
 import time
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from passo.footsteps import bucket_queue as BQ
 from passo.footsteps import search_kernel as K
 from passo.footsteps.ara_star import ARAStarOptions, SearchResult, Solution
 from passo.footsteps.environment import START
 
 CHUNK = 4096  # expansions between two clock checks
+SLACK_EPS = 2.0  # the slack field is taken in before the first iteration at this ε or below
 
 
 @dataclass
@@ -37,14 +41,12 @@ class CompiledTree:
     n_states: int
 
 
-# One 64-byte record per slot (and 32 bytes per heap entry): the kernels take the fields as
+# One 64-byte record per slot: the kernels take the fields as
 # strided 1-D views, so that a state's key, g, h, back pointer and flags share a cache line.
 _SLOT_FIELDS = ("key", "g", "h", "bp", "flags", "closed")
-_ENTRY_FIELDS = ("f", "h", "g", "s")
 _SLOT = np.dtype({"names": list(_SLOT_FIELDS),
                   "formats": ["<i8", "<f8", "<f8", "<i8", "u1", "<i8"],
                   "offsets": [0, 8, 16, 24, 32, 40], "itemsize": 64})
-_ENTRY = np.dtype({"names": list(_ENTRY_FIELDS), "formats": ["<f8", "<f8", "<f8", "<i8"]})
 
 
 # Dense table: one 16-byte record per lattice state (slot = state id, no key, no probing; h not
@@ -69,8 +71,38 @@ def _new_table(cap: int) -> tuple[np.ndarray, ...]:
     return tuple(rec[name] for name in _SLOT_FIELDS)
 
 
+# Buffers of finished searches kept for the next one: the first touch of fresh memory costs a
+# page fault and the zeroing of the page (in this VM ~0.4 s for the pages a 0.9 M-expansion
+# search of the built-in room touches), a reused buffer only the clearing of what was used.
+# At most one dense table and one open list are kept; a search that still holds its tree (for a
+# resumed replan) keeps its own.
+_POOL: dict[str, Any] = {"dense": None, "queue": None}
+
+
+def _release(dense: np.ndarray | None, queue: tuple[np.ndarray, ...], ctr: np.ndarray) -> None:
+    """Finalizer of a :class:`CompiledTree`: its buffers go to the pool."""
+    if dense is not None:
+        _POOL["dense"] = (dense, int(ctr[K.C_LO]), int(ctr[K.C_HI]))
+    old = _POOL["queue"]
+    if old is None or sum(BQ.capacities(old)) < sum(BQ.capacities(queue)):
+        _POOL["queue"] = queue
+
+
+def _dense_records(n: int) -> np.ndarray:
+    """``n`` zeroed dense records, from the pool when it holds a table of that size."""
+    pooled, _POOL["dense"] = _POOL["dense"], None
+    if pooled is not None and len(pooled[0]) == n:
+        rec, lo, hi = pooled
+        raw = rec.view(np.uint8)
+        if hi >= lo:
+            raw[lo * _DSLOT.itemsize:(hi + 1) * _DSLOT.itemsize] = 0
+        raw[(n - 2) * _DSLOT.itemsize:] = 0  # the virtual root and target
+        return rec
+    return np.zeros(n, dtype=_DSLOT)
+
+
 def _new_dense_table(n: int) -> tuple[np.ndarray, ...]:
-    rec = np.zeros(n, dtype=_DSLOT)
+    rec = _dense_records(n)
     return (np.empty(0, dtype=np.int64), rec["g"], np.empty(0), rec["bp"], rec["flags"], rec["closed"])
 
 
@@ -79,13 +111,13 @@ def uses_dense_table(n_states: int) -> bool:
     return (n_states + 2) * _DSLOT.itemsize <= DENSE_MAX_BYTES and n_states + 2 < 2 ** 31
 
 
-def _new_heap(cap: int, old: tuple[np.ndarray, ...] | None = None, n: int = 0) -> tuple[np.ndarray, ...]:
-    rec = np.zeros(cap, dtype=_ENTRY)
-    views = tuple(rec[name] for name in _ENTRY_FIELDS)
-    if old is not None:
-        for v, o in zip(views, old):
-            v[:n] = o[:n]
-    return views
+def _new_queue() -> tuple[np.ndarray, ...]:
+    """An empty open list (:mod:`passo.footsteps.bucket_queue`), from the pool if it holds one."""
+    pooled, _POOL["queue"] = _POOL["queue"], None
+    if pooled is not None:
+        BQ.q_clear(pooled)
+        return pooled
+    return BQ.new_queue(1 << 12, 1 << 15, 1 << 12)
 
 
 def pack_graph(graph: Any) -> tuple[Any, ...]:
@@ -133,19 +165,34 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     t0 = time.perf_counter()
     deadline = t0 + options.time_limit
     Gr, vmap = pack_graph(graph)
-    H = graph.heuristic.kernel_pack()
+    heur = graph.heuristic
+    # The slack field (passo.footsteps.slack_field), if its Dijkstra was left to the search:
+    # computed in a thread (the kernels release the GIL) while the first, cheap ε iterations
+    # run without it, and taken in — a rekey with the new h, as after a target move — before
+    # the first iteration at ε ≤ SLACK_EPS, waiting for it if need be (so the result does not
+    # depend on the thread's timing). A first-solution-only search does not compute it.
+    slack = heur.slack if heur.slack is not None and not heur.slack.ready else None
+    eps = float(options.initial_epsilon)
+    if slack is not None and not options.until_first_solution and eps <= max(SLACK_EPS, options.final_epsilon):
+        slack.compute()  # the first iteration is already one that wants it
+        slack = None
+    H = heur.kernel_pack()  # before the thread starts: the first iterations never see a half-made S
+    worker = None
+    if slack is not None and not options.until_first_solution:
+        worker = threading.Thread(target=slack.compute, name="passo-slack", daemon=True)
+        worker.start()
     N = Gr[4]
     root, target = N, N + 1
     back = {N: graph.root, N + 1: graph.target}
-    eps = float(options.initial_epsilon)
     h_root = float(graph.heuristic_of_root())
     stack = np.empty(64, dtype=np.int64)  # the sole test's split-tree stack
     cells_bins = Gr[0] * Gr[1] * Gr[2]
     scache = np.zeros(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0, dtype=np.int8)
     if resume is None or resume.n_states != N:
         tab = _new_table(INITIAL_SLOTS)
-        heap = _new_heap(1 << 15)
+        heap = _new_queue()
         ctr = np.zeros(K.N_COUNTERS, dtype=np.int64)
+        ctr[K.C_LO], ctr[K.C_HI] = N, -1
         incons = np.zeros(1 << 12, dtype=np.int64)
         stamp = 0
         i = K.insert(tab, ctr, root)
@@ -161,6 +208,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         lid = np.array([vmap.get(s, s) for s in links], dtype=np.int64)
         lc = np.array(list(links.values()), dtype=float)
         K.relink_target(tab, ctr, lid, lc, target)
+        if BQ.needs_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1):
+            heap = BQ.grown(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)
         K.rekey(tab, heap, ctr, incons, eps, True, h_root, N, H)
     ctr[K.C_EXP] = 0
     solutions: list[Solution] = []
@@ -196,9 +245,14 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                 dense = 2 * len(tab[0]) >= DENSE_FROM_SLOTS and uses_dense_table(N) and stamp <= _STAMP_MAX
                 new = _new_dense_table(N + 2) if dense else _new_table(2 * len(tab[0]))
                 K.rehash(tab, new)
+                if dense:  # the range of lattice ids the moved states occupy (cleared on reuse)
+                    moved = tab[0][(tab[0] >= 0) & (tab[0] < N)]
+                    if len(moved):
+                        ctr[K.C_LO] = min(int(ctr[K.C_LO]), int(moved.min()))
+                        ctr[K.C_HI] = max(int(ctr[K.C_HI]), int(moved.max()))
                 tab = new
             elif code == K.GROW_HEAP:
-                heap = _new_heap(2 * len(heap[0]), heap, int(ctr[K.C_HEAP]))
+                heap = BQ.grown(heap, int(Gr[-1]) + 2)
             elif code == K.GROW_INCONS:
                 incons = np.concatenate([incons, np.zeros(len(incons), np.int64)])
         gt = g_target()
@@ -217,10 +271,17 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
-        if ctr[K.C_HEAP] + ctr[K.C_INCONS] > len(heap[0]):
-            heap = _new_heap(int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1024, heap, int(ctr[K.C_HEAP]))
-        K.rekey(tab, heap, ctr, incons, eps, False, h_root, N, H)
+        if BQ.needs_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1):
+            heap = BQ.grown(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)
+        switch = worker is not None and eps <= max(SLACK_EPS, options.final_epsilon)
+        if switch:
+            assert worker is not None
+            worker.join()
+            worker = None
+            H = heur.kernel_pack()
+        K.rekey(tab, heap, ctr, incons, eps, switch, h_root, N, H)
     tree = CompiledTree(tab, heap, ctr, incons, stamp, N)
+    weakref.finalize(tree, _release, tab[1].base if len(tab[0]) == 0 else None, heap, ctr)
     exp = int(ctr[K.C_EXP])
     gt = g_target()
     if gt < math.inf:

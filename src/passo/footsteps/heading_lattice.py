@@ -48,10 +48,18 @@ def relaxed_edges(table: Any, forward: bool, w: float) -> tuple[NDArray[Any], ..
     Node ``2b + side``; a state of ``side`` in bin ``b`` steps (forward search) or is reached
     from (backward search) a state of the other side, as in :meth:`FootstepGraph.expand`.
     """
+    src, dst, _dix, _diy, dmx, dmy, cost = table_edges(table, forward, w)
+    return src, dst, dmx, dmy, cost
+
+
+def table_edges(table: Any, forward: bool, w: float) -> tuple[NDArray[Any], ...]:
+    """Every step of the table in search direction, per (bin, side) class:
+    ``(src, dst, Δi_x, Δi_y, Δm_x, Δm_y, c)`` (classes ``2b + side``, lattice-cell offsets,
+    the stance centre's move for offset ``w``, the cost)."""
     lat = table.lattice
     B, cs, step = lat.bins, lat.cell_size, lat.angle_step
     groups = table.forward if forward else table.backward
-    src, dst, dmx, dmy, cost = [], [], [], [], []
+    out: list[list[NDArray[Any]]] = [[] for _ in range(7)]
     for b in range(B):
         for side in (0, 1):
             new_side = 1 - side
@@ -60,13 +68,12 @@ def relaxed_edges(table: Any, forward: bool, w: float) -> tuple[NDArray[Any], ..
                 continue
             ox0, oy0 = stance_offsets(np.array(b * step), np.array(side), w)
             ox1, oy1 = stance_offsets(nb * step, np.full(len(nb), new_side), w)
-            src.append(np.full(len(c), 2 * b + side))
-            dst.append(2 * nb + new_side)
-            dmx.append(dix * cs + ox1 - ox0)
-            dmy.append(diy * cs + oy1 - oy0)
-            cost.append(c)
-    cat = [np.concatenate(v) for v in (src, dst, dmx, dmy, cost)]
-    return cat[0].astype(np.int64), cat[1].astype(np.int64), cat[2], cat[3], cat[4]
+            for k, v in enumerate((np.full(len(c), 2 * b + side), 2 * nb + new_side, dix, diy,
+                                   dix * cs + ox1 - ox0, diy * cs + oy1 - oy0, c)):
+                out[k].append(np.asarray(v))
+    cat = [np.concatenate(v) for v in out]
+    return (cat[0].astype(np.int64), cat[1].astype(np.int64), cat[2].astype(np.int64), cat[3].astype(np.int64),
+            cat[4].astype(np.float64), cat[5].astype(np.float64), cat[6].astype(np.float64))
 
 
 @numba.njit(cache=True)

@@ -158,6 +158,10 @@ class Heuristic:
         self.abstract: Any = None
         # cut bounds through the path field's bottlenecks (passo.footsteps.cut_bound), set by the planner
         self.cuts: Any = None
+        # the slack still to be spent (passo.footsteps.slack_field), set by the planner; with
+        # defer_slack, calibrate leaves its Dijkstra to the search (compiled_ara_star)
+        self.slack: Any = None
+        self.defer_slack = False
         self.target_yaw = target_yaw
         self.max_turn = float(max_turn)
         self.min_step_cost = float(min_step_cost)
@@ -363,6 +367,8 @@ class Heuristic:
         x, y = self._lx[ix] + self._sx[k], self._ly[iy] + self._sy[k]
         d = self._distance(x, y, ix, iy, k)
         e = np.maximum(d * self.factor - self.offset, 0.0)
+        if self.slack is not None:
+            e = np.maximum(e, d * self.factor - self.offset + self.slack.at(ix, iy, k))
         if self.heading:
             dth = self._dth[b]
             for (a, be), kap in zip(self.heading, self.heading_offsets):
@@ -407,14 +413,17 @@ class Heuristic:
             else ab.kernel_pack()
         cut_pack = (np.full(1, -1, np.int8), np.zeros(1), 1, False) if self.cuts is None or ab is None \
             else self.cuts.kernel_pack()
+        slack_pack = (np.zeros(1), 1, 1, 1, False) if self.slack is None or self._sx is None \
+            else self.slack.kernel_pack()
         return (np.ascontiguousarray(self._lx, f64), np.ascontiguousarray(self._ly, f64), sx, sy,
                 float(self._m[0]), float(self._m[1]), float(self._rho), float(self.factor), float(self.offset),
                 bool(has_grid), np.ascontiguousarray(G, f64), int(W), np.ascontiguousarray(FX, f64),
                 np.ascontiguousarray(FY, f64), np.ascontiguousarray(SXc, f64), np.ascontiguousarray(SYc, f64),
-                ha, hb, hk, dth, turn, bool(self._turn is not None), *abs_pack, *cut_pack)
+                ha, hb, hk, dth, turn, bool(self._turn is not None), *abs_pack, *cut_pack, *slack_pack)
 
     def calibrate(self, ix: NDArray[np.int64], iy: NDArray[np.int64], b: NDArray[np.int64],
-                  side: NDArray[np.int64], cost: NDArray[np.float64]) -> None:
+                  side: NDArray[np.int64], cost: NDArray[np.float64],
+                  passable: NDArray[np.bool_] | None = None) -> None:
         """Set κ so that ``h ≤ c`` on every edge into the target (stance bound only).
 
         The states with an edge into the target (the exact first or last steps) are known, so
@@ -435,6 +444,10 @@ class Heuristic:
             dth = self._dth[np.asarray(b)]
             self.heading_offsets = np.array([max(0.0, float(np.max(a * d + be * dth - cost)) + 1e-12)
                                              for a, be in self.heading])
+        if self.slack is not None and passable is not None:
+            self.slack.prepare(passable, np.asarray(ix), np.asarray(iy), np.asarray(b), np.asarray(side))
+            if not self.defer_slack:  # else the compiled search computes it in a thread
+                self.slack.compute()
         if self.cuts is not None and self.abstract is not None:
             self._link_cells = np.asarray(iy, np.int64) * len(self._lx) + np.asarray(ix, np.int64)
             self.cuts.build(self)

@@ -50,6 +50,7 @@ from passo.footsteps.heuristics import (
     stance_offsets,
 )
 from passo.footsteps.lattice import Lattice, StepTable, wrap_angle
+from passo.footsteps.slack_field import SlackField
 from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
 from passo.poses import pose2d
 
@@ -69,6 +70,11 @@ class FootstepPlannerParams:
             ``"stance_heading"`` (the stance-centre bounds, see :mod:`~passo.footsteps.heuristics`).
         cuts: With ``"heading_lattice"``, raise the bound through the path field's bottlenecks
             (doorways; :mod:`~passo.footsteps.cut_bound`), still admissible.
+        slack: With the stance kinds on a 2D path grid (``"stance_path"``, ``"stance_heading"``,
+            ``"heading_lattice"``), add the step slack every path must still spend — turns,
+            side steps, the bend round a wall — from a Dijkstra on a coarse (cell, heading,
+            side) abstraction (:mod:`~passo.footsteps.slack_field`); admissible and consistent.
+        slack_cell: Coarse cell of that abstraction [m].
         heuristic_cell: Grid cell of the path-cost Dijkstra [m]; ``None``: the finest multiple
             of the map resolution with at most 250 000 cells.
         step_cost: Cost added per step [m-equivalent].
@@ -100,6 +106,8 @@ class FootstepPlannerParams:
     flat_tolerance: float = 0.01
     clearance: float = 0.0
     cuts: bool = False
+    slack: bool = True
+    slack_cell: float = 0.12
 
     def __post_init__(self) -> None:
         if self.collision_check not in COLLISION_MODES:
@@ -107,7 +115,7 @@ class FootstepPlannerParams:
                                   f"got {self.collision_check!r}")
         if self.heuristic not in HEURISTICS:
             raise InvalidArgument(f"heuristic must be one of {', '.join(HEURISTICS)}, got {self.heuristic!r}")
-        for name in ("cell_size", "heuristic_cell", "flat_tolerance"):
+        for name in ("cell_size", "heuristic_cell", "flat_tolerance", "slack_cell"):
             v = getattr(self, name)
             if name == "heuristic_cell" and v is None:
                 continue
@@ -164,6 +172,9 @@ class FootstepPlanner:
         # 2D searches run in the compiled kernel (passo.footsteps.search_kernel); False: the
         # Python reference loop of passo.footsteps.ara_star (same graph, same results)
         self.compiled = True
+        # compiled search: the slack field's Dijkstra in a thread, taken in before the last ε
+        # (False: before the search starts, as the Python loop does — same expansions)
+        self.slack_thread = True
         self._stance: Any = None
         if p.heuristic in STANCE_HEURISTICS:
             self._stance_factors()
@@ -224,6 +235,8 @@ class FootstepPlanner:
                           root=root_xy, target_yaw=targets[0][2],
                           max_turn=max(self.spec.max_turn_in, self.spec.max_turn_out) if self.spec.has_yaw else 0.0,
                           min_step_cost=max(0.0, self.spec.max_inward - 1e-6) + p.step_cost)
+            if p.slack and stance is not None and h.grid is not None:
+                h.slack = SlackField(self.table, p.forward_search, stance[0], stance[1], cell=p.slack_cell)
             if p.heuristic == "heading_lattice" and self.spec.has_yaw:  # without turns it adds nothing
                 assert stance is not None
                 h.abstract = HeadingLattice(relaxed_edges(self.table, p.forward_search, stance[1]), stance[0],
@@ -259,6 +272,9 @@ class FootstepPlanner:
         goal = self.feet_of(g3, "goal")
         fwd = self.params.forward_search
         h = self._heuristic(goal if fwd else start, start if fwd else goal)
+        # the compiled 2D search computes the slack field in a thread while it starts (see
+        # compiled_ara_star); the Python loop and the 3D mode need it before they start
+        h.defer_slack = self.compiled and self.slack_thread and not self.params.three_d
         p = self.params
         return FootstepGraph(self.lattice, self.table, self.checker, self.spec, self.footstep_set,
                              start, goal, h, forward=p.forward_search, step_cost_m=p.step_cost,
@@ -307,6 +323,10 @@ class FootstepPlanner:
         if tree is not None and isinstance(tree, CompiledTree) != (search is compiled_ara_star):
             tree = None  # `compiled` was switched since: the other loop's tree cannot be resumed
             self.last_resumed = False
+        if tree is None:  # a fresh search: the old tree's buffers can serve it (compiled_search's pool)
+            self._tree = None
+            if self.last_result is not None:
+                self.last_result.tree = None
         result = search(graph, opts, callback, resume=tree)
         self._tree, self._tree_root = result.tree, root_feet
         # Times count from the call: the heuristic's Dijkstra and the graph set-up are included.

@@ -7,7 +7,8 @@ states per second; ARA* down to ε = 1 on the built-in room needs far more. Here
 ``ImprovePath`` call of ARA* (Likhachev, Gordon & Thrun 2003) runs in machine code: the
 successors from the step table, the sole test on the distance field (thresholds, then the
 recursive split of Sprunk et al. for the undecided soles, depth first with early exit), the
-heuristic, the binary heap and an open-addressing hash table of the states reached.
+heuristic, the open list (a bucket queue with an exact heap in front,
+:mod:`passo.footsteps.bucket_queue`) and an open-addressing hash table of the states reached.
 
 Semantics are those of :func:`passo.footsteps.ara_star._ara_star` (the same keys
 ``(g + ε·h, h, g, id)``, lazy deletion, INCONS, re-opening at ε = 1); the graph is the one
@@ -25,8 +26,10 @@ hash table, or a *dense* table (``keys`` and ``h`` empty: the slot is the state 
 fits (no probing, half the bytes per state). :func:`improve` is compiled without numba's
 reference counting (``_nrt=False``; it allocates nothing) and everything it calls is inlined:
 the increfs/decrefs of unpacking the array tuples in the hot loop were ~27 % of its time. Virtual ids: the root is ``N``, the target ``N + 1``, with
-``N`` the number of lattice states. Heap: 4-ary (half the depth of a binary one, the four
-children in adjacent records), parallel arrays ``(f, h, g, id)``, lexicographic.
+``N`` the number of lattice states. Open list: :mod:`passo.footsteps.bucket_queue` (keys
+``(f, h, g, id)``, lexicographic). The two dependent cache misses of the loop — the popped
+state's record and the successors' records — are prefetched (LLVM's ``prefetch``, see
+:mod:`passo.footsteps.heap_ops`) while the previous work runs.
 """
 
 from __future__ import annotations
@@ -36,13 +39,42 @@ import math
 import numba
 import numpy as np
 
+from passo.footsteps.bucket_queue import (
+    Q_COUNT,
+    Q_HOT_N,
+    q_clear,
+    q_entries,
+    q_pop,
+    q_push,
+    q_ready,
+    q_room,
+)
+from passo.footsteps.heap_ops import prefetch as _prefetch
+
 DONE, EXHAUSTED, BUDGET, GROW_TABLE, GROW_HEAP, GROW_INCONS = 0, 1, 2, 3, 4, 5
 OPEN, INCONS, MARK, SEEN = 1, 2, 4, 8
 # counters (an int64 array the kernels update in place)
 C_HEAP, C_COUNT, C_EXP, C_INCONS = 0, 1, 2, 3
 # diagnostics: stale heap entries popped, pushes, sole tests run, heuristic evaluations
 C_STALE, C_PUSH, C_SOLE, C_HEVAL = 4, 5, 6, 7
-N_COUNTERS = 8
+# the smallest and largest lattice state id claimed in a dense table (what to clear for reuse)
+C_LO, C_HI = 8, 9
+N_COUNTERS = 10
+
+
+@numba.njit(cache=True, inline="always")
+def _prefetch_top(tab, Q):
+    """Prefetch the table record of the queue's top state, which the next pop looks up: that
+    look-up is a dependent miss in a table of hundreds of MB, issued here while the current
+    state's successors are generated."""
+    if Q[14][Q_HOT_N] > 0:
+        key = Q[3][0]
+        keys = tab[0]
+        if len(keys) == 0:
+            if key < len(tab[4]):
+                _prefetch(tab[4], key)
+        else:
+            _prefetch(keys, _slot_hash(key, len(keys) - 1))
 
 
 @numba.njit(cache=True, inline="always")
@@ -90,6 +122,11 @@ def _claim(tab, ctr, key, i):
     keys, g, h, bp, flags, closed = tab
     if len(keys) > 0:
         keys[i] = key
+    elif key < len(g) - 2:  # a lattice state (not the virtual root or target) of a dense table
+        if key < ctr[C_LO]:
+            ctr[C_LO] = key
+        if key > ctr[C_HI]:
+            ctr[C_HI] = key
     g[i] = math.inf
     if len(h) > 0:
         h[i] = 0.0
@@ -116,65 +153,11 @@ def rehash(tab, new_tab):
 
 
 @numba.njit(cache=True, inline="always")
-def _less(hf, hh, hg, hs, i, j):
-    if hf[i] != hf[j]:
-        return hf[i] < hf[j]
-    if hh[i] != hh[j]:
-        return hh[i] < hh[j]
-    if hg[i] != hg[j]:
-        return hg[i] < hg[j]
-    return hs[i] < hs[j]
-
-
-@numba.njit(cache=True, inline="always")
-def _swap(hf, hh, hg, hs, i, j):
-    hf[i], hf[j] = hf[j], hf[i]
-    hh[i], hh[j] = hh[j], hh[i]
-    hg[i], hg[j] = hg[j], hg[i]
-    hs[i], hs[j] = hs[j], hs[i]
-
-
-@numba.njit(cache=True, inline="always")
-def _sift_down(heap, n, i):
-    hf, hh, hg, hs = heap
-    while True:
-        first = 4 * i + 1
-        if first >= n:
-            return
-        m = first
-        for c in range(first + 1, min(first + 4, n)):
-            if _less(hf, hh, hg, hs, c, m):
-                m = c
-        if _less(hf, hh, hg, hs, m, i):
-            _swap(hf, hh, hg, hs, m, i)
-            i = m
-        else:
-            return
-
-
-@numba.njit(cache=True, inline="always")
-def push(heap, ctr, f, hv, gv, s):
-    hf, hh, hg, hs = heap
-    i = ctr[C_HEAP]
+def push(Q, ctr, f, hv, gv, s):
+    """Add an open-list entry (:mod:`passo.footsteps.bucket_queue`)."""
+    q_push(Q, f, hv, gv, s)
     ctr[C_HEAP] += 1
     ctr[C_PUSH] += 1
-    hf[i], hh[i], hg[i], hs[i] = f, hv, gv, s
-    while i > 0:
-        p = (i - 1) >> 2
-        if _less(hf, hh, hg, hs, i, p):
-            _swap(hf, hh, hg, hs, i, p)
-            i = p
-        else:
-            return
-
-
-@numba.njit(cache=True, inline="always")
-def _pop(heap, ctr):
-    n = ctr[C_HEAP] - 1
-    ctr[C_HEAP] = n
-    if n > 0:
-        _swap(heap[0], heap[1], heap[2], heap[3], 0, n)
-        _sift_down(heap, n, 0)
 
 
 # --- the footstep graph ----------------------------------------------------------------------
@@ -222,7 +205,7 @@ def heuristic(ix, iy, b, side, H):
     """``h`` of a lattice state (:meth:`Heuristic.at_cells`, from :meth:`Heuristic.kernel_pack`)."""
     (lx, ly, sx, sy, mx0, my0, rho, factor, offset, has_grid, G, W, FX, FY, SXc, SYc,
      ha, hb, hk, dth, turn, has_turn, dir_ux, dir_uy, dir_L, dir_alpha, dir_rx, dir_ry, has_dir,
-     cut_idx, cut_T, cut_nx, has_cut) = H
+     cut_idx, cut_T, cut_nx, has_cut, sl_S, sl_k, sl_cnx, sl_nq, has_slack) = H
     k = 2 * b + side
     x = lx[ix] + sx[k]
     y = ly[iy] + sy[k]
@@ -242,6 +225,10 @@ def heuristic(ix, iy, b, side, H):
             e = v
     d = max(e, 0.0)
     out = max(d * factor - offset, 0.0)
+    if has_slack:  # passo.footsteps.slack_field: α·d - κ + S(coarse cell, bin, side)
+        v = d * factor - offset + sl_S[((iy // sl_k) * sl_cnx + ix // sl_k) * sl_nq + k]
+        if v > out:
+            out = v
     for j in range(len(ha)):
         v = ha[j] * d + hb[j] * dth[b] - hk[j]
         if v > out:
@@ -283,12 +270,12 @@ def _link_cost(link_ids, link_cost, s):
 
 
 @numba.njit(cache=True, inline="always")
-def _relax(tab, heap, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
-    _relax_slot(tab, heap, ctr, incons, insert(tab, ctr, ns_id), ns_id, s, ng, eps, stamp, reopen, hv)
+def _relax(tab, Q, ctr, incons, ns_id, s, ng, eps, stamp, reopen, hv):
+    _relax_slot(tab, Q, ctr, incons, insert(tab, ctr, ns_id), ns_id, s, ng, eps, stamp, reopen, hv)
 
 
 @numba.njit(cache=True, inline="always")
-def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv):
+def _relax_slot(tab, Q, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv):
     _keys, g, h, bp, flags, closed = tab
     if ng < g[j]:
         g[j] = ng
@@ -303,11 +290,11 @@ def _relax_slot(tab, heap, ctr, incons, j, ns_id, s, ng, eps, stamp, reopen, hv)
         else:
             closed[j] = 0
             flags[j] |= OPEN
-            push(heap, ctr, ng + eps * hv, hv, ng, ns_id)
+            push(Q, ctr, ng + eps * hv, hv, ng, ns_id)
 
 
-@numba.njit(cache=True, _nrt=False)
-def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stack):
+@numba.njit(cache=True, _nrt=False, nogil=True)
+def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stack):
     """One ImprovePath of ARA*, for at most ``budget`` expansions: returns a code."""
     (nx, ny, B, forward, N, tstart, tdix, tdiy, tnb, tcost, tdid, Dflat, myw, mxc, t_free, t_maybe,
      xs, ys, astep, Dp, P, ox, oy, res, hcd, tc, trc, tri, first_leaf, root_ids, root_cost,
@@ -316,14 +303,16 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, s
     root, target = N, N + 1
     n_exp = 0
     while True:
-        if ctr[C_HEAP] == 0:
+        if not q_ready(Q):
             return EXHAUSTED
-        f = heap[0][0]
-        gs = heap[2][0]
-        s = heap[3][0]
+        f = Q[0][0]
+        gs = Q[2][0]
+        s = Q[3][0]
         i = find(tab, s)
         if gs > g[i] or closed[i] == stamp:
-            _pop(heap, ctr)
+            q_pop(Q)
+            ctr[C_HEAP] -= 1
+            _prefetch_top(tab, Q)
             ctr[C_STALE] += 1
             continue
         t = find(tab, target)
@@ -333,11 +322,13 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, s
             return BUDGET
         if len(keys) > 0 and 2 * (ctr[C_COUNT] + max_succ + 2) > len(keys):
             return GROW_TABLE
-        if ctr[C_HEAP] + max_succ + 2 > len(heap[0]):
+        if not q_room(Q, max_succ + 2):
             return GROW_HEAP
         if ctr[C_INCONS] + max_succ + 2 > len(incons):
             return GROW_INCONS
-        _pop(heap, ctr)
+        q_pop(Q)
+        ctr[C_HEAP] -= 1
+        _prefetch_top(tab, Q)
         closed[i] = stamp
         flags[i] &= ~OPEN
         ctr[C_EXP] += 1
@@ -352,7 +343,7 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, s
                     rest = n >> 1
                     cell = rest // B
                     hv = heuristic(cell % nx, cell // nx, rest % B, side, H)
-                _relax(tab, heap, ctr, incons, n, s, gs + root_cost[j], eps, stamp, reopen, hv)
+                _relax(tab, Q, ctr, incons, n, s, gs + root_cost[j], eps, stamp, reopen, hv)
             continue
         if s == target:
             continue
@@ -365,6 +356,17 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, s
         new_side = 1 - side
         key = 2 * b + (new_side if forward else side)
         base = cell * (2 * B) + new_side
+        # the successors' table records first, all at once: the loop below branches on each
+        # look-up, which would otherwise wait for one cache miss after the other
+        dense = len(keys) == 0
+        for j in range(tstart[key], tstart[key + 1]):
+            nix = ix + tdix[j]
+            niy = iy + tdiy[j]
+            if 0 <= nix < nx and 0 <= niy < ny:
+                if dense:
+                    _prefetch(flags, base + tdid[j])
+                else:
+                    _prefetch(keys, _slot_hash(base + tdid[j], len(keys) - 1))
         for j in range(tstart[key], tstart[key + 1]):
             nix = ix + tdix[j]
             niy = iy + tdiy[j]
@@ -401,20 +403,20 @@ def improve(tab, heap, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, s
                 jn = _claim(tab, ctr, n, -1 - jn)
                 ctr[C_HEVAL] += 1
                 hv = heuristic(nix, niy, tnb[j], new_side, H)
-            _relax_slot(tab, heap, ctr, incons, jn, n, s, ng, eps, stamp, reopen, hv)
+            _relax_slot(tab, Q, ctr, incons, jn, n, s, ng, eps, stamp, reopen, hv)
         c = _link_cost(link_ids, link_cost, s)
         if c >= 0:
-            _relax(tab, heap, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
+            _relax(tab, Q, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
 
 
 @numba.njit(cache=True)
-def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
-    """OPEN ∪ INCONS as a new heap keyed ``g + ε·h`` (INCONS emptied into OPEN).
+def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H):
+    """OPEN ∪ INCONS as a new open list keyed ``g + ε·h`` (INCONS emptied into OPEN).
 
-    ``recompute``: evaluate ``h`` anew (after the search target moved), the root's being ``h_root``.
+    ``recompute``: evaluate ``h`` anew (after the search target moved), the root's being
+    ``h_root``. The queue must have room for its entries plus INCONS (the driver grows it).
     """
     keys, g, h, _bp, flags, _closed = tab
-    hf, hh, hg, hs = heap
     if recompute and len(h) > 0:  # every stored h anew (the successor loop reuses the stored h of a state)
         for i in range(len(flags)):
             if flags[i] & SEEN:
@@ -423,13 +425,16 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
                     h[i] = _h_of_id(k, H)
                 elif k == N:
                     h[i] = h_root
-    n_old = ctr[C_HEAP]
+    n_old = Q[14][Q_COUNT]
+    eg = np.empty(n_old, dtype=np.float64)
+    es = np.empty(n_old, dtype=np.int64)
+    n_old = q_entries(Q, eg, es)
     ids = np.empty(n_old + ctr[C_INCONS], dtype=np.int64)
     n = 0
     for k in range(n_old):
-        s = hs[k]
+        s = es[k]
         i = find(tab, s)
-        if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and hg[k] == g[i] and s != N + 1:
+        if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and eg[k] == g[i] and s != N + 1:
             flags[i] |= MARK
             ids[n] = s
             n += 1
@@ -442,15 +447,14 @@ def rekey(tab, heap, ctr, incons, eps, recompute, h_root, N, H):
             ids[n] = s
             n += 1
     ctr[C_INCONS] = 0
+    q_clear(Q)
     for k in range(n):
         s = ids[k]
         i = find(tab, s)
         flags[i] &= ~MARK
         hk = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
-        hf[k], hh[k], hg[k], hs[k] = g[i] + eps * hk, hk, g[i], s
+        q_push(Q, g[i] + eps * hk, hk, g[i], s)
     ctr[C_HEAP] = n
-    for k in range((n - 2) // 4, -1, -1):
-        _sift_down(heap, n, k)
 
 
 @numba.njit(cache=True, inline="always")
