@@ -87,14 +87,17 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
            warm_n: np.ndarray, tol: float, parent: np.ndarray, kind: np.ndarray,
            axis: np.ndarray, aligned: np.ndarray, iq: np.ndarray, MR: np.ndarray,
            Mp: np.ndarray, ident: np.ndarray, P: np.ndarray, aoff: np.ndarray,
-           adj: np.ndarray) -> np.ndarray:
-    """``(len(n_bad),)`` True where state ``n_bad[i]``'s tabulated pair ``t_bad[i]`` may be
-    within ``tol``: False only when GJK (:func:`passo.collision._sphere_kernels.pair_apart`)
-    proves every geometry of one link more than ``tol`` from every geometry of the other, on
-    polytopes containing them (``V, nV``: a mesh's hull, a box's corners; ``nV = 0``: no
-    polytope, never proved). The joint placements of the rows asked (the compiled kinematics
-    of :mod:`passo.collision._sphere_kernels`, one row at a time) are left in ``P (N, nj,
-    12)`` for coal."""
+           adj: np.ndarray, PV: np.ndarray, nPV: np.ndarray, TR: np.ndarray, TC: np.ndarray,
+           TRad: np.ndarray, nT: np.ndarray, near: float) -> np.ndarray:
+    """Per state ``n_bad[i]`` and tabulated pair ``t_bad[i]``: 0 when GJK
+    (:func:`passo.collision._sphere_kernels.pair_apart`) proves every geometry of one link
+    more than ``tol`` from every geometry of the other, on polytopes containing them (``V,
+    nV``: a mesh's hull, a box's corners; ``nV = 0``: no polytope, never proved); 2 when a
+    vertex of one mesh is less than ``near`` (just under the margin) from a triangle of the
+    other (:func:`_vertex_near_triangle`: within the margin as coal tests them); else 1 (coal
+    decides). The joint placements of the rows asked (the compiled kinematics of
+    :mod:`passo.collision._sphere_kernels`, one row at a time) are left in ``P (N, nj, 12)``
+    for coal."""
     nj, G = parent.shape[0], V.shape[0]
     Rs, ps = np.zeros((G, 3, 3)), np.zeros((G, 3))
     W = np.empty((4, 3))
@@ -106,7 +109,7 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
     R1, p1 = np.zeros((nj, 3, 3)), np.zeros((nj, 3))
     joints = np.arange(1, nj)
     F = np.empty((1, 24))
-    out = np.ones(n_bad.shape[0], dtype=np.bool_)
+    out = np.ones(n_bad.shape[0], dtype=np.int8)
     last = -1
     for i in range(n_bad.shape[0]):
         n = n_bad[i]
@@ -128,19 +131,51 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
                 if nV[g] == 0:
                     ok = False
                 pose_geometry(F, 0, 0, g, gR, gp, Rs, ps)
-        if not ok:
-            continue
-        apart = True
+        apart, close = ok, False
         for ga in range(g0[la], g1[la]):
             for gb in range(g0[lb], g1[lb]):
-                if pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n,
-                              IA, IB, W) != PROVED_APART:
-                    apart = False
+                if ok and pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n,
+                                     IA, IB, W) == PROVED_APART:
+                    continue
+                apart = False
+                if (_vertex_near_triangle(ga, gb, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc, hr, near)
+                        or _vertex_near_triangle(gb, ga, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc,
+                                                 hr, near)):
+                    close = True
                     break
-            if not apart:
+            if close:
                 break
-        out[i] = not apart
+        out[i] = 2 if close else (0 if apart else 1)
     return out
+
+
+def mesh_triangles(geoms: list[Any], V: np.ndarray,
+                   nV: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Per geometry (for :func:`_vertex_near_triangle`): its vertices that lie on its triangles
+    (its polytope's ``V[g, :nV[g]]`` when every mesh vertex is on a triangle, else none), its
+    triangles with their bounding spheres, and the count of each (0 for a shape that is not a
+    mesh): ``(PV, nPV, TR, TC, TRad, nT)``."""
+    G = len(geoms)
+    tris: list[np.ndarray | None] = []
+    for g in geoms:
+        if callable(getattr(g, "vertices", None)) and getattr(g, "num_tris", 0) > 0:
+            v = np.asarray(g.vertices(), dtype=float)
+            T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
+            tris.append(v[T] if len(np.unique(T)) == len(v) else None)
+        else:
+            tris.append(None)
+    mt = max([1] + [len(t) for t in tris if t is not None])
+    PV, nPV = np.zeros_like(V), np.zeros(max(1, G), dtype=np.int64)
+    TR, TC = np.zeros((max(1, G), mt, 3, 3)), np.zeros((max(1, G), mt, 3))
+    TRad, nT = np.zeros((max(1, G), mt)), np.zeros(max(1, G), dtype=np.int64)
+    for k, t in enumerate(tris):
+        if t is None:
+            continue
+        PV[k], nPV[k] = V[k], nV[k]
+        c = t.mean(axis=1)
+        TR[k, :len(t)], TC[k, :len(t)], nT[k] = t, c, len(t)
+        TRad[k, :len(t)] = np.linalg.norm(t - c[:, None], axis=2).max(axis=1)
+    return PV, nPV, TR, TC, TRad, nT
 
 
 def _axis(model: Any, j: int) -> np.ndarray:
@@ -353,6 +388,9 @@ class PairDistanceGrid:
         self._warm_n = np.zeros((G, G), dtype=np.int64)
         self._kplan = kinematic_plan(self.model)
         self._aoff, self._adj = polytope_graph(self._hull_V, self._hull_n)
+        self._triangles = mesh_triangles([g for _, g, _ in order], self._hull_V, self._hull_n)
+        #: a vertex nearer than this to the other mesh's triangle fails coal's margin
+        self._near = max(0.0, self.margin - HULL_TOL_PAD)
 
     def _transforms(self, li: int, R: np.ndarray, p: np.ndarray) -> list[tuple[Any, Any]]:
         j = int(self._joint[li])
@@ -413,7 +451,8 @@ class PairDistanceGrid:
                 _prove(np.zeros((1, self.model.nq)), none, none, self._pair, self._joint_i,
                        self._g0, self._g1, self._gR, self._gp, self._hull_V, self._hull_n,
                        self._hull_c, self._hull_r, self._warm, self._warm_n, 1.0, *self._kplan,
-                       np.zeros((1, self.model.njoints, 12)), self._aoff, self._adj)
+                       np.zeros((1, self.model.njoints, 12)), self._aoff, self._adj,
+                       *self._triangles, self._near)
 
     def check(self, X: np.ndarray) -> np.ndarray:
         """``(N,)`` bool: True where a tabulated pair is within the margin (coal says so);
@@ -433,11 +472,12 @@ class PairDistanceGrid:
             R, p = self.fk.joint_placements(X)
             P[:, :, :9] = R.transpose(3, 0, 1, 2).reshape(len(X), nj, 9)
             P[:, :, 9:] = p.transpose(2, 0, 1)
-        near = np.ones(len(n_bad), dtype=bool) if self._kplan is None else _prove(X, n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1, self._gR,
+        near = np.ones(len(n_bad), dtype=np.int8) if self._kplan is None else _prove(X, n_bad, t_bad, self._pair, self._joint_i, self._g0, self._g1, self._gR,
                       self._gp, self._hull_V, self._hull_n, self._hull_c, self._hull_r,
                       self._warm, self._warm_n, self.margin + HULL_TOL_PAD, *self._kplan, P,
-                      self._aoff, self._adj)
-        n_bad, t_bad = n_bad[near], t_bad[near]
+                      self._aoff, self._adj, *self._triangles, self._near)
+        hit[n_bad[near == 2]] = True  # a vertex of one mesh within the margin of the other
+        n_bad, t_bad = n_bad[near == 1], t_bad[near == 1]
         req, res = coal.CollisionRequest(), coal.CollisionResult()
         req.security_margin = self.margin
         for n, t in zip(n_bad.tolist(), t_bad.tolist()):
@@ -448,3 +488,76 @@ class PairDistanceGrid:
             hit[n] = self._collide(int(a), int(b), P[n, :, :9].reshape(nj, 3, 3), P[n, :, 9:],
                                    req, res)
         return hit
+
+
+@nb.njit(cache=True, inline="always")
+def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t: int) -> float:
+    """Squared distance from a point to triangle ``T[g, t]`` (Ericson, *Real-Time Collision
+    Detection*, §5.1.5: the Voronoi region of the closest feature)."""
+    ax, ay, az = T[g, t, 0, 0], T[g, t, 0, 1], T[g, t, 0, 2]
+    abx, aby, abz = T[g, t, 1, 0] - ax, T[g, t, 1, 1] - ay, T[g, t, 1, 2] - az
+    acx, acy, acz = T[g, t, 2, 0] - ax, T[g, t, 2, 1] - ay, T[g, t, 2, 2] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return apx * apx + apy * apy + apz * apz
+    bpx, bpy, bpz = apx - abx, apy - aby, apz - abz
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return bpx * bpx + bpy * bpy + bpz * bpz
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        s = d1 / (d1 - d3)
+        qx, qy, qz = apx - s * abx, apy - s * aby, apz - s * abz
+        return qx * qx + qy * qy + qz * qz
+    cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return cpx * cpx + cpy * cpy + cpz * cpz
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        s = d2 / (d2 - d6)
+        qx, qy, qz = apx - s * acx, apy - s * acy, apz - s * acz
+        return qx * qx + qy * qy + qz * qz
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        s = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        bcx, bcy, bcz = acx - abx, acy - aby, acz - abz
+        qx, qy, qz = bpx - s * bcx, bpy - s * bcy, bpz - s * bcz
+        return qx * qx + qy * qy + qz * qz
+    den = 1.0 / (va + vb + vc)
+    v, w = vb * den, vc * den
+    qx, qy, qz = apx - abx * v - acx * w, apy - aby * v - acy * w, apz - abz * v - acz * w
+    return qx * qx + qy * qy + qz * qz
+
+
+@nb.njit(cache=True)
+def _vertex_near_triangle(a: int, b: int, Rs: np.ndarray, ps: np.ndarray, PV: np.ndarray,
+                          nPV: np.ndarray, TR: np.ndarray, TC: np.ndarray, TRad: np.ndarray,
+                          nT: np.ndarray, bc: np.ndarray, br: np.ndarray, near: float) -> bool:
+    """A vertex of mesh ``a`` (``PV[a, :nPV[a]]``, each on one of its triangles) is less than
+    ``near`` from a triangle of mesh ``b`` (``TR[b, :nT[b]]``, with bounding spheres ``TC,
+    TRad``; ``bc, br``: the whole mesh's): two triangles of the soups coal tests are then that
+    close. Vertices are taken into ``b``'s frame."""
+    n2 = near * near
+    for v in range(nPV[a]):
+        w = np.empty(3)
+        for r in range(3):
+            w[r] = (Rs[a, r, 0] * PV[a, v, 0] + Rs[a, r, 1] * PV[a, v, 1]
+                    + Rs[a, r, 2] * PV[a, v, 2] + ps[a, r] - ps[b, r])
+        x0 = Rs[b, 0, 0] * w[0] + Rs[b, 1, 0] * w[1] + Rs[b, 2, 0] * w[2]
+        x1 = Rs[b, 0, 1] * w[0] + Rs[b, 1, 1] * w[1] + Rs[b, 2, 1] * w[2]
+        x2 = Rs[b, 0, 2] * w[0] + Rs[b, 1, 2] * w[1] + Rs[b, 2, 2] * w[2]
+        lim = br[b] + near
+        if (x0 - bc[b, 0]) ** 2 + (x1 - bc[b, 1]) ** 2 + (x2 - bc[b, 2]) ** 2 > lim * lim:
+            continue
+        for t in range(nT[b]):
+            lim = TRad[b, t] + near
+            if (x0 - TC[b, t, 0]) ** 2 + (x1 - TC[b, t, 1]) ** 2 + (x2 - TC[b, t, 2]) ** 2 > lim * lim:
+                continue
+            if _point_triangle_d2(x0, x1, x2, TR, b, t) < n2:
+                return True
+    return False
