@@ -137,3 +137,23 @@ def test_climbing_gjk_proves_only_true_separations() -> None:
             proved += 1
         clear += d > 2 * tol
     assert proved > 0.9 * clear
+
+
+def test_point_triangle_distance() -> None:
+    """The pair certificates' point-triangle distance against a dense sampling of the
+    triangle (every Voronoi region: vertices, edges, face)."""
+    from passo.planning.pair_grid import _point_triangle_d2
+
+    rng = np.random.default_rng(8)
+    u, v = np.meshgrid(np.linspace(0, 1, 301), np.linspace(0, 1, 301))
+    keep = u + v <= 1
+    bary = np.stack([1 - u[keep] - v[keep], u[keep], v[keep]], axis=1)
+    for _ in range(60):
+        T = rng.normal(size=(1, 1, 3, 3))
+        p = rng.normal(size=3) * 1.5
+        pts = bary @ T[0, 0]
+        sampled = float(np.min(np.linalg.norm(pts - p, axis=1)))
+        exact = float(np.sqrt(_point_triangle_d2(p[0], p[1], p[2], T, 0, 0)))
+        edge = float(np.max(np.linalg.norm(T[0, 0] - np.roll(T[0, 0], 1, axis=0), axis=1)))
+        assert exact <= sampled + 1e-12
+        assert sampled - exact <= edge / 300 + 1e-9

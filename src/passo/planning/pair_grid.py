@@ -491,6 +491,14 @@ class PairDistanceGrid:
 
 
 @nb.njit(cache=True, inline="always")
+def _off_segment_d2(x: float, y: float, z: float, dx: float, dy: float, dz: float,
+                    s: float) -> float:
+    """``|(x, y, z) − s·(dx, dy, dz)|²``: a point's squared distance to a point of an edge."""
+    qx, qy, qz = x - s * dx, y - s * dy, z - s * dz
+    return qx * qx + qy * qy + qz * qz
+
+
+@nb.njit(cache=True, inline="always")
 def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t: int) -> float:
     """Squared distance from a point to triangle ``T[g, t]`` (Ericson, *Real-Time Collision
     Detection*, §5.1.5: the Voronoi region of the closest feature)."""
@@ -508,26 +516,20 @@ def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t
     if d3 >= 0.0 and d4 <= d3:
         return bpx * bpx + bpy * bpy + bpz * bpz
     vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        s = d1 / (d1 - d3)
-        qx, qy, qz = apx - s * abx, apy - s * aby, apz - s * abz
-        return qx * qx + qy * qy + qz * qz
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:  # edge ab
+        return _off_segment_d2(apx, apy, apz, abx, aby, abz, d1 / (d1 - d3))
     cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
     d5 = abx * cpx + aby * cpy + abz * cpz
     d6 = acx * cpx + acy * cpy + acz * cpz
     if d6 >= 0.0 and d5 <= d6:
         return cpx * cpx + cpy * cpy + cpz * cpz
     vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        s = d2 / (d2 - d6)
-        qx, qy, qz = apx - s * acx, apy - s * acy, apz - s * acz
-        return qx * qx + qy * qy + qz * qz
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:  # edge ac
+        return _off_segment_d2(apx, apy, apz, acx, acy, acz, d2 / (d2 - d6))
     va = d3 * d6 - d5 * d4
-    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-        s = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        bcx, bcy, bcz = acx - abx, acy - aby, acz - abz
-        qx, qy, qz = bpx - s * bcx, bpy - s * bcy, bpz - s * bcz
-        return qx * qx + qy * qy + qz * qz
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:  # edge bc
+        return _off_segment_d2(bpx, bpy, bpz, acx - abx, acy - aby, acz - abz,
+                               (d4 - d3) / ((d4 - d3) + (d5 - d6)))
     den = 1.0 / (va + vb + vc)
     v, w = vb * den, vc * den
     qx, qy, qz = apx - abx * v - acx * w, apy - aby * v - acy * w, apz - abz * v - acz * w
