@@ -14,8 +14,15 @@ sample of the calls'), every test is run on every row and the order is the greed
 first the test that flags most rows, then the one that flags most of the rows left, … The
 answer does not depend on the order.
 
-What the kernel cannot do (``coal.collide`` for ``refine_exact``) it defers: the items it lists
-are settled here, row by row, until one collides.
+What the kernel cannot do (``coal.collide`` for ``refine_exact``) it defers; the items it lists
+go first to one compiled call of proofs (:func:`passo.collision._sphere_kernels.hulls_apart`),
+each of which gives coal's answer with its margin: GJK on polytopes around the geometries
+(:func:`hull_vertices`, edges for the support's hill climbing: :func:`polytope_graph`) and on
+boxes around chunks of the world's voxels (:func:`world_chunks`) proves pairs apart; a surface
+point in or near an occupied voxel (:func:`world_occupancy`, :func:`surface_points`) or two
+convex solids crossing (:func:`tiles_hull`) proves contacts. Hand-written because coal is
+called pair by pair from Python (≈ 3.5 µs of coal, ≈ 17 µs of Python around it on Talos). The
+rest is settled here with coal, row by row, until one collides.
 """
 
 from __future__ import annotations

@@ -20,7 +20,10 @@ bounds. ``ρ_k`` is the distance of the next joint's origin from the axis plus t
 lengths further down plus the link's farthest point (mesh vertices, or covering spheres),
 which rotations keep, so it holds in every configuration. A state whose certificate is above
 the margin is free of that pair under coal's check with the margin; the others are asked to
-coal at the state itself, so the answer stays exactly the check's. A pair certified at every
+coal at the state itself — after two compiled proofs that give coal's answer
+(:func:`_prove`: GJK on the geometries' hulls proves a pair apart; a vertex of one mesh
+nearer than the margin to a triangle of the other proves it within) — so the answer stays
+exactly the check's. A pair certified at every
 grid point is dropped altogether. Grid steps ``h_k = 2·slack/ρ_k``, coarsened to fit
 ``max_points``.
 
