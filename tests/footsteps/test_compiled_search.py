@@ -78,3 +78,34 @@ def test_switching_loops_does_not_resume_the_other_tree(tiny_map, nao, nao_set, 
     planner.compiled = False
     again = planner.replan(start_pose=(0.2, 0.32, 0.1))
     assert not planner.last_resumed and first.status == again.status == "exact"
+
+
+def test_pooled_buffers_are_never_shared(tiny_map, nao, nao_set, small_params):
+    """The state table and open list of a finished search serve the next one (compiled_search's
+    pool) only once its tree is gone: interleaved planners, a kept tree and a resumed replan
+    all give what fresh planners give."""
+    params = replace(small_params, heuristic="stance_path", initial_epsilon=2.0, epsilon_decrease=0.5,
+                     forward_search=False)
+    goals = [GOAL, (0.62, 0.40, 0.0)]
+
+    def fresh(goal, start=START):
+        p = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)
+        p.slack_thread = False
+        return p.plan(start, goal)
+
+    ref = [fresh(g) for g in goals]
+    a = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)
+    b = FootstepPlanner(tiny_map, nao, params, footstep_set=nao_set)
+    for p in (a, b):
+        p.slack_thread = False
+    kept = None
+    for _ in range(2):
+        for p, g, r in ((a, goals[0], ref[0]), (b, goals[1], ref[1])):
+            plan = p.plan(START, g)
+            assert [f.to_dict() for f in plan.footsteps] == [f.to_dict() for f in r.footsteps]
+            assert plan.expansions == r.expansions
+        kept = a._tree if kept is None else kept  # a tree held elsewhere keeps its buffers
+    moved = (START[0] + 0.04, START[1], START[2])
+    resumed = a.replan(start_pose=moved)
+    assert a.last_resumed and resumed.cost == pytest.approx(fresh(goals[0], moved).cost, rel=1e-9)
+    assert kept is not None and len(kept.tab[1]) > 0
