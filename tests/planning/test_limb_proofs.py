@@ -140,9 +140,9 @@ def test_climbing_gjk_proves_only_true_separations() -> None:
 
 
 def test_point_triangle_distance() -> None:
-    """The pair certificates' point-triangle distance against a dense sampling of the
+    """The proofs' point-triangle distance against a dense sampling of the
     triangle (every Voronoi region: vertices, edges, face)."""
-    from passo.planning.pair_grid import _point_triangle_d2
+    from passo.collision._sphere_kernels import _point_triangle_d2
 
     rng = np.random.default_rng(8)
     u, v = np.meshgrid(np.linspace(0, 1, 301), np.linspace(0, 1, 301))

@@ -873,7 +873,8 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
                 warm_n: np.ndarray, VC: np.ndarray, nVC: np.ndarray, occ: np.ndarray,
                 oorigin: np.ndarray, ocell: float, status: np.ndarray,
                 flag: np.ndarray, aoff: np.ndarray, adj: np.ndarray, near: float,
-                convex: np.ndarray) -> int:
+                convex: np.ndarray, nPV: np.ndarray, TR: np.ndarray, TC: np.ndarray,
+                TRad: np.ndarray, nT: np.ndarray) -> int:
     """Drop the deferred items whose geometries are proved apart by more than ``tol`` [m]:
     GJK (:func:`gjk_apart`, supports climbing the hull's edges ``aoff, adj``) on vertex sets
     ``V (G + 1, m, 3)`` (``nV[g]``
@@ -890,7 +891,9 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
     ``near`` just under coal's security margin), and a self-pair item when both geometries
     are ``convex`` (a box, or a mesh whose triangles tile its hull) and GJK finds them
     overlapping with neither inside the other (their surfaces then cross, which coal's
-    triangle tests find): the row's ``status`` is then 2 (its
+    triangle tests find), or a vertex of one mesh nearer than ``near`` to a triangle of the
+    other (:func:`vertex_near_triangle`; ``nPV, TR, TC, TRad, nT``: :func:`~passo.collision.
+    compiled_sphere_check.mesh_triangles`): the row's ``status`` is then 2 (its
     ``flag`` the item's test) and its other items are not for coal; the ``status`` of the other
     rows with items is 0 until coal finds one. Returns the number of items for coal
     (``keep[k]`` 1; 0 for the others)."""
@@ -940,9 +943,11 @@ def hulls_apart(items_i: np.ndarray, items_f: np.ndarray, n: int, V: np.ndarray,
         st = pair_apart(V, aoff, adj, Rs, ps, ga, gb, tol, hc, hr, warm, warm_n, IA, IB, W)
         if st == PROVED_APART:
             keep[k] = 0
-        elif (st == PROVED_OVERLAP and convex[ga] and convex[gb]
-              and _sticks_out(V, nV, Rs, ps, ga, gb, hc, hr)
-              and _sticks_out(V, nV, Rs, ps, gb, ga, hc, hr)):
+        elif ((st == PROVED_OVERLAP and convex[ga] and convex[gb]
+               and _sticks_out(V, nV, Rs, ps, ga, gb, hc, hr)
+               and _sticks_out(V, nV, Rs, ps, gb, ga, hc, hr))
+              or vertex_near_triangle(ga, gb, Rs, ps, V, nPV, TR, TC, TRad, nT, hc, hr, near)
+              or vertex_near_triangle(gb, ga, Rs, ps, V, nPV, TR, TC, TRad, nT, hc, hr, near)):
             # two convex solids that overlap, neither inside the other: their surfaces cross
             keep[k] = 0
             dead = items_i[k, 0]
@@ -1057,4 +1062,79 @@ def _sticks_out(V: np.ndarray, nV: np.ndarray, Rs: np.ndarray, ps: np.ndarray, a
             e2 += (x - c[r]) ** 2
         if e2 > r2:
             return True
+    return False
+
+
+@nb.njit(cache=True, inline="always")
+def _off_segment_d2(x: float, y: float, z: float, dx: float, dy: float, dz: float,
+                    s: float) -> float:
+    """``|(x, y, z) − s·(dx, dy, dz)|²``: a point's squared distance to a point of an edge."""
+    qx, qy, qz = x - s * dx, y - s * dy, z - s * dz
+    return qx * qx + qy * qy + qz * qz
+
+
+@nb.njit(cache=True, inline="always")
+def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t: int) -> float:
+    """Squared distance from a point to triangle ``T[g, t]`` (Ericson, *Real-Time Collision
+    Detection*, §5.1.5: the Voronoi region of the closest feature)."""
+    ax, ay, az = T[g, t, 0, 0], T[g, t, 0, 1], T[g, t, 0, 2]
+    abx, aby, abz = T[g, t, 1, 0] - ax, T[g, t, 1, 1] - ay, T[g, t, 1, 2] - az
+    acx, acy, acz = T[g, t, 2, 0] - ax, T[g, t, 2, 1] - ay, T[g, t, 2, 2] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return apx * apx + apy * apy + apz * apz
+    bpx, bpy, bpz = apx - abx, apy - aby, apz - abz
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return bpx * bpx + bpy * bpy + bpz * bpz
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:  # edge ab
+        return _off_segment_d2(apx, apy, apz, abx, aby, abz, d1 / (d1 - d3))
+    cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return cpx * cpx + cpy * cpy + cpz * cpz
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:  # edge ac
+        return _off_segment_d2(apx, apy, apz, acx, acy, acz, d2 / (d2 - d6))
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:  # edge bc
+        return _off_segment_d2(bpx, bpy, bpz, acx - abx, acy - aby, acz - abz,
+                               (d4 - d3) / ((d4 - d3) + (d5 - d6)))
+    den = 1.0 / (va + vb + vc)
+    v, w = vb * den, vc * den
+    qx, qy, qz = apx - abx * v - acx * w, apy - aby * v - acy * w, apz - abz * v - acz * w
+    return qx * qx + qy * qy + qz * qz
+
+
+@nb.njit(cache=True)
+def vertex_near_triangle(a: int, b: int, Rs: np.ndarray, ps: np.ndarray, PV: np.ndarray,
+                          nPV: np.ndarray, TR: np.ndarray, TC: np.ndarray, TRad: np.ndarray,
+                          nT: np.ndarray, bc: np.ndarray, br: np.ndarray, near: float) -> bool:
+    """A vertex of mesh ``a`` (``PV[a, :nPV[a]]``, each on one of its triangles) is less than
+    ``near`` from a triangle of mesh ``b`` (``TR[b, :nT[b]]``, with bounding spheres ``TC,
+    TRad``; ``bc, br``: the whole mesh's): two triangles of the soups coal tests are then that
+    close. Vertices are taken into ``b``'s frame."""
+    n2 = near * near
+    for v in range(nPV[a]):
+        w = np.empty(3)
+        for r in range(3):
+            w[r] = (Rs[a, r, 0] * PV[a, v, 0] + Rs[a, r, 1] * PV[a, v, 1]
+                    + Rs[a, r, 2] * PV[a, v, 2] + ps[a, r] - ps[b, r])
+        x0 = Rs[b, 0, 0] * w[0] + Rs[b, 1, 0] * w[1] + Rs[b, 2, 0] * w[2]
+        x1 = Rs[b, 0, 1] * w[0] + Rs[b, 1, 1] * w[1] + Rs[b, 2, 1] * w[2]
+        x2 = Rs[b, 0, 2] * w[0] + Rs[b, 1, 2] * w[1] + Rs[b, 2, 2] * w[2]
+        lim = br[b] + near
+        if (x0 - bc[b, 0]) ** 2 + (x1 - bc[b, 1]) ** 2 + (x2 - bc[b, 2]) ** 2 > lim * lim:
+            continue
+        for t in range(nT[b]):
+            lim = TRad[b, t] + near
+            if (x0 - TC[b, t, 0]) ** 2 + (x1 - TC[b, t, 1]) ** 2 + (x2 - TC[b, t, 2]) ** 2 > lim * lim:
+                continue
+            if _point_triangle_d2(x0, x1, x2, TR, b, t) < n2:
+                return True
     return False

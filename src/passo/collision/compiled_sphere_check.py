@@ -226,6 +226,35 @@ def tiles_hull(geom: Any) -> bool:
     return bool(on_facet.all()) and abs(float(area.sum()) - float(hull.area)) <= 1e-6 * float(hull.area)
 
 
+def mesh_triangles(geoms: list[Any], V: np.ndarray,
+                   nV: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Per geometry (for :func:`passo.collision._sphere_kernels.vertex_near_triangle`): its
+    vertices that lie on its triangles (its polytope's ``V[g, :nV[g]]`` when every mesh vertex is on a triangle, else none), its
+    triangles with their bounding spheres, and the count of each (0 for a shape that is not a
+    mesh): ``(PV, nPV, TR, TC, TRad, nT)``."""
+    G = len(geoms)
+    tris: list[np.ndarray | None] = []
+    for g in geoms:
+        if callable(getattr(g, "vertices", None)) and getattr(g, "num_tris", 0) > 0:
+            v = np.asarray(g.vertices(), dtype=float)
+            T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
+            tris.append(v[T] if len(np.unique(T)) == len(v) else None)
+        else:
+            tris.append(None)
+    mt = max([1] + [len(t) for t in tris if t is not None])
+    PV, nPV = np.zeros_like(V), np.zeros(max(1, G), dtype=np.int64)
+    TR, TC = np.zeros((max(1, G), mt, 3, 3)), np.zeros((max(1, G), mt, 3))
+    TRad, nT = np.zeros((max(1, G), mt)), np.zeros(max(1, G), dtype=np.int64)
+    for k, t in enumerate(tris):
+        if t is None:
+            continue
+        PV[k], nPV[k] = V[k], nV[k]
+        c = t.mean(axis=1)
+        TR[k, :len(t)], TC[k, :len(t)], nT[k] = t, c, len(t)
+        TRad[k, :len(t)] = np.linalg.norm(t - c[:, None], axis=2).max(axis=1)
+    return PV, nPV, TR, TC, TRad, nT
+
+
 #: Occupancy grid cells at most (for the voxel test of world contacts; else none).
 OCCUPANCY_MAX = 16_000_000
 
@@ -397,6 +426,8 @@ class CompiledSphereCheck:
         self._hull_aoff, self._hull_adj = polytope_graph(self._hull_V, self._hull_n)
         self._convex = np.array([tiles_hull(g[0]) for g in self._coal_geoms] + [False],
                                 dtype=np.bool_)
+        self._triangles = mesh_triangles([g[0] for g in self._coal_geoms] + [None],
+                                         self._hull_V, self._hull_n)[1:]
         self._hull_R = np.tile(np.eye(3), (G + 1, 1, 1))
         self._hull_p = np.zeros((G + 1, 3))
         self._hull_tol = float(checker._coal_req.security_margin) + HULL_TOL_PAD
@@ -424,7 +455,8 @@ class CompiledSphereCheck:
                      self._hull_r, *self._chunks, self._warm, self._warm_n, self._surf_V,
                      self._surf_n, *self._occupancy, np.zeros(1, dtype=np.int64),
                      np.zeros(1, dtype=np.int64), self._hull_aoff,
-                     self._hull_adj, self._near, self._convex)  # compile (or load) it here
+                     self._hull_adj, self._near, self._convex,
+                     *self._triangles)  # compile (or load) it here
         self._no_links = np.zeros(0, dtype=np.int64)
         self._warm_up()
 
@@ -608,7 +640,8 @@ class CompiledSphereCheck:
                             self._hull_p, keep, self._lg0, self._lg1, self._hull_c,
                             self._hull_r, *self._chunks, self._warm, self._warm_n,
                             self._surf_V, self._surf_n, *self._occupancy, status, flag,
-                            self._hull_aoff, self._hull_adj, self._near, self._convex)
+                            self._hull_aoff, self._hull_adj, self._near, self._convex,
+                            *self._triangles)
         if kept == 0:
             return
         req, res = c._coal_req, c._coal_res

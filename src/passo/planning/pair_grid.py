@@ -50,11 +50,13 @@ from passo.collision._sphere_kernels import (
     fk_block,
     pair_apart,
     pose_geometry,
+    vertex_near_triangle,
 )
 from passo.collision.compiled_sphere_check import (
     HULL_TOL_PAD,
     hull_vertices,
     kinematic_plan,
+    mesh_triangles,
     polytope_graph,
 )
 from passo.planning.pair_grid_cache import certificate_key, load_tables, save_tables
@@ -97,7 +99,8 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
     more than ``tol`` from every geometry of the other, on polytopes containing them (``V,
     nV``: a mesh's hull, a box's corners; ``nV = 0``: no polytope, never proved); 2 when a
     vertex of one mesh is less than ``near`` (just under the margin) from a triangle of the
-    other (:func:`_vertex_near_triangle`: within the margin as coal tests them); else 1 (coal
+    other (:func:`passo.collision._sphere_kernels.vertex_near_triangle`: within the margin as coal
+    tests them); else 1 (coal
     decides). The joint placements of the rows asked (the compiled kinematics of
     :mod:`passo.collision._sphere_kernels`, one row at a time) are left in ``P (N, nj, 12)``
     for coal."""
@@ -141,8 +144,8 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
                                      IA, IB, W) == PROVED_APART:
                     continue
                 apart = False
-                if (_vertex_near_triangle(ga, gb, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc, hr, near)
-                        or _vertex_near_triangle(gb, ga, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc,
+                if (vertex_near_triangle(ga, gb, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc, hr, near)
+                        or vertex_near_triangle(gb, ga, Rs, ps, PV, nPV, TR, TC, TRad, nT, hc,
                                                  hr, near)):
                     close = True
                     break
@@ -150,35 +153,6 @@ def _prove(X: np.ndarray, n_bad: np.ndarray, t_bad: np.ndarray, pair: np.ndarray
                 break
         out[i] = 2 if close else (0 if apart else 1)
     return out
-
-
-def mesh_triangles(geoms: list[Any], V: np.ndarray,
-                   nV: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Per geometry (for :func:`_vertex_near_triangle`): its vertices that lie on its triangles
-    (its polytope's ``V[g, :nV[g]]`` when every mesh vertex is on a triangle, else none), its
-    triangles with their bounding spheres, and the count of each (0 for a shape that is not a
-    mesh): ``(PV, nPV, TR, TC, TRad, nT)``."""
-    G = len(geoms)
-    tris: list[np.ndarray | None] = []
-    for g in geoms:
-        if callable(getattr(g, "vertices", None)) and getattr(g, "num_tris", 0) > 0:
-            v = np.asarray(g.vertices(), dtype=float)
-            T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
-            tris.append(v[T] if len(np.unique(T)) == len(v) else None)
-        else:
-            tris.append(None)
-    mt = max([1] + [len(t) for t in tris if t is not None])
-    PV, nPV = np.zeros_like(V), np.zeros(max(1, G), dtype=np.int64)
-    TR, TC = np.zeros((max(1, G), mt, 3, 3)), np.zeros((max(1, G), mt, 3))
-    TRad, nT = np.zeros((max(1, G), mt)), np.zeros(max(1, G), dtype=np.int64)
-    for k, t in enumerate(tris):
-        if t is None:
-            continue
-        PV[k], nPV[k] = V[k], nV[k]
-        c = t.mean(axis=1)
-        TR[k, :len(t)], TC[k, :len(t)], nT[k] = t, c, len(t)
-        TRad[k, :len(t)] = np.linalg.norm(t - c[:, None], axis=2).max(axis=1)
-    return PV, nPV, TR, TC, TRad, nT
 
 
 def _axis(model: Any, j: int) -> np.ndarray:
@@ -491,78 +465,3 @@ class PairDistanceGrid:
             hit[n] = self._collide(int(a), int(b), P[n, :, :9].reshape(nj, 3, 3), P[n, :, 9:],
                                    req, res)
         return hit
-
-
-@nb.njit(cache=True, inline="always")
-def _off_segment_d2(x: float, y: float, z: float, dx: float, dy: float, dz: float,
-                    s: float) -> float:
-    """``|(x, y, z) − s·(dx, dy, dz)|²``: a point's squared distance to a point of an edge."""
-    qx, qy, qz = x - s * dx, y - s * dy, z - s * dz
-    return qx * qx + qy * qy + qz * qz
-
-
-@nb.njit(cache=True, inline="always")
-def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t: int) -> float:
-    """Squared distance from a point to triangle ``T[g, t]`` (Ericson, *Real-Time Collision
-    Detection*, §5.1.5: the Voronoi region of the closest feature)."""
-    ax, ay, az = T[g, t, 0, 0], T[g, t, 0, 1], T[g, t, 0, 2]
-    abx, aby, abz = T[g, t, 1, 0] - ax, T[g, t, 1, 1] - ay, T[g, t, 1, 2] - az
-    acx, acy, acz = T[g, t, 2, 0] - ax, T[g, t, 2, 1] - ay, T[g, t, 2, 2] - az
-    apx, apy, apz = px - ax, py - ay, pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
-    if d1 <= 0.0 and d2 <= 0.0:
-        return apx * apx + apy * apy + apz * apz
-    bpx, bpy, bpz = apx - abx, apy - aby, apz - abz
-    d3 = abx * bpx + aby * bpy + abz * bpz
-    d4 = acx * bpx + acy * bpy + acz * bpz
-    if d3 >= 0.0 and d4 <= d3:
-        return bpx * bpx + bpy * bpy + bpz * bpz
-    vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:  # edge ab
-        return _off_segment_d2(apx, apy, apz, abx, aby, abz, d1 / (d1 - d3))
-    cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
-    d5 = abx * cpx + aby * cpy + abz * cpz
-    d6 = acx * cpx + acy * cpy + acz * cpz
-    if d6 >= 0.0 and d5 <= d6:
-        return cpx * cpx + cpy * cpy + cpz * cpz
-    vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:  # edge ac
-        return _off_segment_d2(apx, apy, apz, acx, acy, acz, d2 / (d2 - d6))
-    va = d3 * d6 - d5 * d4
-    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:  # edge bc
-        return _off_segment_d2(bpx, bpy, bpz, acx - abx, acy - aby, acz - abz,
-                               (d4 - d3) / ((d4 - d3) + (d5 - d6)))
-    den = 1.0 / (va + vb + vc)
-    v, w = vb * den, vc * den
-    qx, qy, qz = apx - abx * v - acx * w, apy - aby * v - acy * w, apz - abz * v - acz * w
-    return qx * qx + qy * qy + qz * qz
-
-
-@nb.njit(cache=True)
-def _vertex_near_triangle(a: int, b: int, Rs: np.ndarray, ps: np.ndarray, PV: np.ndarray,
-                          nPV: np.ndarray, TR: np.ndarray, TC: np.ndarray, TRad: np.ndarray,
-                          nT: np.ndarray, bc: np.ndarray, br: np.ndarray, near: float) -> bool:
-    """A vertex of mesh ``a`` (``PV[a, :nPV[a]]``, each on one of its triangles) is less than
-    ``near`` from a triangle of mesh ``b`` (``TR[b, :nT[b]]``, with bounding spheres ``TC,
-    TRad``; ``bc, br``: the whole mesh's): two triangles of the soups coal tests are then that
-    close. Vertices are taken into ``b``'s frame."""
-    n2 = near * near
-    for v in range(nPV[a]):
-        w = np.empty(3)
-        for r in range(3):
-            w[r] = (Rs[a, r, 0] * PV[a, v, 0] + Rs[a, r, 1] * PV[a, v, 1]
-                    + Rs[a, r, 2] * PV[a, v, 2] + ps[a, r] - ps[b, r])
-        x0 = Rs[b, 0, 0] * w[0] + Rs[b, 1, 0] * w[1] + Rs[b, 2, 0] * w[2]
-        x1 = Rs[b, 0, 1] * w[0] + Rs[b, 1, 1] * w[1] + Rs[b, 2, 1] * w[2]
-        x2 = Rs[b, 0, 2] * w[0] + Rs[b, 1, 2] * w[1] + Rs[b, 2, 2] * w[2]
-        lim = br[b] + near
-        if (x0 - bc[b, 0]) ** 2 + (x1 - bc[b, 1]) ** 2 + (x2 - bc[b, 2]) ** 2 > lim * lim:
-            continue
-        for t in range(nT[b]):
-            lim = TRad[b, t] + near
-            if (x0 - TC[b, t, 0]) ** 2 + (x1 - TC[b, t, 1]) ** 2 + (x2 - TC[b, t, 2]) ** 2 > lim * lim:
-                continue
-            if _point_triangle_d2(x0, x1, x2, TR, b, t) < n2:
-                return True
-    return False
