@@ -1074,6 +1074,13 @@ def _off_segment_d2(x: float, y: float, z: float, dx: float, dy: float, dz: floa
 
 
 @nb.njit(cache=True, inline="always")
+def _along(ux: float, uy: float, uz: float, vx: float, vy: float, vz: float, x: float,
+           y: float, z: float) -> tuple[float, float]:
+    """``(u·x, v·x)``."""
+    return ux * x + uy * y + uz * z, vx * x + vy * y + vz * z
+
+
+@nb.njit(cache=True, inline="always")
 def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t: int) -> float:
     """Squared distance from a point to triangle ``T[g, t]`` (Ericson, *Real-Time Collision
     Detection*, §5.1.5: the Voronoi region of the closest feature)."""
@@ -1081,22 +1088,20 @@ def _point_triangle_d2(px: float, py: float, pz: float, T: np.ndarray, g: int, t
     abx, aby, abz = T[g, t, 1, 0] - ax, T[g, t, 1, 1] - ay, T[g, t, 1, 2] - az
     acx, acy, acz = T[g, t, 2, 0] - ax, T[g, t, 2, 1] - ay, T[g, t, 2, 2] - az
     apx, apy, apz = px - ax, py - ay, pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
-    if d1 <= 0.0 and d2 <= 0.0:
-        return apx * apx + apy * apy + apz * apz
     bpx, bpy, bpz = apx - abx, apy - aby, apz - abz
-    d3 = abx * bpx + aby * bpy + abz * bpz
-    d4 = acx * bpx + acy * bpy + acz * bpz
-    if d3 >= 0.0 and d4 <= d3:
+    cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
+    # the point's offsets from a, b and c along ab and ac
+    d1, d2 = _along(abx, aby, abz, acx, acy, acz, apx, apy, apz)
+    d3, d4 = _along(abx, aby, abz, acx, acy, acz, bpx, bpy, bpz)
+    d5, d6 = _along(abx, aby, abz, acx, acy, acz, cpx, cpy, cpz)
+    if d1 <= 0.0 and d2 <= 0.0:  # vertex a
+        return apx * apx + apy * apy + apz * apz
+    if d3 >= 0.0 and d4 <= d3:  # vertex b
         return bpx * bpx + bpy * bpy + bpz * bpz
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:  # edge ab
         return _off_segment_d2(apx, apy, apz, abx, aby, abz, d1 / (d1 - d3))
-    cpx, cpy, cpz = apx - acx, apy - acy, apz - acz
-    d5 = abx * cpx + aby * cpy + abz * cpz
-    d6 = acx * cpx + acy * cpy + acz * cpz
-    if d6 >= 0.0 and d5 <= d6:
+    if d6 >= 0.0 and d5 <= d6:  # vertex c
         return cpx * cpx + cpy * cpy + cpz * cpz
     vb = d5 * d2 - d1 * d6
     if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:  # edge ac
