@@ -276,7 +276,9 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         switch = worker is not None and eps <= max(SLACK_EPS, options.final_epsilon)
         if switch:
             assert worker is not None
-            worker.join()
+            worker.join(timeout=max(0.0, deadline - perf()))
+            if worker.is_alive():  # the time limit comes first: the search ends as it is
+                break
             worker = None
             H = heur.kernel_pack()
         K.rekey(tab, heap, ctr, incons, eps, switch, h_root, N, H)

@@ -87,8 +87,9 @@ class FootstepGraph:
         if link:
             ids = np.fromiter(link.keys(), dtype=np.int64, count=len(link))
             ix, iy, b, side = lattice.decode_array(ids)
-            # lattice cells whose states the search does not drop before any sole test
-            passable = self._Dflat[self._flat_my_w[:, None] + self._mx[None, :]] >= min(self._t_maybe, self._t_free)
+            passable = None
+            if getattr(heuristic, "slack", None) is not None:  # the cells whose states pass the first sole threshold
+                passable = self._Dflat[self._flat_my_w[:, None] + self._mx[None, :]] >= min(self._t_maybe, self._t_free)
             heuristic.calibrate(ix, iy, b, side, np.fromiter(link.values(), float, len(link)), passable=passable)
 
     # --- edge pieces -------------------------------------------------------------------------

@@ -52,6 +52,7 @@ from numpy.typing import NDArray
 from passo.footsteps.heading_lattice import table_edges
 
 OCTILE = math.sqrt(4 - 2 * math.sqrt(2))  # the octile metric's largest ratio to the Euclidean one
+MAX_NODES = 400_000  # abstract nodes at most (~0.6 s of Dijkstra on this machine)
 
 
 def slack_edges(table: Any, forward: bool, alpha: float, w: float) -> tuple[NDArray[Any], ...]:
@@ -179,8 +180,10 @@ class SlackField:
         forward: Search direction.
         alpha, w: The stance factor and offset (:func:`~passo.footsteps.heuristics.stance_factor`).
         cell: Coarse cell [m] (rounded to a whole number of lattice cells). Finer cells see
-            the walls more sharply and cost more: on the built-in room 0.06 m cuts A*'s
-            expansions by 45 % in 0.8 s, 0.12 m by 35 % in 0.2 s.
+            the walls more sharply and cost more (on the built-in room, 0.01 m lattice cells:
+            0.12 m, ~120 000 nodes, ~0.2 s). A map that would need more than ``MAX_NODES``
+            nodes gets coarser cells, and no field (``enabled`` False, ``S = 0``) where they
+            would exceed 4× ``cell``: Willow Garage's 27 M lattice cells.
         unit: The slacks are rounded down to multiples of this (Dial's integer buckets).
         lipschitz: Bound on the 2D path distance's drop per metre of stance-centre move: the
             grid Dijkstra's octile metric over-counts a straight move by up to
@@ -193,10 +196,15 @@ class SlackField:
     def __init__(self, table: Any, forward: bool, alpha: float, w: float, cell: float = 0.12,
                  unit: float = 1e-3, lipschitz: float = OCTILE) -> None:
         lat = table.lattice
-        self.k = max(1, round(cell / lat.cell_size))
         self.nx, self.ny, self.B = int(lat.nx), int(lat.ny), int(lat.bins)
-        self.cnx, self.cny = -(-self.nx // self.k), -(-self.ny // self.k)
         self.nq = 2 * self.B
+        k = max(1, round(cell / lat.cell_size))
+        # a large map gets coarser cells (the Dijkstra's time grows with the nodes), and none at
+        # all once they would be more than 4× the asked size: S then stays 0 (off)
+        k_fit = math.ceil(math.sqrt(self.nx * self.ny * self.nq / MAX_NODES))
+        self.enabled = k_fit <= 4 * k
+        self.k = max(k, k_fit)
+        self.cnx, self.cny = -(-self.nx // self.k), -(-self.ny // self.k)
         self.edges = slack_edges(table, forward, alpha * lipschitz, w)
         self.unit = float(unit)
         self.units = np.floor(self.edges[4] / self.unit).astype(np.int64)  # rounded down: a lower bound
@@ -222,12 +230,15 @@ class SlackField:
         self._src = np.unique(cell * self.nq + 2 * np.asarray(b) + np.asarray(side)).astype(np.int64)
         self.usable[self._src // self.nq] = True
         self.S = np.zeros(self.cnx * self.cny * self.nq)
-        self.ready = False
+        self.ready = not self.enabled  # off: S = 0 is final
         self._generation += 1
 
     def compute(self) -> None:
         """The abstract Dijkstra: ``S`` (sets :attr:`ready`; a result that a later
         :meth:`prepare` made stale is dropped)."""
+        if not self.enabled:
+            self.ready = True
+            return
         generation, src, usable = self._generation, self._src, self.usable
         big = np.iinfo(np.int64).max
         dist = np.full(self.cnx * self.cny * self.nq, big, dtype=np.int64)
