@@ -54,6 +54,13 @@ def _pair_certificates() -> None:
                  floats, np.ones(1), 0.0)
 
 
+def _limb_planning() -> None:
+    from passo.planning.benchmark.problems import load_problem
+
+    # the built-in arm around a box: the limb check's proofs, the certificates, KPIECE's grid
+    load_problem("arm_box").default("KPIECE1", 1.0, 0)
+
+
 #: (what, function) in the order they are compiled.
 KERNELS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("footstep search", _footsteps),
@@ -61,6 +68,7 @@ KERNELS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("sphere collision check", _sphere_check),
     ("many-object collision scene", _moving_scene),
     ("planning pair certificates", _pair_certificates),
+    ("limb planning: proofs, KPIECE grid", _limb_planning),
 )
 
 

@@ -13,12 +13,14 @@ def test_every_kernel_module_is_warmed_up_and_named() -> None:
     assert len(names) == len(set(names)) >= 4
     kernels.compile_all()
     from passo.collision import _convex_kernels, _sphere_kernels
-    from passo.footsteps import search_kernel
+    from passo.footsteps import search_kernel, slack_field
     from passo.kinematics import leg_ik_numba
     from passo.planning import pair_grid
+    from passo.planning.planners.kpiece import grid
 
-    for dispatcher in (search_kernel.improve, leg_ik_numba.solve_numerical_batch,
-                       _convex_kernels.scene_frame, _sphere_kernels.check_rows, pair_grid._uncertified):
+    for dispatcher in (search_kernel.improve, leg_ik_numba.solve_numerical_batch, slack_field.slack_dijkstra,
+                       _convex_kernels.scene_frame, _sphere_kernels.check_rows, pair_grid._uncertified,
+                       pair_grid._prove, grid._select_cell):
         assert dispatcher.signatures, f"{dispatcher.__name__} was not compiled"
 
 
