@@ -66,7 +66,8 @@ def main() -> None:
     print(f"set-up, not in the solve times (a one-off query pays it): loading the problem "
           f"{load_wall:.1f} s wall / {load_cpu:.1f} s CPU, of which passo's LimbSetup "
           f"{st.get('wall_s', float('nan')):.1f} s wall / {st.get('cpu_s', float('nan')):.1f} s CPU "
-          f"(pair certificates {st.get('certificates_s', float('nan')):.1f} s); OMPL's exact "
+          f"(pair certificates {st.get('certificates_s', float('nan')):.1f} s"
+          f"{', read from the cache' if st.get('certificates_from_cache') else ', tabulated'}); OMPL's exact "
           "check needs the robot and its collision matrix only")
     print(f"{'planner':11s} {'passo dflt [s]':>14s} {'OMPL exact [s]':>14s} {'OMPL/passo':>10s} "
           f"{'ok passo':>8s} {'ok OMPL':>8s} {'checks passo/OMPL':>17s} {'anchor OMPL [s]':>15s}"

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+
+# The tests tabulate the planning certificates afresh and write nothing under ~/.cache
+# (passo.planning.limb_setup.default_cache_dir); tests of the cache pass their own directory.
+os.environ.setdefault("PASSO_CACHE_DIR", "")
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED_WORLDS = ROOT.parent / "shared" / "worlds"

@@ -91,3 +91,32 @@ def test_certificates_saved_and_loaded(setup, tmp_path) -> None:
     other = PairDistanceGrid(r.model, r.collision_model, setup.spheres.spheres, pairs,
                              cache_dir=tmp_path, **{**kw, "margin": 0.02})
     assert not other.from_cache and len(list(tmp_path.glob("pair_grid_*.npz"))) == 2
+
+
+def test_unwritable_cache_is_skipped(setup, tmp_path) -> None:
+    """A cache directory that cannot be made (here: a file is in the way) costs the save, not
+    the set-up: the certificates are tabulated and answer as before."""
+    r = setup.reduced
+    names = list(setup.spheres.spheres.link_names)
+    off = {frozenset(p) for p in setup.plan_acm}
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:] if frozenset((a, b)) not in off]
+    blocker = tmp_path / "not_a_dir"
+    blocker.write_text("x")
+    grid = PairDistanceGrid(r.model, r.collision_model, setup.spheres.spheres, pairs, margin=0.03,
+                            slack=0.01, max_points=400, max_joints=3, cache_dir=blocker)
+    assert not grid.from_cache and blocker.read_text() == "x"
+
+
+def test_default_cache_dir(monkeypatch, tmp_path) -> None:
+    from passo.planning.limb_setup import default_cache_dir
+
+    monkeypatch.setenv("PASSO_CACHE_DIR", str(tmp_path / "c"))
+    assert default_cache_dir() == str(tmp_path / "c")
+    monkeypatch.setenv("PASSO_CACHE_DIR", "")
+    assert default_cache_dir() is None  # empty: no cache
+    monkeypatch.delenv("PASSO_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert default_cache_dir() == str(tmp_path / "xdg" / "passo")
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert default_cache_dir() == str(tmp_path / "home" / ".cache" / "passo")

@@ -37,8 +37,23 @@ VALIDITY_MODES = ("spheres", "exact")
 LIMB_MAX_SPHERES = 32
 LIMB_MESH_CELLS = 16
 
-#: Where :class:`LimbSetup` keeps its pair certificates by default (``None``: nowhere).
-_DEFAULT_CACHE = os.environ.get("PASSO_CACHE_DIR") or None
+#: ``certificate_cache``'s default: :func:`default_cache_dir`, read when a set-up is made.
+DEFAULT_CACHE = "<default>"
+
+
+def default_cache_dir() -> str | None:
+    """Where :class:`LimbSetup` keeps its pair certificates unless told otherwise.
+
+    ``$PASSO_CACHE_DIR`` if set (empty: nowhere), else ``$XDG_CACHE_HOME/passo`` or
+    ``~/.cache/passo`` — like numba's cache, a set-up of the same robot, group and sphere
+    model then reads its certificates (seconds of coal on a mesh humanoid) instead of
+    tabulating them again.
+    """
+    env = os.environ.get("PASSO_CACHE_DIR")
+    if env is not None:
+        return env or None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "passo")
 
 #: States :attr:`LimbSetup.known_free` holds at most (then it starts again).
 KNOWN_FREE_MAX = 200_000
@@ -198,8 +213,9 @@ class LimbSetup:
             not a timing, so that the same seed gives the same path).
         certificate_cache: directory where the pair certificates are saved and looked up
             (:mod:`passo.planning.pair_grid_cache`, keyed by a hash of the reduced robot, its
-            geometry, sphere model and margin); default: the environment variable
-            ``PASSO_CACHE_DIR`` if set, else none (tabulated at every set-up).
+            geometry, sphere model and margin); default: :func:`default_cache_dir`
+            (``$PASSO_CACHE_DIR``, else ``~/.cache/passo``); ``None``: tabulated at every
+            set-up. A cache that cannot be written is skipped, not an error.
     """
 
     def __init__(
@@ -214,7 +230,7 @@ class LimbSetup:
         floor_z: float | None = 0.0,
         margin: float = 0.005,
         sphere_min_batch: int = 1,
-        certificate_cache: str | os.PathLike[str] | None = _DEFAULT_CACHE,
+        certificate_cache: str | os.PathLike[str] | None = DEFAULT_CACHE,
     ) -> None:
         import time
 
@@ -280,7 +296,8 @@ class LimbSetup:
         t_grid = time.perf_counter()
         self.pair_grid = PairDistanceGrid(self.reduced.model, self.reduced.collision_model, model,
                                           candidates, margin=self.margin,
-                                          cache_dir=certificate_cache)
+                                          cache_dir=default_cache_dir() if certificate_cache == DEFAULT_CACHE
+                                          else certificate_cache)
         t_grid = time.perf_counter() - t_grid
         sphere_acm = self.plan_acm + [tuple(p) for p in self.pair_grid.pairs]
         self.spheres = SphereCollisionChecker(self.reduced, world, sphere_acm, spheres=model,
@@ -290,7 +307,8 @@ class LimbSetup:
         #: the set-up's cost (a one-off query pays it): wall and CPU seconds of this
         #: constructor, and the wall seconds of the pair certificates among them
         self.setup_time = {"wall_s": time.perf_counter() - t_wall,
-                           "cpu_s": time.process_time() - t_cpu, "certificates_s": t_grid}
+                           "cpu_s": time.process_time() - t_cpu, "certificates_s": t_grid,
+                           "certificates_from_cache": bool(self.pair_grid.from_cache)}
 
     # --- configurations ----------------------------------------------------------------------
 

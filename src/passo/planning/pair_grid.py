@@ -238,7 +238,10 @@ class PairDistanceGrid:
             self._tables.append(self._tabulate(J, a, b, rho, slack, max_points))
             self.pairs.append((name_a, name_b))
         if key is not None and cache_dir is not None:
-            save_tables(cache_dir, key, self._tables, self.pairs)
+            try:
+                save_tables(cache_dir, key, self._tables, self.pairs)
+            except OSError:  # a read-only or full cache: the tables are kept in memory only
+                pass
         self._pack()
         self.coal_calls = 0
 
