@@ -63,7 +63,8 @@ def test_unsupported_joints_fall_back_to_pinocchio():
     assert np.allclose(p[2, :, 2], data.oMi[2].translation)
 
 
-def test_unaligned_negative_and_prismatic_joints():
+def _every_joint_kind() -> pin.Model:
+    """Unaligned (one about a negative axis), prismatic, planar and spherical joints in a chain."""
     model = pin.Model()
     rot = pin.SE3(pin.utils.rpyToMatrix(0.3, -0.2, 0.5), np.array([0.1, 0.0, 0.2]))
     j1 = model.addJoint(0, pin.JointModelRevoluteUnaligned(0.0, -1.0, 0.0), rot, "neg_y")
@@ -71,6 +72,11 @@ def test_unaligned_negative_and_prismatic_joints():
     j3 = model.addJoint(j2, pin.JointModelPrismaticUnaligned(0.0, 0.6, 0.8), rot, "slide")
     j4 = model.addJoint(j3, pin.JointModelPlanar(), rot, "planar")
     model.addJoint(j4, pin.JointModelSpherical(), rot, "ball")
+    return model
+
+
+def test_unaligned_negative_and_prismatic_joints():
+    model = _every_joint_kind()
     fk = BatchKinematics(model)
     assert fk.vectorized
     Q = np.array([pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
@@ -109,13 +115,7 @@ def test_compiled_kinematics_match_pinocchio_on_every_joint_kind():
     from passo.collision._sphere_kernels import forward_kinematics_py
     from passo.collision.compiled_sphere_check import kinematic_plan
 
-    model = pin.Model()
-    rot = pin.SE3(pin.utils.rpyToMatrix(0.3, -0.2, 0.5), np.array([0.1, 0.0, 0.2]))
-    j1 = model.addJoint(0, pin.JointModelRevoluteUnaligned(0.0, -1.0, 0.0), rot, "neg_y")
-    j2 = model.addJoint(j1, pin.JointModelRevoluteUnaligned(0.6, 0.0, 0.8), rot, "tilted")
-    j3 = model.addJoint(j2, pin.JointModelPrismaticUnaligned(0.0, 0.6, 0.8), rot, "slide")
-    j4 = model.addJoint(j3, pin.JointModelPlanar(), rot, "planar")
-    model.addJoint(j4, pin.JointModelSpherical(), rot, "ball")
+    model = _every_joint_kind()
     plan = kinematic_plan(model)
     assert plan is not None
     data = model.createData()

@@ -37,6 +37,7 @@ import numba as nb
 import numpy as np
 
 from passo.collision._gjk import _diff, _reduce
+from passo.kinematics.rotation_kernels import rodrigues
 
 #: Kinds of joints in the compiled plan.
 REVOLUTE, CONTINUOUS, PRISMATIC, FREE, TRANSLATION, SPHERICAL, PLANAR = range(7)
@@ -136,17 +137,7 @@ def place_joint(i: int, q: np.ndarray, parent: np.ndarray, kind: np.ndarray, axi
                 R[i, r, u] = R0[r, u] * c + R0[r, v] * sg
                 R[i, r, v] = R0[r, v] * c - R0[r, u] * sg
         else:  # Rodrigues: aaᵀ + c (I − aaᵀ) + s K
-            ax, ay, az = axis[i, 0], axis[i, 1], axis[i, 2]
-            t = 1.0 - c
-            M[0, 0] = c + t * ax * ax
-            M[0, 1] = t * ax * ay - s * az
-            M[0, 2] = t * ax * az + s * ay
-            M[1, 0] = t * ax * ay + s * az
-            M[1, 1] = c + t * ay * ay
-            M[1, 2] = t * ay * az - s * ax
-            M[2, 0] = t * ax * az - s * ay
-            M[2, 1] = t * ay * az + s * ax
-            M[2, 2] = c + t * az * az
+            rodrigues(axis[i, 0], axis[i, 1], axis[i, 2], c, s, M)
             _rot_mul(R0, M, R[i])
         return
     if k == FREE or k == TRANSLATION:

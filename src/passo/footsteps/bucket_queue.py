@@ -36,6 +36,7 @@ Q_HOT_N, Q_USED, Q_FREE, Q_NFREE, Q_OVER_N, Q_BASE, Q_LOW, Q_COUNT, Q_HI = range
 N_QS = 9
 WINDOW = 1 << 16  # buckets in the window (64 cost units: the key spread of ε = 8 on the room)
 WIDTH = 1.0 / 1024  # bucket width δ in cost units (~700 pops per bucket at ε = 1 on the room)
+_PER_COST = 1.0 / WIDTH
 
 
 def new_queue(cap_hot: int, cap_pool: int, cap_over: int) -> tuple[np.ndarray, ...]:
@@ -62,7 +63,7 @@ def grown(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
         cap = len(Q[lo])
         live = used if lo != 4 else used - int(qs[Q_NFREE])
         new_cap = cap
-        while live + need > new_cap or (lo == 4 and used + need > new_cap and qs[Q_NFREE] < need):
+        while live + need > new_cap:  # the pool's room: unused slots plus its free list
             new_cap *= 2
         arrs = []
         for a in Q[lo:hi]:
@@ -76,16 +77,14 @@ def grown(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
     return (*parts[0], *parts[1], Q[9], *parts[2], qs)
 
 
-def needs_room(Q: tuple[np.ndarray, ...], need: int) -> bool:
-    """Whether some part of ``Q`` could not take ``need`` more entries."""
-    qs = Q[14]
-    pool_room = (len(Q[4]) - qs[Q_USED]) + qs[Q_NFREE]
-    return bool(qs[Q_HOT_N] + need > len(Q[0]) or pool_room < need or qs[Q_OVER_N] + need > len(Q[10]))
+def with_room(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
+    """``Q`` itself if every part can take ``need`` more entries, else :func:`grown`."""
+    return Q if q_room(Q, need) else grown(Q, need)
 
 
 @numba.njit(cache=True, inline="always")
 def q_room(Q, need):
-    """The compiled :func:`needs_room` (negated): every part can take ``need`` more entries."""
+    """Whether every part of ``Q`` can take ``need`` more entries (else :func:`grown`)."""
     qs = Q[14]
     pool_room = (len(Q[4]) - qs[Q_USED]) + qs[Q_NFREE]
     return qs[Q_HOT_N] + need <= len(Q[0]) and pool_room >= need and qs[Q_OVER_N] + need <= len(Q[10])
@@ -93,7 +92,7 @@ def q_room(Q, need):
 
 @numba.njit(cache=True, inline="always")
 def _bucket(f):
-    return np.int64(f * 1024.0)  # f ≥ 0: truncation is the floor; 1 / WIDTH
+    return np.int64(f * _PER_COST)  # f ≥ 0: truncation is the floor
 
 
 @numba.njit(cache=True, inline="always")

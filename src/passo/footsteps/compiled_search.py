@@ -208,8 +208,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         lid = np.array([vmap.get(s, s) for s in links], dtype=np.int64)
         lc = np.array(list(links.values()), dtype=float)
         K.relink_target(tab, ctr, lid, lc, target)
-        if BQ.needs_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1):
-            heap = BQ.grown(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)
+        heap = BQ.with_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)  # for rekey's entries
         K.rekey(tab, heap, ctr, incons, eps, True, h_root, N, H)
     ctr[K.C_EXP] = 0
     solutions: list[Solution] = []
@@ -271,8 +270,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
-        if BQ.needs_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1):
-            heap = BQ.grown(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)
+        heap = BQ.with_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)  # for rekey's entries
         switch = worker is not None and eps <= max(SLACK_EPS, options.final_epsilon)
         if switch:
             assert worker is not None

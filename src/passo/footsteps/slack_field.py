@@ -92,7 +92,7 @@ def slack_dijkstra(cnx, cny, k, nq, usable, sources, start, src, dix, diy, units
         if units[e] + 1 > nb:
             nb = units[e] + 1
     head = np.full(nb, -1, dtype=np.int64)
-    cap = 1 << 16
+    cap = max(1 << 16, 2 * len(sources))  # the sources fit; the relaxations grow it
     pnode = np.empty(cap, dtype=np.int64)
     pnext = np.empty(cap, dtype=np.int64)
     used = 0
@@ -105,10 +105,6 @@ def slack_dijkstra(cnx, cny, k, nq, usable, sources, start, src, dix, diy, units
             head[0] = used
             used += 1
             queued += 1
-            if used >= cap:
-                cap *= 2
-                pnode = np.concatenate((pnode, np.empty(cap - len(pnode), dtype=np.int64)))
-                pnext = np.concatenate((pnext, np.empty(cap - len(pnext), dtype=np.int64)))
     done = np.zeros(n_nodes, dtype=np.bool_)
     cur = 0
     free = -1  # free list of pool entries

@@ -26,21 +26,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-
-@numba.njit(cache=True)
-def _rodrigues(w: np.ndarray, th: float, out: np.ndarray) -> None:
-    c, s = np.cos(th), np.sin(th)
-    v = 1.0 - c
-    x, y, z = w[0], w[1], w[2]
-    out[0, 0] = c + x * x * v
-    out[0, 1] = x * y * v - z * s
-    out[0, 2] = x * z * v + y * s
-    out[1, 0] = y * x * v + z * s
-    out[1, 1] = c + y * y * v
-    out[1, 2] = y * z * v - x * s
-    out[2, 0] = z * x * v - y * s
-    out[2, 1] = z * y * v + x * s
-    out[2, 2] = c + z * z * v
+from passo.kinematics.rotation_kernels import rodrigues
 
 
 @numba.njit(cache=True)
@@ -67,7 +53,7 @@ def _fk_jac(omega: np.ndarray, point: np.ndarray, M: np.ndarray, th: np.ndarray,
         pts[k, 1] = Rc[1, 0] * point[k, 0] + Rc[1, 1] * point[k, 1] + Rc[1, 2] * point[k, 2] + t1
         pts[k, 2] = Rc[2, 0] * point[k, 0] + Rc[2, 1] * point[k, 1] + Rc[2, 2] * point[k, 2] + t2
         # e^{ξ θ} about the moved axis, x ↦ Rot (x − r) + r, composed on the left of the product
-        _rodrigues(axes[k], th[k], Rk)
+        rodrigues(axes[k, 0], axes[k, 1], axes[k, 2], np.cos(th[k]), np.sin(th[k]), Rk)
         for i in range(3):
             for j in range(3):
                 tmp[i, j] = Rk[i, 0] * Rc[0, j] + Rk[i, 1] * Rc[1, j] + Rk[i, 2] * Rc[2, j]
