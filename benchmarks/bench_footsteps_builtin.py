@@ -19,8 +19,11 @@ Anchor in the same run: the anchor's *code* defaults (Euclidean heuristic, ε₀
 with passo's planner; the anchor's own figure is its 7 s default budget.
 
 The machine is shared: wall-clock timings are noisy, so the process CPU time at each solution
-is printed too (the planner is single-threaded) and the targets are compared on it; the median
-of ``RUNS`` runs is printed. The time limit itself is wall-clock.
+is printed too and the targets are compared on it (the search is single-threaded; the slack
+field of the stance bounds runs in a second thread while the first iterations run, and its CPU
+time is counted too); the median of ``RUNS`` runs, each with a new planner in the same process,
+is printed (the first run of a process also pays the page faults of fresh search buffers,
+which the later runs reuse). The time limit itself is wall-clock.
 
 Run: ``.venv/bin/python benchmarks/bench_footsteps_builtin.py``
 """

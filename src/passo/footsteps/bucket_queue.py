@@ -7,8 +7,9 @@ the search's time. Here the keys ``f`` are cut into buckets of width ``δ``:
 
 * the **hot heap** (4-ary, exact on the full key ``(f, h, g, s)``) holds the entries of the
   buckets already taken in — a few hundred entries, cache-resident;
-* every other entry waits, unsorted, in the singly linked list of its bucket (over an entry
-  pool: a push is an O(1) append) if its bucket lies in a window of ``M`` buckets, or else in
+* every other entry waits, unsorted, in its bucket if the bucket lies in a window of ``M``
+  buckets: a singly linked list of **chunks** of ``CHUNK`` entries, each entry one 32-byte row
+  ``(f, h, g, s)`` (a push appends to the bucket's first chunk, an O(1) write), or else in
   an **overflow heap** (an exact 4-ary heap: high ε spreads the keys ``g + ε·h`` widely).
 
 Before a pop, the lowest non-empty bucket ``L`` is taken into the hot heap for as long as the
@@ -20,9 +21,16 @@ entries that fall inside are spread into buckets. Keys pushed below the window's
 is exactly that of one heap over the same keys — which the search's tests check against the
 Python reference loop. Written by hand: numba has no priority queue.
 
-Layout: ``Q = (hot f, h, g, s, pool f, h, g, s, next, heads, over f, h, g, s, qs)``;
-``qs`` = ``[hot_n, pool_used, pool_free_head, pool_free_n, over_n, base, low, count, hi]``
-(``hi``: at least the highest bucket holding entries).
+The chunks matter for speed: taking a bucket in reads its entries row after row, one
+dependent cache miss per chunk (the next chunk prefetched), where a list of single entries
+over parallel arrays cost one miss per entry and field — with a free list threaded through
+the entries, another miss per push (perf: a fifth of the search's time on the built-in room).
+
+Layout: ``Q = (hot f, h, g, s, rows, chunk meta, free chunks, heads, over f, h, g, s, qs)``:
+``rows`` holds ``4·CHUNK`` floats per chunk (the state id as a float, exact below 2⁵³),
+``chunk meta`` ``(next chunk, fill)`` per chunk, ``free chunks`` a stack of chunk indices;
+``qs`` = ``[hot_n, chunks_used, free_n, over_n, base, low, count, hi]`` (``hi``: at least the
+highest bucket holding entries).
 """
 
 from __future__ import annotations
@@ -30,51 +38,59 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from passo.footsteps.heap_ops import key_less, sift_down_from, sift_up
+from passo.footsteps.heap_ops import key_less, prefetch, sift_down_from, sift_up
 
-Q_HOT_N, Q_USED, Q_FREE, Q_NFREE, Q_OVER_N, Q_BASE, Q_LOW, Q_COUNT, Q_HI = range(9)
-N_QS = 9
+Q_HOT_N, Q_USED, Q_NFREE, Q_OVER_N, Q_BASE, Q_LOW, Q_COUNT, Q_HI = range(8)
+N_QS = 8
+Q_QS = 12  # position of qs in Q
 WINDOW = 1 << 16  # buckets in the window (64 cost units: the key spread of ε = 8 on the room)
 WIDTH = 1.0 / 1024  # bucket width δ in cost units (~700 pops per bucket at ε = 1 on the room)
 _PER_COST = 1.0 / WIDTH
+CHUNK = 8  # entries per chunk: 256 bytes of rows
 
 
 def new_queue(cap_hot: int, cap_pool: int, cap_over: int) -> tuple[np.ndarray, ...]:
-    """An empty queue with the given capacities."""
+    """An empty queue with the given capacities (``cap_pool`` in chunks)."""
     f8, i8 = np.float64, np.int64
     qs = np.zeros(N_QS, dtype=i8)
-    qs[Q_FREE] = -1
     return (np.zeros(cap_hot, f8), np.zeros(cap_hot, f8), np.zeros(cap_hot, f8), np.zeros(cap_hot, i8),
-            np.zeros(cap_pool, f8), np.zeros(cap_pool, f8), np.zeros(cap_pool, f8), np.zeros(cap_pool, i8),
-            np.zeros(cap_pool, i8), np.full(WINDOW, -1, dtype=i8),
+            np.zeros(4 * CHUNK * cap_pool, f8), np.zeros(2 * cap_pool, i8), np.zeros(cap_pool, i8),
+            np.full(WINDOW, -1, dtype=i8),
             np.zeros(cap_over, f8), np.zeros(cap_over, f8), np.zeros(cap_over, f8), np.zeros(cap_over, i8), qs)
 
 
 def capacities(Q: tuple[np.ndarray, ...]) -> tuple[int, int, int]:
-    """``(hot, pool, overflow)`` capacities."""
-    return len(Q[0]), len(Q[4]), len(Q[10])
+    """``(hot, pool chunks, overflow)`` capacities."""
+    return len(Q[0]), len(Q[6]), len(Q[8])
 
 
 def grown(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
     """A copy of ``Q`` whose every part has room for ``need`` more entries (same contents)."""
-    qs = Q[14]
-    parts = []
-    for lo, hi, used in ((0, 4, int(qs[Q_HOT_N])), (4, 9, int(qs[Q_USED])), (10, 14, int(qs[Q_OVER_N]))):
-        cap = len(Q[lo])
-        live = used if lo != 4 else used - int(qs[Q_NFREE])
+    qs = Q[Q_QS]
+
+    def bigger(arrs: tuple[np.ndarray, ...], cap: int, new_cap: int) -> list[np.ndarray]:
+        if new_cap == cap:
+            return list(arrs)
+        out = []
+        for a in arrs:
+            b = np.zeros(len(a) // cap * new_cap, dtype=a.dtype)
+            b[:len(a)] = a
+            out.append(b)
+        return out
+
+    def doubled(cap: int, live: int) -> int:
         new_cap = cap
-        while live + need > new_cap:  # the pool's room: unused slots plus its free list
+        while live + need > new_cap:
             new_cap *= 2
-        arrs = []
-        for a in Q[lo:hi]:
-            if new_cap == cap:
-                arrs.append(a)
-            else:
-                b = np.zeros(new_cap, dtype=a.dtype)
-                b[:used] = a[:used]
-                arrs.append(b)
-        parts.append(arrs)
-    return (*parts[0], *parts[1], Q[9], *parts[2], qs)
+        return new_cap
+
+    cap_hot, cap_pool, cap_over = capacities(Q)
+    # the room q_room asks for: the hot heap for every entry, a chunk per new or overflow entry
+    live_chunks = int(qs[Q_USED]) - int(qs[Q_NFREE])
+    hot = bigger(Q[0:4], cap_hot, doubled(cap_hot, int(qs[Q_COUNT])))
+    pool = bigger(Q[4:7], cap_pool, doubled(cap_pool, live_chunks + int(qs[Q_OVER_N])))
+    over = bigger(Q[8:12], cap_over, doubled(cap_over, int(qs[Q_OVER_N])))
+    return (*hot, *pool, Q[7], *over, qs)
 
 
 def with_room(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
@@ -84,10 +100,14 @@ def with_room(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
 
 @numba.njit(cache=True, inline="always")
 def q_room(Q, need):
-    """Whether every part of ``Q`` can take ``need`` more entries (else :func:`grown`)."""
-    qs = Q[14]
-    pool_room = (len(Q[4]) - qs[Q_USED]) + qs[Q_NFREE]
-    return qs[Q_HOT_N] + need <= len(Q[0]) and pool_room >= need and qs[Q_OVER_N] + need <= len(Q[10])
+    """Whether ``Q`` can take ``need`` more entries (else :func:`grown`): the hot heap must have
+    room for every entry (taking a bucket in moves all of its entries there, however many),
+    the pool a chunk for each new entry and for each overflow entry (moving the window spreads
+    the overflow into buckets), the overflow heap for the new entries."""
+    qs = Q[Q_QS]
+    pool_room = (len(Q[6]) - qs[Q_USED]) + qs[Q_NFREE]
+    return (qs[Q_COUNT] + need <= len(Q[0]) and pool_room >= need + qs[Q_OVER_N]
+            and qs[Q_OVER_N] + need <= len(Q[8]))
 
 
 @numba.njit(cache=True, inline="always")
@@ -98,13 +118,12 @@ def _bucket(f):
 @numba.njit(cache=True, inline="always")
 def q_clear(Q):
     """Empty the queue (capacities kept)."""
-    heads, qs = Q[9], Q[14]
+    heads, qs = Q[7], Q[Q_QS]
     if qs[Q_COUNT] > qs[Q_HOT_N] + qs[Q_OVER_N]:  # entries wait in buckets: drop the lists
         for b in range(len(heads)):
             heads[b] = -1
     qs[Q_HOT_N] = 0
     qs[Q_USED] = 0
-    qs[Q_FREE] = -1
     qs[Q_NFREE] = 0
     qs[Q_OVER_N] = 0
     qs[Q_COUNT] = 0
@@ -117,29 +136,39 @@ def _hot(Q):
 
 @numba.njit(cache=True, inline="always")
 def _over(Q):
-    return (Q[10], Q[11], Q[12], Q[13])
+    return (Q[8], Q[9], Q[10], Q[11])
 
 
 @numba.njit(cache=True, inline="always")
 def _to_bucket(Q, b, f, h, g, s):
-    pf, ph, pg, ps, nxt, heads, qs = Q[4], Q[5], Q[6], Q[7], Q[8], Q[9], Q[14]
-    e = qs[Q_FREE]
-    if e >= 0:
-        qs[Q_FREE] = nxt[e]
-        qs[Q_NFREE] -= 1
-    else:
-        e = qs[Q_USED]
-        qs[Q_USED] += 1
-    pf[e], ph[e], pg[e], ps[e] = f, h, g, s
+    rows, meta, free, heads, qs = Q[4], Q[5], Q[6], Q[7], Q[Q_QS]
     k = b & (WINDOW - 1)
-    nxt[e] = heads[k]
-    heads[k] = e
+    c = heads[k]
+    if c < 0 or meta[2 * c + 1] == CHUNK:  # a new first chunk: a free one, else the next unused
+        n = qs[Q_NFREE]
+        if n > 0:
+            c2 = free[n - 1]
+            qs[Q_NFREE] = n - 1
+        else:
+            c2 = qs[Q_USED]
+            qs[Q_USED] = c2 + 1
+        meta[2 * c2] = c
+        meta[2 * c2 + 1] = 0
+        heads[k] = c2
+        c = c2
+    i = meta[2 * c + 1]
+    meta[2 * c + 1] = i + 1
+    r = 4 * (c * CHUNK + i)
+    rows[r] = f
+    rows[r + 1] = h
+    rows[r + 2] = g
+    rows[r + 3] = s
 
 
 @numba.njit(cache=True, inline="always")
 def q_push(Q, f, h, g, s):
     """Add the entry ``(f, h, g, s)``."""
-    qs = Q[14]
+    qs = Q[Q_QS]
     b = _bucket(f)
     if qs[Q_COUNT] == 0:  # an empty queue: its window starts at this entry
         qs[Q_BASE] = b
@@ -167,7 +196,7 @@ def q_push(Q, f, h, g, s):
 @numba.njit(cache=True, inline="always")
 def q_ready(Q):
     """Make the minimum the hot heap's top; False if the queue is empty."""
-    qs = Q[14]
+    qs = Q[Q_QS]
     if qs[Q_COUNT] == 0:
         return False
     if qs[Q_HOT_N] > 0 and qs[Q_COUNT] == qs[Q_HOT_N]:
@@ -175,10 +204,12 @@ def q_ready(Q):
     return _settle(Q)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False, nogil=True)
 def _settle(Q):
-    """Take buckets (and the overflow) in until the hot heap's top is the minimum."""
-    pf, ph, pg, ps, nxt, heads, qs = Q[4], Q[5], Q[6], Q[7], Q[8], Q[9], Q[14]
+    """Take buckets (and the overflow) in until the hot heap's top is the minimum (compiled
+    without reference counting, as its caller :func:`~passo.footsteps.search_kernel.improve`:
+    unpacking the queue's tuples per entry would otherwise cost an incref/decref pair each)."""
+    rows, meta, free, heads, qs = Q[4], Q[5], Q[6], Q[7], Q[Q_QS]
     hot = _hot(Q)
     over = _over(Q)
     while True:
@@ -191,17 +222,24 @@ def _settle(Q):
             if qs[Q_HOT_N] > 0 and _bucket(hot[0][0]) < low:
                 return True
             k = low & (WINDOW - 1)
-            e = heads[k]
+            c = heads[k]
             heads[k] = -1
             n = qs[Q_HOT_N]
-            while e >= 0:
-                sift_up(hot, n, pf[e], ph[e], pg[e], ps[e])
-                n += 1
-                e2 = nxt[e]
-                nxt[e] = qs[Q_FREE]
-                qs[Q_FREE] = e
+            while c >= 0:
+                nxt = meta[2 * c]
+                if nxt >= 0:  # the next chunk's rows, while this one is taken in
+                    prefetch(rows, 4 * nxt * CHUNK)
+                    prefetch(rows, 4 * nxt * CHUNK + 8)
+                    prefetch(rows, 4 * nxt * CHUNK + 16)
+                    prefetch(rows, 4 * nxt * CHUNK + 24)
+                r = 4 * c * CHUNK
+                for i in range(meta[2 * c + 1]):
+                    sift_up(hot, n, rows[r], rows[r + 1], rows[r + 2], np.int64(rows[r + 3]))
+                    n += 1
+                    r += 4
+                free[qs[Q_NFREE]] = c
                 qs[Q_NFREE] += 1
-                e = e2
+                c = nxt
             qs[Q_HOT_N] = n
             continue
         # no entry in the window: the hot heap's top, unless the overflow holds a smaller one
@@ -229,7 +267,7 @@ def _settle(Q):
 @numba.njit(cache=True, inline="always")
 def q_pop(Q):
     """Remove the minimum (after :func:`q_ready` returned True)."""
-    qs = Q[14]
+    qs = Q[Q_QS]
     n = qs[Q_HOT_N] - 1
     qs[Q_HOT_N] = n
     qs[Q_COUNT] -= 1
@@ -238,23 +276,27 @@ def q_pop(Q):
         sift_down_from(hot, n, 0, hot[0][n], hot[1][n], hot[2][n], hot[3][n])
 
 
-@numba.njit(cache=True)
-def q_entries(Q, out_g, out_s):
-    """Every entry's ``(g, s)`` into ``out_g, out_s`` (length ≥ the count); returns the count."""
-    qs = Q[14]
+@numba.njit(cache=True, _nrt=False, nogil=True)
+def q_entries(Q, out_g, out_h, out_s):
+    """Every entry's ``(g, h, s)`` into ``out_g, out_h, out_s`` (length ≥ the count); returns
+    the count."""
+    qs = Q[Q_QS]
     n = 0
     for i in range(qs[Q_HOT_N]):
-        out_g[n], out_s[n] = Q[2][i], Q[3][i]
+        out_g[n], out_h[n], out_s[n] = Q[2][i], Q[1][i], Q[3][i]
         n += 1
     for i in range(qs[Q_OVER_N]):
-        out_g[n], out_s[n] = Q[12][i], Q[13][i]
+        out_g[n], out_h[n], out_s[n] = Q[10][i], Q[9][i], Q[11][i]
         n += 1
-    heads, nxt = Q[9], Q[8]
+    rows, meta, heads = Q[4], Q[5], Q[7]
     if n < qs[Q_COUNT]:
         for b in range(len(heads)):
-            e = heads[b]
-            while e >= 0:
-                out_g[n], out_s[n] = Q[6][e], Q[7][e]
-                n += 1
-                e = nxt[e]
+            c = heads[b]
+            while c >= 0:
+                r = 4 * c * CHUNK
+                for i in range(meta[2 * c + 1]):
+                    out_g[n], out_h[n], out_s[n] = rows[r + 2], rows[r + 1], np.int64(rows[r + 3])
+                    n += 1
+                    r += 4
+                c = meta[2 * c]
     return n

@@ -76,7 +76,7 @@ def _new_table(cap: int) -> tuple[np.ndarray, ...]:
 # search of the built-in room touches), a reused buffer only the clearing of what was used.
 # At most one dense table and one open list are kept; a search that still holds its tree (for a
 # resumed replan) keeps its own.
-_POOL: dict[str, Any] = {"dense": None, "queue": None}
+_POOL: dict[str, Any] = {"dense": None, "queue": None, "scache": None, "rekey": None}
 
 
 def _release(dense: np.ndarray | None, queue: tuple[np.ndarray, ...], ctr: np.ndarray) -> None:
@@ -101,6 +101,16 @@ def _dense_records(n: int) -> np.ndarray:
     return np.zeros(n, dtype=_DSLOT)
 
 
+def _sole_cache(n: int) -> np.ndarray:
+    """The per-search sole test cache of ``n`` (cell, heading) entries, zeroed: the pooled one
+    when it has that size (clearing it costs less than the page faults of a fresh one)."""
+    pooled, _POOL["scache"] = _POOL["scache"], None
+    if pooled is not None and len(pooled) == n:
+        pooled.fill(0)
+        return pooled
+    return np.zeros(n, dtype=np.int8)
+
+
 def _new_dense_table(n: int) -> tuple[np.ndarray, ...]:
     rec = _dense_records(n)
     return (np.empty(0, dtype=np.int64), rec["g"], np.empty(0), rec["bp"], rec["flags"], rec["closed"])
@@ -117,7 +127,7 @@ def _new_queue() -> tuple[np.ndarray, ...]:
     if pooled is not None:
         BQ.q_clear(pooled)
         return pooled
-    return BQ.new_queue(1 << 12, 1 << 15, 1 << 12)
+    return BQ.new_queue(1 << 12, 1 << 12, 1 << 12)
 
 
 def pack_graph(graph: Any) -> tuple[Any, ...]:
@@ -187,7 +197,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     h_root = float(graph.heuristic_of_root())
     stack = np.empty(64, dtype=np.int64)  # the sole test's split-tree stack
     cells_bins = Gr[0] * Gr[1] * Gr[2]
-    scache = np.zeros(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0, dtype=np.int8)
+    scache = _sole_cache(cells_bins if cells_bins <= SOLE_CACHE_MAX_BYTES else 0)
+    bufs, _POOL["rekey"] = _POOL["rekey"], None  # rekey's scratch buffers (K.rekey_buffers)
     if resume is None or resume.n_states != N:
         tab = _new_table(INITIAL_SLOTS)
         heap = _new_queue()
@@ -209,7 +220,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         lc = np.array(list(links.values()), dtype=float)
         K.relink_target(tab, ctr, lid, lc, target)
         heap = BQ.with_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)  # for rekey's entries
-        K.rekey(tab, heap, ctr, incons, eps, True, h_root, N, H)
+        bufs = K.rekey_buffers(int(heap[BQ.Q_QS][BQ.Q_COUNT] + ctr[K.C_INCONS]), bufs)
+        K.rekey(tab, heap, ctr, incons, eps, True, h_root, N, H, *bufs)
     ctr[K.C_EXP] = 0
     solutions: list[Solution] = []
     status = "timeout"
@@ -279,7 +291,9 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                 break
             worker = None
             H = heur.kernel_pack()
-        K.rekey(tab, heap, ctr, incons, eps, switch, h_root, N, H)
+        bufs = K.rekey_buffers(int(heap[BQ.Q_QS][BQ.Q_COUNT] + ctr[K.C_INCONS]), bufs)
+        K.rekey(tab, heap, ctr, incons, eps, switch, h_root, N, H, *bufs)
+    _POOL["scache"], _POOL["rekey"] = scache, bufs  # for the next search (neither is in the tree)
     tree = CompiledTree(tab, heap, ctr, incons, stamp, N)
     weakref.finalize(tree, _release, tab[1].base if len(tab[0]) == 0 else None, heap, ctr)
     exp = int(ctr[K.C_EXP])

@@ -308,7 +308,8 @@ class Heuristic:
             if b is None or side is None:
                 return np.zeros(np.shape(ix))  # the stance bound needs the heading and side
             return self._at_stance(ix, iy, b, side)
-        e = np.hypot(self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]) - self._rho
+        dx, dy = self._lx[ix] - self._m[0], self._ly[iy] - self._m[1]
+        e = np.sqrt(dx * dx + dy * dy) - self._rho  # as the search kernel computes it
         if self.grid is not None:
             G = self._gflat
             i0, i1, j0, j1 = self._i0[ix], self._i1[ix], self._j0[iy], self._j1[iy]
@@ -331,7 +332,8 @@ class Heuristic:
     def _distance(self, x: NDArray[np.float64], y: NDArray[np.float64], ix: Any = None, iy: Any = None,
                   k: Any = None) -> NDArray[np.float64]:
         """The unscaled distance bound at points: Euclidean, or the 2D path where known."""
-        e = np.hypot(x - self._m[0], y - self._m[1]) - self._rho
+        dx, dy = x - self._m[0], y - self._m[1]
+        e = np.sqrt(dx * dx + dy * dy) - self._rho  # as the search kernel computes it
         if self.grid is not None and k is not None:
             # the bilinear lookup below, on the padded grid: no clipping needed
             fx = self._spFX[ix] + self._spSX[k]

@@ -42,6 +42,7 @@ import numpy as np
 from passo.footsteps.bucket_queue import (
     Q_COUNT,
     Q_HOT_N,
+    Q_QS,
     q_clear,
     q_entries,
     q_pop,
@@ -63,18 +64,26 @@ N_COUNTERS = 10
 
 
 @numba.njit(cache=True, inline="always")
+def _prefetch_state(tab, key):
+    """Prefetch the table record of state ``key`` (its dense slot, or its hash slot)."""
+    keys = tab[0]
+    if len(keys) == 0:
+        if key < len(tab[4]):
+            _prefetch(tab[4], key)
+    else:
+        _prefetch(keys, _slot_hash(key, len(keys) - 1))
+
+
+@numba.njit(cache=True, inline="always")
 def _prefetch_top(tab, Q):
     """Prefetch the table record of the queue's top state, which the next pop looks up: that
     look-up is a dependent miss in a table of hundreds of MB, issued here while the current
     state's successors are generated."""
-    if Q[14][Q_HOT_N] > 0:
-        key = Q[3][0]
-        keys = tab[0]
-        if len(keys) == 0:
-            if key < len(tab[4]):
-                _prefetch(tab[4], key)
-        else:
-            _prefetch(keys, _slot_hash(key, len(keys) - 1))
+    if Q[Q_QS][Q_HOT_N] > 0:
+        _prefetch_state(tab, Q[3][0])
+
+
+_AHEAD = 16  # how far ahead rekey prefetches the records of the states it visits
 
 
 @numba.njit(cache=True, inline="always")
@@ -209,7 +218,9 @@ def heuristic(ix, iy, b, side, H):
     k = 2 * b + side
     x = lx[ix] + sx[k]
     y = ly[iy] + sy[k]
-    e = math.hypot(x - mx0, y - my0) - rho
+    dx = x - mx0
+    dy = y - my0
+    e = math.sqrt(dx * dx + dy * dy) - rho  # not hypot: a libm call, 2 % of the search
     if has_grid:
         fx = FX[ix] + SXc[k]
         fy = FY[iy] + SYc[k]
@@ -409,12 +420,15 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
             _relax(tab, Q, ctr, incons, target, s, gs + c, eps, stamp, reopen, 0.0)
 
 
-@numba.njit(cache=True)
-def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H):
+@numba.njit(cache=True, _nrt=False, nogil=True)
+def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H, eg, eh, es, ids, hs):
     """OPEN ∪ INCONS as a new open list keyed ``g + ε·h`` (INCONS emptied into OPEN).
 
     ``recompute``: evaluate ``h`` anew (after the search target moved), the root's being
-    ``h_root``. The queue must have room for its entries plus INCONS (the driver grows it).
+    ``h_root``; else each entry keeps the ``h`` it was queued with. The queue must have room
+    for its entries plus INCONS (the driver grows it); ``eg, eh, es, ids, hs`` are scratch
+    buffers of that length at least (:func:`rekey_buffers`). Compiled without reference
+    counting, as :func:`improve`.
     """
     keys, g, h, _bp, flags, _closed = tab
     if recompute and len(h) > 0:  # every stored h anew (the successor loop reuses the stored h of a state)
@@ -425,36 +439,49 @@ def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H):
                     h[i] = _h_of_id(k, H)
                 elif k == N:
                     h[i] = h_root
-    n_old = Q[14][Q_COUNT]
-    eg = np.empty(n_old, dtype=np.float64)
-    es = np.empty(n_old, dtype=np.int64)
-    n_old = q_entries(Q, eg, es)
-    ids = np.empty(n_old + ctr[C_INCONS], dtype=np.int64)
-    n = 0
-    for k in range(n_old):
+    n_old = q_entries(Q, eg, eh, es)
+    n = 0  # ids[:n] the states to queue, hs[:n] their h (the queue entry's, unless recomputed)
+    for k in range(n_old):  # the states' records are random look-ups: prefetched ahead
+        if k + _AHEAD < n_old:
+            _prefetch_state(tab, es[k + _AHEAD])
         s = es[k]
         i = find(tab, s)
         if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and eg[k] == g[i] and s != N + 1:
             flags[i] |= MARK
             ids[n] = s
+            hs[n] = eh[k] if not recompute else (h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H)))
             n += 1
     for k in range(ctr[C_INCONS]):
+        if k + _AHEAD < ctr[C_INCONS]:
+            _prefetch_state(tab, incons[k + _AHEAD])
         s = incons[k]
         i = find(tab, s)
         flags[i] &= ~INCONS
         if not flags[i] & MARK and s != N + 1:
             flags[i] |= MARK | OPEN
             ids[n] = s
+            hs[n] = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
             n += 1
     ctr[C_INCONS] = 0
     q_clear(Q)
     for k in range(n):
+        if k + _AHEAD < n:
+            _prefetch_state(tab, ids[k + _AHEAD])
         s = ids[k]
         i = find(tab, s)
         flags[i] &= ~MARK
-        hk = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
-        q_push(Q, g[i] + eps * hk, hk, g[i], s)
+        q_push(Q, g[i] + eps * hs[k], hs[k], g[i], s)
     ctr[C_HEAP] = n
+
+
+def rekey_buffers(n: int, bufs: list[np.ndarray] | None = None) -> list[np.ndarray]:
+    """Scratch buffers of :func:`rekey` for ``n`` entries: ``bufs`` if long enough, else new
+    ones (doubling, so that a growing search allocates them rarely)."""
+    if bufs is not None and len(bufs[0]) >= n:
+        return bufs
+    m = max(n, 2 * len(bufs[0]) if bufs is not None else 1 << 12)
+    f8, i8 = np.float64, np.int64
+    return [np.empty(m, f8), np.empty(m, f8), np.empty(m, i8), np.empty(m, i8), np.empty(m, f8)]
 
 
 @numba.njit(cache=True, inline="always")

@@ -31,8 +31,9 @@ route.
   ``S`` at all (it is in ``α·d``), so the usual drift of coarse grids (a step's cell offset is
   ambiguous by one, so abstract paths advance faster) costs nothing here.
 * **Cost.** ``(cells / k²) × 2B`` nodes (passo-mini on the room, 0.01 m lattice cells,
-  0.12 m coarse cells: ~120 000) and ~50 relaxations each, by Dial's algorithm over the
-  slacks in integer units (rounded down, so still a lower bound): ~0.2 s. The compiled search
+  0.12 m coarse cells: ~120 000) and ~23 relaxations each (the steps of a class pair that
+  share a coarse offset merged, :func:`relaxations`), by Dial's algorithm over the slacks in
+  integer units (rounded down, so still a lower bound): ~0.1 s. The compiled search
   therefore starts without it and takes it in, in a thread, before its last ε (see
   :func:`~passo.footsteps.compiled_search.compiled_ara_star`).
 
@@ -52,7 +53,7 @@ from numpy.typing import NDArray
 from passo.footsteps.heading_lattice import table_edges
 
 OCTILE = math.sqrt(4 - 2 * math.sqrt(2))  # the octile metric's largest ratio to the Euclidean one
-MAX_NODES = 400_000  # abstract nodes at most (~0.6 s of Dijkstra on this machine)
+MAX_NODES = 400_000  # abstract nodes at most (~0.3 s of Dijkstra on this machine)
 
 
 def slack_edges(table: Any, forward: bool, alpha: float, w: float) -> tuple[NDArray[Any], ...]:
@@ -71,22 +72,47 @@ def slack_edges(table: Any, forward: bool, alpha: float, w: float) -> tuple[NDAr
     return start, src[order], dix[order], diy[order], slack[order]
 
 
-@numba.njit(cache=True)
-def _floordiv(a, k):
-    return a // k if a >= 0 else -((-a + k - 1) // k)
+def relaxations(edges: tuple[NDArray[Any], ...], units: NDArray[np.int64], k: int,
+                nq: int) -> tuple[NDArray[np.int64], ...]:
+    """The abstract edges, one per (class in, class out, coarse-cell offset) with its least
+    slack: ``(start, src, ox, oy, units)``, the entries into class ``q`` at
+    ``start[q]:start[q+1]``.
+
+    A step ``Δi`` lattice cells long lands ``⌊Δi/k⌋`` or ``⌊(Δi + k - 1)/k⌋`` coarse cells on
+    (both when ``k`` does not divide it); steps of one class pair that share an offset keep
+    only the smallest slack — the Dijkstra's answer is the same, with less than half the
+    relaxations on the built-in room (2 952 against 6 664).
+    """
+    start, src, dix, diy, _ = edges
+    dst = np.repeat(np.arange(nq), np.diff(start))
+    lo_x, hi_x = np.floor_divide(dix, k), np.floor_divide(dix + k - 1, k)
+    lo_y, hi_y = np.floor_divide(diy, k), np.floor_divide(diy + k - 1, k)
+    parts = []
+    for ox, oy, keep in ((lo_x, lo_y, None), (hi_x, lo_y, hi_x != lo_x), (lo_x, hi_y, hi_y != lo_y),
+                         (hi_x, hi_y, (hi_x != lo_x) & (hi_y != lo_y))):
+        m = np.ones(len(dix), dtype=bool) if keep is None else keep
+        parts.append(np.stack([dst[m], src[m], ox[m], oy[m], units[m]]))
+    d, sr, ox, oy, u = np.concatenate(parts, axis=1).astype(np.int64)
+    order = np.lexsort((u, oy, ox, sr, d))
+    d, sr, ox, oy, u = d[order], sr[order], ox[order], oy[order], u[order]
+    first = np.ones(len(d), dtype=bool)  # the least slack of each (d, src, ox, oy) comes first
+    first[1:] = (d[1:] != d[:-1]) | (sr[1:] != sr[:-1]) | (ox[1:] != ox[:-1]) | (oy[1:] != oy[:-1])
+    d, sr, ox, oy, u = d[first], sr[first], ox[first], oy[first], u[first]
+    return np.searchsorted(d, np.arange(nq + 1)).astype(np.int64), sr, ox, oy, u
 
 
 @numba.njit(cache=True, nogil=True)
-def slack_dijkstra(cnx, cny, k, nq, usable, sources, start, src, dix, diy, units, dist):
+def slack_dijkstra(cnx, cny, nq, usable, sources, start, src, rox, roy, units, dist):
     """Least abstract slack to the sources (integer ``units``), in place in ``dist``.
 
     Dial's algorithm: a circular bucket queue over the integer distances (the slacks rounded
     down to a unit, so the result stays a lower bound), linked lists in an entry pool, lazy
-    deletion. Node ``cell·nq + q``, cell ``cy·cnx + cx`` of the coarse grid; ``usable[cell]``
-    says whether the node exists; the edges into class ``q`` are ``start[q]:start[q+1]``.
-    ``dist`` (int64) starts at a large value.
+    deletion (an entry whose node has a smaller distance by now is skipped). Node
+    ``cell·nq + q``, cell ``cy·cnx + cx`` of the coarse grid; ``usable[cell]`` says whether the
+    node exists; the edges into class ``q`` are ``start[q]:start[q+1]`` (:func:`relaxations`),
+    from class ``src`` in the coarse cell ``(cx - rox, cy - roy)``. ``dist`` (int64) starts at
+    a large value.
     """
-    n_nodes = cnx * cny * nq
     nb = 1
     for e in range(len(units)):
         if units[e] + 1 > nb:
@@ -105,7 +131,6 @@ def slack_dijkstra(cnx, cny, k, nq, usable, sources, start, src, dix, diy, units
             head[0] = used
             used += 1
             queued += 1
-    done = np.zeros(n_nodes, dtype=np.bool_)
     cur = 0
     free = -1  # free list of pool entries
     while queued > 0:
@@ -117,49 +142,39 @@ def slack_dijkstra(cnx, cny, k, nq, usable, sources, start, src, dix, diy, units
             pnext[en] = free
             free = en
             queued -= 1
-            if done[v] or dist[v] != cur:
+            if dist[v] != cur:  # settled at a smaller distance already
                 continue
-            done[v] = True
             cell = v // nq
             q = v - cell * nq
             by = cell // cnx
             bx = cell - by * cnx
             for e in range(start[q], start[q + 1]):
-                p = src[e]
+                ay = by - roy[e]
+                ax = bx - rox[e]
+                if ay < 0 or ay >= cny or ax < 0 or ax >= cnx:
+                    continue
+                ac = ay * cnx + ax
+                if not usable[ac]:
+                    continue
+                u = ac * nq + src[e]
                 nd = cur + units[e]
-                ox0 = _floordiv(dix[e], k)
-                ox1 = _floordiv(dix[e] + k - 1, k)
-                oy0 = _floordiv(diy[e], k)
-                oy1 = _floordiv(diy[e] + k - 1, k)
-                for oy in range(oy0, oy1 + 1):
-                    ay = by - oy
-                    if ay < 0 or ay >= cny:
-                        continue
-                    for ox in range(ox0, ox1 + 1):
-                        ax = bx - ox
-                        if ax < 0 or ax >= cnx:
-                            continue
-                        ac = ay * cnx + ax
-                        if not usable[ac]:
-                            continue
-                        u = ac * nq + p
-                        if nd < dist[u]:
-                            dist[u] = nd
-                            if free >= 0:
-                                en2 = free
-                                free = pnext[en2]
-                            else:
-                                if used >= cap:
-                                    cap *= 2
-                                    pnode = np.concatenate((pnode, np.empty(cap - len(pnode), dtype=np.int64)))
-                                    pnext = np.concatenate((pnext, np.empty(cap - len(pnext), dtype=np.int64)))
-                                en2 = used
-                                used += 1
-                            b2 = nd % nb
-                            pnode[en2] = u
-                            pnext[en2] = head[b2]
-                            head[b2] = en2
-                            queued += 1
+                if nd < dist[u]:
+                    dist[u] = nd
+                    if free >= 0:
+                        en2 = free
+                        free = pnext[en2]
+                    else:
+                        if used >= cap:
+                            cap *= 2
+                            pnode = np.concatenate((pnode, np.empty(cap - len(pnode), dtype=np.int64)))
+                            pnext = np.concatenate((pnext, np.empty(cap - len(pnext), dtype=np.int64)))
+                        en2 = used
+                        used += 1
+                    b2 = nd % nb
+                    pnode[en2] = u
+                    pnext[en2] = head[b2]
+                    head[b2] = en2
+                    queued += 1
         cur += 1
 
 
@@ -177,7 +192,7 @@ class SlackField:
         alpha, w: The stance factor and offset (:func:`~passo.footsteps.heuristics.stance_factor`).
         cell: Coarse cell [m] (rounded to a whole number of lattice cells). Finer cells see
             the walls more sharply and cost more (on the built-in room, 0.01 m lattice cells:
-            0.12 m, ~120 000 nodes, ~0.2 s). A map that would need more than ``MAX_NODES``
+            0.12 m, ~120 000 nodes, ~0.1 s). A map that would need more than ``MAX_NODES``
             nodes gets coarser cells, and no field (``enabled`` False, ``S = 0``) where they
             would exceed 4× ``cell``: Willow Garage's 27 M lattice cells.
         unit: The slacks are rounded down to multiples of this (Dial's integer buckets).
@@ -204,6 +219,7 @@ class SlackField:
         self.edges = slack_edges(table, forward, alpha * lipschitz, w)
         self.unit = float(unit)
         self.units = np.floor(self.edges[4] / self.unit).astype(np.int64)  # rounded down: a lower bound
+        self.relax = relaxations(self.edges, self.units, self.k, self.nq)
         self.S = np.zeros(self.cnx * self.cny * self.nq)
         self.usable = np.zeros(self.cnx * self.cny, dtype=np.bool_)
         self.ready = False
@@ -239,9 +255,7 @@ class SlackField:
         big = np.iinfo(np.int64).max
         dist = np.full(self.cnx * self.cny * self.nq, big, dtype=np.int64)
         if len(src):
-            start, esrc, dix, diy, _ = self.edges
-            slack_dijkstra(self.cnx, self.cny, self.k, self.nq, usable, src, start, esrc, dix, diy,
-                           self.units, dist)
+            slack_dijkstra(self.cnx, self.cny, self.nq, usable, src, *self.relax, dist)
         # cut off from the sources (no path to the target): no slack is claimed
         S = np.where(dist < big, dist * self.unit, 0.0)
         if generation == self._generation:
