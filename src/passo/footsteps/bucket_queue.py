@@ -28,7 +28,9 @@ the entries, another miss per push (perf: a fifth of the search's time on the bu
 
 Layout: ``Q = (hot f, h, g, s, rows, chunk meta, free chunks, heads, over f, h, g, s, qs)``:
 ``rows`` holds ``4·CHUNK`` floats per chunk (the state id as a float, exact below 2⁵³),
-``chunk meta`` ``(next chunk, fill)`` per chunk, ``free chunks`` a stack of chunk indices;
+``chunk meta`` the next chunk of each chunk, ``free chunks`` a stack of chunk indices,
+``heads`` ``(first chunk, its fill)`` per bucket (a bucket's other chunks are full; the fill
+beside the head keeps a push's look-ups in one small array);
 ``qs`` = ``[hot_n, chunks_used, free_n, over_n, base, low, count, hi]`` (``hi``: at least the
 highest bucket holding entries).
 """
@@ -54,8 +56,8 @@ def new_queue(cap_hot: int, cap_pool: int, cap_over: int) -> tuple[np.ndarray, .
     f8, i8 = np.float64, np.int64
     qs = np.zeros(N_QS, dtype=i8)
     return (np.zeros(cap_hot, f8), np.zeros(cap_hot, f8), np.zeros(cap_hot, f8), np.zeros(cap_hot, i8),
-            np.zeros(4 * CHUNK * cap_pool, f8), np.zeros(2 * cap_pool, i8), np.zeros(cap_pool, i8),
-            np.full(WINDOW, -1, dtype=i8),
+            np.zeros(4 * CHUNK * cap_pool, f8), np.zeros(cap_pool, i8), np.zeros(cap_pool, i8),
+            np.full(2 * WINDOW, -1, dtype=i8),
             np.zeros(cap_over, f8), np.zeros(cap_over, f8), np.zeros(cap_over, f8), np.zeros(cap_over, i8), qs)
 
 
@@ -142,9 +144,10 @@ def _over(Q):
 @numba.njit(cache=True, inline="always")
 def _to_bucket(Q, b, f, h, g, s):
     rows, meta, free, heads, qs = Q[4], Q[5], Q[6], Q[7], Q[Q_QS]
-    k = b & (WINDOW - 1)
+    k = 2 * (b & (WINDOW - 1))
     c = heads[k]
-    if c < 0 or meta[2 * c + 1] == CHUNK:  # a new first chunk: a free one, else the next unused
+    i = heads[k + 1]
+    if c < 0 or i == CHUNK:  # a new first chunk: a free one, else the next unused
         n = qs[Q_NFREE]
         if n > 0:
             c2 = free[n - 1]
@@ -152,12 +155,11 @@ def _to_bucket(Q, b, f, h, g, s):
         else:
             c2 = qs[Q_USED]
             qs[Q_USED] = c2 + 1
-        meta[2 * c2] = c
-        meta[2 * c2 + 1] = 0
+        meta[c2] = c
         heads[k] = c2
         c = c2
-    i = meta[2 * c + 1]
-    meta[2 * c + 1] = i + 1
+        i = 0
+    heads[k + 1] = i + 1
     r = 4 * (c * CHUNK + i)
     rows[r] = f
     rows[r + 1] = h
@@ -215,31 +217,33 @@ def _settle(Q):
     while True:
         low = qs[Q_LOW]
         end = qs[Q_BASE] + WINDOW
-        while low < end and heads[low & (WINDOW - 1)] < 0:
+        while low < end and heads[2 * (low & (WINDOW - 1))] < 0:
             low += 1
         qs[Q_LOW] = low
         if low < end:
             if qs[Q_HOT_N] > 0 and _bucket(hot[0][0]) < low:
                 return True
-            k = low & (WINDOW - 1)
+            k = 2 * (low & (WINDOW - 1))
             c = heads[k]
+            fill = heads[k + 1]
             heads[k] = -1
             n = qs[Q_HOT_N]
             while c >= 0:
-                nxt = meta[2 * c]
+                nxt = meta[c]
                 if nxt >= 0:  # the next chunk's rows, while this one is taken in
                     prefetch(rows, 4 * nxt * CHUNK)
                     prefetch(rows, 4 * nxt * CHUNK + 8)
                     prefetch(rows, 4 * nxt * CHUNK + 16)
                     prefetch(rows, 4 * nxt * CHUNK + 24)
                 r = 4 * c * CHUNK
-                for i in range(meta[2 * c + 1]):
+                for i in range(fill):
                     sift_up(hot, n, rows[r], rows[r + 1], rows[r + 2], np.int64(rows[r + 3]))
                     n += 1
                     r += 4
                 free[qs[Q_NFREE]] = c
                 qs[Q_NFREE] += 1
                 c = nxt
+                fill = CHUNK
             qs[Q_HOT_N] = n
             continue
         # no entry in the window: the hot heap's top, unless the overflow holds a smaller one
@@ -290,13 +294,15 @@ def q_entries(Q, out_g, out_h, out_s):
         n += 1
     rows, meta, heads = Q[4], Q[5], Q[7]
     if n < qs[Q_COUNT]:
-        for b in range(len(heads)):
+        for b in range(0, len(heads), 2):
             c = heads[b]
+            fill = heads[b + 1]
             while c >= 0:
                 r = 4 * c * CHUNK
-                for i in range(meta[2 * c + 1]):
+                for i in range(fill):
                     out_g[n], out_h[n], out_s[n] = rows[r + 2], rows[r + 1], np.int64(rows[r + 3])
                     n += 1
                     r += 4
-                c = meta[2 * c]
+                c = meta[c]
+                fill = CHUNK
     return n

@@ -17,11 +17,7 @@ from numba.extending import intrinsic
 ARITY = 4
 
 
-@intrinsic
-def prefetch(typingctx, arr, idx):
-    """Hint the CPU to fetch ``arr[idx]`` into the cache (LLVM's ``prefetch``; no effect on results)."""
-    sig = types.void(arr, idx)
-
+def _prefetch_codegen(locality: int):
     def codegen(context, builder, signature, args):
         aryty = signature.args[0]
         ary = context.make_array(aryty)(context, builder, args[0])
@@ -30,9 +26,22 @@ def prefetch(typingctx, arr, idx):
         i32 = ir.IntType(32)
         fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32]),
                                             "llvm.prefetch.p0i8")
-        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])  # read, high locality, data
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(locality), i32(1)])  # read, data
         return context.get_dummy_value()
-    return sig, codegen
+    return codegen
+
+
+@intrinsic
+def prefetch(typingctx, arr, idx):
+    """Hint the CPU to fetch ``arr[idx]`` into the cache (LLVM's ``prefetch``; no effect on results)."""
+    return types.void(arr, idx), _prefetch_codegen(3)  # high locality: into L1
+
+
+@intrinsic
+def prefetch_l2(typingctx, arr, idx):
+    """As :func:`prefetch`, with moderate locality (into L2): for look-ups an expansion ahead,
+    which would otherwise compete with the current ones for L1's fill buffers."""
+    return types.void(arr, idx), _prefetch_codegen(2)
 
 
 @numba.njit(cache=True, inline="always")

@@ -51,6 +51,7 @@ from passo.footsteps.bucket_queue import (
     q_room,
 )
 from passo.footsteps.heap_ops import prefetch as _prefetch
+from passo.footsteps.heap_ops import prefetch_l2 as _prefetch_l2
 
 DONE, EXHAUSTED, BUDGET, GROW_TABLE, GROW_HEAP, GROW_INCONS = 0, 1, 2, 3, 4, 5
 OPEN, INCONS, MARK, SEEN = 1, 2, 4, 8
@@ -340,6 +341,20 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
         q_pop(Q)
         ctr[C_HEAP] -= 1
         _prefetch_top(tab, Q)
+        if len(keys) == 0 and Q[Q_QS][Q_HOT_N] > 0:  # the next top's successors, one expansion ahead
+            t = Q[3][0]
+            if t < N:
+                t_side = t & 1
+                t_rest = t >> 1
+                t_b = t_rest % B
+                t_cell = t_rest // B
+                t_iy = t_cell // nx
+                t_ix = t_cell - t_iy * nx
+                t_key = 2 * t_b + ((1 - t_side) if forward else t_side)
+                t_base = t_cell * (2 * B) + 1 - t_side
+                for j in range(tstart[t_key], tstart[t_key + 1]):
+                    if 0 <= t_ix + tdix[j] < nx and 0 <= t_iy + tdiy[j] < ny:
+                        _prefetch_l2(flags, t_base + tdid[j])
         closed[i] = stamp
         flags[i] &= ~OPEN
         ctr[C_EXP] += 1
