@@ -31,8 +31,9 @@ Layout: ``Q = (hot f, h, g, s, rows, chunk meta, free chunks, heads, over f, h, 
 ``chunk meta`` the next chunk of each chunk, ``free chunks`` a stack of chunk indices,
 ``heads`` ``(first chunk, its fill)`` per bucket (a bucket's other chunks are full; the fill
 beside the head keeps a push's look-ups in one small array);
-``qs`` = ``[hot_n, chunks_used, free_n, over_n, base, low, count, hi]`` (``hi``: at least the
-highest bucket holding entries).
+``qs`` = ``[hot_n, chunks_used, free_n, over_n, base, low, count, hi, dropped]`` (``hi``: at
+least the highest bucket holding entries; ``dropped``: stale entries dropped while taking
+buckets in, see :func:`q_ready_live`).
 """
 
 from __future__ import annotations
@@ -42,13 +43,13 @@ import numpy as np
 
 from passo.footsteps.heap_ops import key_less, prefetch, sift_down_from, sift_up
 
-Q_HOT_N, Q_USED, Q_NFREE, Q_OVER_N, Q_BASE, Q_LOW, Q_COUNT, Q_HI = range(8)
-N_QS = 8
+Q_HOT_N, Q_USED, Q_NFREE, Q_OVER_N, Q_BASE, Q_LOW, Q_COUNT, Q_HI, Q_DROPPED = range(9)
+N_QS = 9
 Q_QS = 12  # position of qs in Q
 WINDOW = 1 << 16  # buckets in the window (64 cost units: the key spread of ε = 8 on the room)
 WIDTH = 1.0 / 1024  # bucket width δ in cost units (~700 pops per bucket at ε = 1 on the room)
 _PER_COST = 1.0 / WIDTH
-CHUNK = 8  # entries per chunk: 256 bytes of rows
+CHUNK = 16  # entries per chunk: 512 bytes of rows (8 cache lines)
 
 
 def new_queue(cap_hot: int, cap_pool: int, cap_over: int) -> tuple[np.ndarray, ...]:
@@ -195,6 +196,10 @@ def q_push(Q, f, h, g, s):
         sift_up(_over(Q), n, f, h, g, s)
 
 
+_NO_G = np.zeros(0)
+_NO_STAMP = np.zeros(0, dtype=np.int64)
+
+
 @numba.njit(cache=True, inline="always")
 def q_ready(Q):
     """Make the minimum the hot heap's top; False if the queue is empty."""
@@ -203,11 +208,30 @@ def q_ready(Q):
         return False
     if qs[Q_HOT_N] > 0 and qs[Q_COUNT] == qs[Q_HOT_N]:
         return True
-    return _settle(Q)
+    return _settle(Q, _NO_G, _NO_STAMP, 0)
+
+
+@numba.njit(cache=True, inline="always")
+def q_ready_live(Q, g, closed, stamp):
+    """:func:`q_ready` for a search whose entries are state ids with slots ``g[s]``,
+    ``closed[s]`` (a dense state table): entries already stale when their bucket is taken in —
+    a smaller ``g`` found since, or closed in this iteration (``closed[s] == stamp``) — are
+    dropped there and counted in ``qs[Q_DROPPED]``, instead of entering the hot heap to be
+    popped and skipped one by one. Staleness never reverts within an iteration (``g`` only
+    drops, a closed state stays closed), so the live entries come out in the same order."""
+    qs = Q[Q_QS]
+    if qs[Q_COUNT] == 0:
+        return False
+    if qs[Q_HOT_N] > 0 and qs[Q_COUNT] == qs[Q_HOT_N]:
+        return True
+    return _settle(Q, g, closed, stamp)
+
+
+_DROP_AHEAD = 8  # entries ahead whose state records the intake prefetches
 
 
 @numba.njit(cache=True, _nrt=False, nogil=True)
-def _settle(Q):
+def _settle(Q, g_of, closed_of, stamp):
     """Take buckets (and the overflow) in until the hot heap's top is the minimum (compiled
     without reference counting, as its caller :func:`~passo.footsteps.search_kernel.improve`:
     unpacking the queue's tuples per entry would otherwise cost an incref/decref pair each)."""
@@ -228,16 +252,27 @@ def _settle(Q):
             fill = heads[k + 1]
             heads[k] = -1
             n = qs[Q_HOT_N]
+            live = len(g_of) > 0
             while c >= 0:
                 nxt = meta[c]
-                if nxt >= 0:  # the next chunk's rows, while this one is taken in
-                    prefetch(rows, 4 * nxt * CHUNK)
-                    prefetch(rows, 4 * nxt * CHUNK + 8)
-                    prefetch(rows, 4 * nxt * CHUNK + 16)
-                    prefetch(rows, 4 * nxt * CHUNK + 24)
+                if nxt >= 0:  # the next chunk's rows (8 floats a cache line), while this one is taken in
+                    for r in range(4 * nxt * CHUNK, 4 * (nxt + 1) * CHUNK, 8):
+                        prefetch(rows, r)
                 r = 4 * c * CHUNK
+                if live:
+                    for i in range(min(fill, _DROP_AHEAD)):
+                        prefetch(g_of, np.int64(rows[r + 4 * i + 3]))
                 for i in range(fill):
-                    sift_up(hot, n, rows[r], rows[r + 1], rows[r + 2], np.int64(rows[r + 3]))
+                    s = np.int64(rows[r + 3])
+                    if live:
+                        if i + _DROP_AHEAD < fill:
+                            prefetch(g_of, np.int64(rows[r + 4 * (i + _DROP_AHEAD) + 3]))
+                        if rows[r + 2] > g_of[s] or closed_of[s] == stamp:
+                            qs[Q_DROPPED] += 1
+                            qs[Q_COUNT] -= 1
+                            r += 4
+                            continue
+                    sift_up(hot, n, rows[r], rows[r + 1], rows[r + 2], s)
                     n += 1
                     r += 4
                 free[qs[Q_NFREE]] = c

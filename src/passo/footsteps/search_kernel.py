@@ -41,6 +41,7 @@ import numpy as np
 
 from passo.footsteps.bucket_queue import (
     Q_COUNT,
+    Q_DROPPED,
     Q_HOT_N,
     Q_QS,
     q_clear,
@@ -48,6 +49,7 @@ from passo.footsteps.bucket_queue import (
     q_pop,
     q_push,
     q_ready,
+    q_ready_live,
     q_room,
 )
 from passo.footsteps.heap_ops import prefetch as _prefetch
@@ -314,8 +316,18 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
     keys, g, hs_, _bp, flags, closed = tab
     root, target = N, N + 1
     n_exp = 0
+    dense = len(keys) == 0
     while True:
-        if not q_ready(Q):
+        if dense:  # stale entries dropped as their bucket is taken in (records prefetched there)
+            ready = q_ready_live(Q, g, closed, stamp)
+            dropped = Q[Q_QS][Q_DROPPED]
+            if dropped > 0:
+                ctr[C_STALE] += dropped
+                ctr[C_HEAP] -= dropped
+                Q[Q_QS][Q_DROPPED] = 0
+        else:
+            ready = q_ready(Q)
+        if not ready:
             return EXHAUSTED
         f = Q[0][0]
         gs = Q[2][0]
@@ -384,7 +396,6 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
         base = cell * (2 * B) + new_side
         # the successors' table records first, all at once: the loop below branches on each
         # look-up, which would otherwise wait for one cache miss after the other
-        dense = len(keys) == 0
         for j in range(tstart[key], tstart[key + 1]):
             nix = ix + tdix[j]
             niy = iy + tdiy[j]
