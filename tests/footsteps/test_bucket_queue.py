@@ -85,3 +85,33 @@ def test_entries_and_growth_keep_every_entry():
     live = {int(x[3]) for x in (_pop(Q2) for _ in range(n))}
     assert live == {t[0] for t in got}
     assert all(v in set(zip(s.tolist(), g.tolist(), h.tolist())) for v in got)
+
+
+def test_live_intake_drops_exactly_the_stale_entries():
+    """q_ready_live: entries whose state has a smaller g by now, or was closed in this
+    iteration, are dropped (and counted) as their bucket is taken in; the rest pop in heap order."""
+    rng = np.random.default_rng(11)
+    n_states = 400
+    g_now = rng.uniform(0.0, 5.0, n_states).round(2)
+    closed = np.zeros(n_states, dtype=np.int16)
+    closed[rng.choice(n_states, 40, replace=False)] = 3  # closed in iteration 3
+    Q = BQ.new_queue(4, 2, 4)
+    live, stale = [], 0
+    for k in range(2000):
+        s = int(rng.integers(n_states))
+        g = float(g_now[s] + rng.choice([0.0, 0.0, 0.5]))  # a third of the entries: a worse g
+        f = float(rng.uniform(0.0, 30.0))
+        Q = BQ.with_room(Q, 1)
+        BQ.q_push(Q, f, 0.0, g, s)
+        if g > g_now[s] or closed[s] == 3:
+            stale += 1
+        else:
+            live.append((f, 0.0, g, s))
+    popped = []
+    while BQ.q_ready_live(Q, g_now, closed, 3):
+        top = (float(Q[0][0]), float(Q[1][0]), float(Q[2][0]), int(Q[3][0]))
+        BQ.q_pop(Q)
+        popped.append(top)
+    assert popped == sorted(live)
+    assert int(Q[BQ.Q_QS][BQ.Q_DROPPED]) == stale > 0
+    assert int(Q[BQ.Q_QS][BQ.Q_COUNT]) == 0

@@ -227,7 +227,7 @@ def q_ready_live(Q, g, closed, stamp):
     return _settle(Q, g, closed, stamp)
 
 
-_DROP_AHEAD = 8  # entries ahead whose state records the intake prefetches
+_DROP_AHEAD = 16  # entries ahead whose state records the intake prefetches
 
 
 @numba.njit(cache=True, _nrt=False, nogil=True)

@@ -66,9 +66,21 @@ SOLE_CACHE_MAX_BYTES = 1 << 28
 
 
 def _new_table(cap: int) -> tuple[np.ndarray, ...]:
-    rec = np.zeros(cap, dtype=_SLOT)
+    """An empty hash table of ``cap`` slots: a pooled one of that size if a search left one
+    behind when it grew (reset in ~1 ms, where the page faults of a fresh one cost ~14 ms)."""
+    rec = _POOL["hash"].pop(cap, None)
+    if rec is None:
+        rec = np.zeros(cap, dtype=_SLOT)
+    else:
+        rec.view(np.uint8)[:] = 0
     rec["key"] = -1
     return tuple(rec[name] for name in _SLOT_FIELDS)
+
+
+def _keep_table(tab: tuple[np.ndarray, ...]) -> None:
+    """Pool a hash table a search has outgrown (only the small sizes a search starts with)."""
+    if len(tab[0]) and len(tab[0]) < DENSE_FROM_SLOTS:
+        _POOL["hash"][len(tab[0])] = tab[0].base
 
 
 # Buffers of finished searches kept for the next one: the first touch of fresh memory costs a
@@ -76,7 +88,7 @@ def _new_table(cap: int) -> tuple[np.ndarray, ...]:
 # search of the built-in room touches), a reused buffer only the clearing of what was used.
 # At most one dense table and one open list are kept; a search that still holds its tree (for a
 # resumed replan) keeps its own.
-_POOL: dict[str, Any] = {"dense": None, "queue": None, "scache": None, "rekey": None}
+_POOL: dict[str, Any] = {"dense": None, "queue": None, "scache": None, "rekey": None, "hash": {}}
 
 
 def _release(dense: np.ndarray | None, queue: tuple[np.ndarray, ...], ctr: np.ndarray) -> None:
@@ -261,6 +273,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                     if len(moved):
                         ctr[K.C_LO] = min(int(ctr[K.C_LO]), int(moved.min()))
                         ctr[K.C_HI] = max(int(ctr[K.C_HI]), int(moved.max()))
+                _keep_table(tab)
                 tab = new
             elif code == K.GROW_HEAP:
                 heap = BQ.grown(heap, int(Gr[-1]) + 2)
