@@ -235,36 +235,27 @@ def heuristic(ix, iy, b, side, H):
         g00, g10, g01, g11 = G[a], G[a + 1], G[a + W], G[a + W + 1]
         bot = g00 + wx * (g10 - g00)
         v = bot + wy * (g01 + wx * (g11 - g01) - bot)
-        if v > e:
-            e = v
+        e = max(e, v)
     d = max(e, 0.0)
     out = max(d * factor - offset, 0.0)
     if has_slack:  # passo.footsteps.slack_field: α·d - κ + S(coarse cell, bin, side)
-        v = d * factor - offset + sl_S[((iy // sl_k) * sl_cnx + ix // sl_k) * sl_nq + k]
-        if v > out:
-            out = v
+        out = max(out, d * factor - offset + sl_S[((iy // sl_k) * sl_cnx + ix // sl_k) * sl_nq + k])
     for j in range(len(ha)):
-        v = ha[j] * d + hb[j] * dth[b] - hk[j]
-        if v > out:
-            out = v
-    if has_turn and turn[b] > out:
-        out = turn[b]
+        out = max(out, ha[j] * d + hb[j] * dth[b] - hk[j])
+    if has_turn:
+        out = max(out, turn[b])
     if has_dir:  # passo.footsteps.heading_lattice: max_j α_j·u_j·(m - m*) + L_j(b, side)
         nn = len(dir_L) // len(dir_ux)
         px = x - dir_rx
         py = y - dir_ry
-        for j in range(len(dir_ux)):
-            v = dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k]
-            if v > out:
-                out = v
+        for j in range(len(dir_ux)):  # max, not a branch: the winner is unpredictable
+            out = max(out, dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k])
         if has_cut:  # passo.footsteps.cut_bound: the same potentials through the highest cut below
             c = cut_idx[iy * cut_nx + ix]
             if c >= 0:
                 base = c * len(dir_ux) * nn + k
                 for j in range(len(dir_ux)):
-                    v = dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + cut_T[base + j * nn]
-                    if v > out:
-                        out = v
+                    out = max(out, dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + cut_T[base + j * nn])
     return out
 
 
