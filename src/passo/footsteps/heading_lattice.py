@@ -151,7 +151,8 @@ class HeadingLattice:
         return v.max(axis=0)
 
     def kernel_pack(self) -> tuple[Any, ...]:
-        """``(u_x, u_y, L (J·2B, flat), α_u, ref_x, ref_y, on)`` for the compiled heuristic."""
+        """``(u_x, u_y, L (2B·J, flat: a class's J values side by side, for the kernel's loop over
+        the directions), α_u, ref_x, ref_y, on)`` for the compiled heuristic."""
         return (np.ascontiguousarray(self.ux), np.ascontiguousarray(self.uy),
-                np.ascontiguousarray(self.L.ravel()), np.ascontiguousarray(self.alpha_u, dtype=float),
+                np.ascontiguousarray(self.L.T.ravel()), np.ascontiguousarray(self.alpha_u, dtype=float),
                 float(self.ref[0]), float(self.ref[1]), True)

@@ -246,10 +246,11 @@ def heuristic(ix, iy, b, side, H):
         out = max(out, turn[b])
     if has_dir:  # passo.footsteps.heading_lattice: max_j α_j·u_j·(m - m*) + L_j(b, side)
         nn = len(dir_L) // len(dir_ux)
+        nd = len(dir_ux)
         px = x - dir_rx
         py = y - dir_ry
-        for j in range(len(dir_ux)):  # max, not a branch: the winner is unpredictable
-            out = max(out, dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[j * nn + k])
+        for j in range(nd):  # max, not a branch: the winner is unpredictable
+            out = max(out, dir_alpha[j] * (dir_ux[j] * px + dir_uy[j] * py) + dir_L[k * nd + j])
         if has_cut:  # passo.footsteps.cut_bound: the same potentials through the highest cut below
             c = cut_idx[iy * cut_nx + ix]
             if c >= 0:
