@@ -71,13 +71,15 @@ def grown(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
     """A copy of ``Q`` whose every part has room for ``need`` more entries (same contents)."""
     qs = Q[Q_QS]
 
-    def bigger(arrs: tuple[np.ndarray, ...], cap: int, new_cap: int) -> list[np.ndarray]:
+    def bigger(arrs: tuple[np.ndarray, ...], cap: int, new_cap: int, used: int) -> list[np.ndarray]:
+        # only the used prefix is copied: the rest of a fresh array stays untouched, unmapped
         if new_cap == cap:
             return list(arrs)
         out = []
         for a in arrs:
-            b = np.zeros(len(a) // cap * new_cap, dtype=a.dtype)
-            b[:len(a)] = a
+            per = len(a) // cap
+            b = np.zeros(per * new_cap, dtype=a.dtype)
+            b[:per * used] = a[:per * used]
             out.append(b)
         return out
 
@@ -90,9 +92,10 @@ def grown(Q: tuple[np.ndarray, ...], need: int) -> tuple[np.ndarray, ...]:
     cap_hot, cap_pool, cap_over = capacities(Q)
     # the room q_room asks for: the hot heap for every entry, a chunk per new or overflow entry
     live_chunks = int(qs[Q_USED]) - int(qs[Q_NFREE])
-    hot = bigger(Q[0:4], cap_hot, doubled(cap_hot, int(qs[Q_COUNT])))
-    pool = bigger(Q[4:7], cap_pool, doubled(cap_pool, live_chunks + int(qs[Q_OVER_N])))
-    over = bigger(Q[8:12], cap_over, doubled(cap_over, int(qs[Q_OVER_N])))
+    hot = bigger(Q[0:4], cap_hot, doubled(cap_hot, int(qs[Q_COUNT])), int(qs[Q_HOT_N]))
+    # chunks below chunks_used hold the live ones (and the free stack's first free_n entries)
+    pool = bigger(Q[4:7], cap_pool, doubled(cap_pool, live_chunks + int(qs[Q_OVER_N])), int(qs[Q_USED]))
+    over = bigger(Q[8:12], cap_over, doubled(cap_over, int(qs[Q_OVER_N])), int(qs[Q_OVER_N]))
     return (*hot, *pool, Q[7], *over, qs)
 
 
