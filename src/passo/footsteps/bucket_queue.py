@@ -206,12 +206,7 @@ _NO_STAMP = np.zeros(0, dtype=np.int64)
 @numba.njit(cache=True, inline="always")
 def q_ready(Q):
     """Make the minimum the hot heap's top; False if the queue is empty."""
-    qs = Q[Q_QS]
-    if qs[Q_COUNT] == 0:
-        return False
-    if qs[Q_HOT_N] > 0 and qs[Q_COUNT] == qs[Q_HOT_N]:
-        return True
-    return _settle(Q, _NO_G, _NO_STAMP, 0)
+    return q_ready_live(Q, _NO_G, _NO_STAMP, 0)  # no state table: nothing is dropped
 
 
 @numba.njit(cache=True, inline="always")

@@ -86,8 +86,10 @@ def _keep_table(tab: tuple[np.ndarray, ...]) -> None:
 # Buffers of finished searches kept for the next one: the first touch of fresh memory costs a
 # page fault and the zeroing of the page (in this VM ~0.4 s for the pages a 0.9 M-expansion
 # search of the built-in room touches), a reused buffer only the clearing of what was used.
-# At most one dense table and one open list are kept; a search that still holds its tree (for a
-# resumed replan) keeps its own.
+# One of each is kept: the dense table and the open list (given back when the search's tree is
+# dropped: a search that still holds its tree, for a resumed replan, keeps its own), the sole
+# cache and rekey's buffers (given back when the search ends), and per size the hash tables a
+# search outgrew. A buffer is taken out of the pool while in use, so no two searches share one.
 _POOL: dict[str, Any] = {"dense": None, "queue": None, "scache": None, "rekey": None, "hash": {}}
 
 

@@ -90,6 +90,22 @@ _AHEAD = 16  # how far ahead rekey prefetches the records of the states it visit
 
 
 @numba.njit(cache=True, inline="always")
+def _successor_group(s, nx, B, forward):
+    """For lattice state ``s``: its cell ``(ix, iy)``, the row of the step table that expands
+    it (``tstart[key]:tstart[key + 1]``) and the id ``base`` its successors' ids are offsets
+    from (``base + tdid[j]``, the other side)."""
+    side = s & 1
+    rest = s >> 1
+    b = rest % B
+    cell = rest // B
+    iy = cell // nx
+    ix = cell - iy * nx
+    new_side = 1 - side
+    key = 2 * b + (new_side if forward else side)
+    return ix, iy, key, cell * (2 * B) + new_side
+
+
+@numba.njit(cache=True, inline="always")
 def _slot_hash(key, mask):
     x = np.uint64(key)
     x ^= x >> np.uint64(33)
@@ -345,20 +361,11 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
         q_pop(Q)
         ctr[C_HEAP] -= 1
         _prefetch_top(tab, Q)
-        if len(keys) == 0 and Q[Q_QS][Q_HOT_N] > 0:  # the next top's successors, one expansion ahead
-            t = Q[3][0]
-            if t < N:
-                t_side = t & 1
-                t_rest = t >> 1
-                t_b = t_rest % B
-                t_cell = t_rest // B
-                t_iy = t_cell // nx
-                t_ix = t_cell - t_iy * nx
-                t_key = 2 * t_b + ((1 - t_side) if forward else t_side)
-                t_base = t_cell * (2 * B) + 1 - t_side
-                for j in range(tstart[t_key], tstart[t_key + 1]):
-                    if 0 <= t_ix + tdix[j] < nx and 0 <= t_iy + tdiy[j] < ny:
-                        _prefetch_l2(flags, t_base + tdid[j])
+        if dense and Q[Q_QS][Q_HOT_N] > 0 and Q[3][0] < N:  # the next top's successors, an expansion ahead
+            t_ix, t_iy, t_key, t_base = _successor_group(Q[3][0], nx, B, forward)
+            for j in range(tstart[t_key], tstart[t_key + 1]):
+                if 0 <= t_ix + tdix[j] < nx and 0 <= t_iy + tdiy[j] < ny:
+                    _prefetch_l2(flags, t_base + tdid[j])
         closed[i] = stamp
         flags[i] &= ~OPEN
         ctr[C_EXP] += 1
@@ -366,36 +373,20 @@ def improve(tab, Q, ctr, incons, eps, stamp, reopen, budget, Gr, H, scache, stac
         if s == root:
             for j in range(len(root_ids)):
                 n = root_ids[j]
-                if n == target:
-                    hv = 0.0
-                else:
-                    side = n & 1
-                    rest = n >> 1
-                    cell = rest // B
-                    hv = heuristic(cell % nx, cell // nx, rest % B, side, H)
+                hv = 0.0 if n == target else _h_of_id(n, H)
                 _relax(tab, Q, ctr, incons, n, s, gs + root_cost[j], eps, stamp, reopen, hv)
             continue
         if s == target:
             continue
-        side = s & 1
-        rest = s >> 1
-        b = rest % B
-        cell = rest // B
-        iy = cell // nx
-        ix = cell - iy * nx
-        new_side = 1 - side
-        key = 2 * b + (new_side if forward else side)
-        base = cell * (2 * B) + new_side
+        ix, iy, key, base = _successor_group(s, nx, B, forward)
+        new_side = 1 - (s & 1)
         # the successors' table records first, all at once: the loop below branches on each
         # look-up, which would otherwise wait for one cache miss after the other
         for j in range(tstart[key], tstart[key + 1]):
             nix = ix + tdix[j]
             niy = iy + tdiy[j]
             if 0 <= nix < nx and 0 <= niy < ny:
-                if dense:
-                    _prefetch(flags, base + tdid[j])
-                else:
-                    _prefetch(keys, _slot_hash(base + tdid[j], len(keys) - 1))
+                _prefetch_state(tab, base + tdid[j])
         for j in range(tstart[key], tstart[key + 1]):
             nix = ix + tdix[j]
             niy = iy + tdiy[j]
@@ -467,7 +458,7 @@ def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H, eg, eh, es, ids, hs
         if i >= 0 and flags[i] & OPEN and not flags[i] & MARK and eg[k] == g[i] and s != N + 1:
             flags[i] |= MARK
             ids[n] = s
-            hs[n] = eh[k] if not recompute else (h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H)))
+            hs[n] = eh[k] if not recompute else _h_now(h, i, s, N, h_root, H)
             n += 1
     for k in range(ctr[C_INCONS]):
         if k + _AHEAD < ctr[C_INCONS]:
@@ -478,7 +469,7 @@ def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H, eg, eh, es, ids, hs
         if not flags[i] & MARK and s != N + 1:
             flags[i] |= MARK | OPEN
             ids[n] = s
-            hs[n] = h[i] if len(h) > 0 else (h_root if s == N else _h_of_id(s, H))
+            hs[n] = _h_now(h, i, s, N, h_root, H)
             n += 1
     ctr[C_INCONS] = 0
     q_clear(Q)
@@ -490,6 +481,14 @@ def rekey(tab, Q, ctr, incons, eps, recompute, h_root, N, H, eg, eh, es, ids, hs
         flags[i] &= ~MARK
         q_push(Q, g[i] + eps * hs[k], hs[k], g[i], s)
     ctr[C_HEAP] = n
+
+
+@numba.njit(cache=True, inline="always")
+def _h_now(h, i, s, N, h_root, H):
+    """``h`` of state ``s`` in slot ``i``: stored (hash table), else evaluated (the root's given)."""
+    if len(h) > 0:
+        return h[i]
+    return h_root if s == N else _h_of_id(s, H)
 
 
 def rekey_buffers(n: int, bufs: list[np.ndarray] | None = None) -> list[np.ndarray]:
