@@ -90,6 +90,10 @@ class ResourceLimit(WorldError):
     """An operation would need more memory or time than is reasonable (estimated first)."""
 
 
+class SdfError(WorldError):
+    """An SDF file is malformed, of an unsupported version, or names what cannot be found."""
+
+
 # --- the robot -----------------------------------------------------------------------------
 
 

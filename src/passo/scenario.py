@@ -6,7 +6,7 @@ The minimum a user writes (DESIGN.md)::
     goal  = [2.0, 1.0, 1.57]
 
     [world]
-    source = "willowgarage.dae"      # mesh, OctoMap .bt or built-in world name
+    source = "willowgarage.dae"      # mesh, OctoMap .bt, Gazebo SDF file / model folder, built-in name
 
     [robot]
     source = "robovie-x"             # URDF, xacro or built-in robot name
@@ -17,7 +17,9 @@ Optional tables carry everything else, each key with a default: ``[footsteps]``
 ``enabled = false`` keeps the table without running it; the other keys are
 :class:`passo.simulation.SimulationParams`), ``[output]``. An unknown key is an error that names
 it and the keys it could be; a missing key is an error that names it and shows the example.
-Relative file paths are relative to the scenario file.
+Relative file paths are relative to the scenario file. For an SDF world, ``[world]`` also takes
+``model_path`` (a folder or a list: Gazebo model folders for ``model://``) and ``geometry``
+(``"collision"`` or ``"visual"``).
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ source = "robovie-x"
 
 TOP_KEYS = ("start", "goal", "seed", "name", "world", "robot", "footsteps", "walking", "simulation", "output")
 WORLD_KEYS = ("source", "resolution", "scale", "up", "bbox", "fill", "mark_free", "floor_resolution",
-              "package_path")
+              "package_path", "model_path", "geometry")
 ROBOT_KEYS = ("source", "package_path", "overrides")
 OUTPUT_KEYS = ("dir", "report", "plots")
 
@@ -188,6 +190,8 @@ def scenario_from_dict(doc: Mapping[str, Any], *, base_dir: str | os.PathLike[st
     for t in (world, robot):
         if "package_path" in t:
             t["package_path"] = _paths(t["package_path"], base, "package_path", origin)
+    if "model_path" in world:  # SDF worlds: folders of Gazebo models for model:// URIs
+        world["model_path"] = _paths(world["model_path"], base, "model_path", origin)
     if "overrides" in robot and isinstance(robot["overrides"], str):
         robot["overrides"] = str((base / robot["overrides"]).resolve())
 

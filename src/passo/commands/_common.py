@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 from passo.errors import InvalidArgument
 
@@ -22,9 +23,30 @@ def add_package_path(p: argparse.ArgumentParser) -> None:
 
 
 def add_world(p: argparse.ArgumentParser, required: bool = True) -> None:
-    """``--world W``: a mesh, an OctoMap .bt or a built-in world name."""
+    """``--world W``: a mesh, an OctoMap .bt, a Gazebo SDF file or model folder, or a built-in world."""
     p.add_argument("--world", required=required, metavar="W",
-                   help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, or built-in world name")
+                   help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, Gazebo .sdf/.world file or model "
+                   "folder, or built-in world name")
+    add_sdf_options(p)
+
+
+def add_sdf_options(p: argparse.ArgumentParser) -> None:
+    """``--model-path DIR`` (repeatable) and ``--geometry collision|visual``: for SDF worlds."""
+    p.add_argument("--model-path", action="append", default=[], metavar="DIR",
+                   help="folder holding Gazebo models for model:// URIs (repeatable; also "
+                   "GZ_SIM_RESOURCE_PATH, GAZEBO_MODEL_PATH, SDF_PATH)")
+    p.add_argument("--geometry", choices=("collision", "visual"), default=None,
+                   help="SDF shapes to map: collision (default) or visual")
+
+
+def sdf_options(args: argparse.Namespace) -> dict[str, object]:
+    """The ``load_world`` keywords of ``--model-path`` / ``--geometry``, only those given."""
+    out: dict[str, object] = {}
+    if getattr(args, "model_path", None):
+        out["model_path"] = [str(Path(p).resolve()) for p in args.model_path]
+    if getattr(args, "geometry", None):
+        out["geometry"] = args.geometry
+    return out
 
 
 def add_robot(p: argparse.ArgumentParser, required: bool = True) -> None:

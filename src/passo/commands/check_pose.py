@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
+from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d, sdf_options
 from passo.errors import InvalidArgument
 
 
@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidArgument(f"--png must name a .png file, got {args.png!r}")
     kw = {} if args.resolution is None else {"resolution": args.resolution}
     robot = load_robot(args.robot, package_paths=args.package_path)  # cheap checks first
-    world = load_world(args.world, **kw)
+    world = load_world(args.world, **kw, **sdf_options(args))
     result = check_pose(robot, world, pose)
     if args.png is not None:
         from passo.collision.pose_plot import render_pose_check

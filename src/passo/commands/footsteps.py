@@ -13,7 +13,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
+from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d, sdf_options
 from passo.errors import InvalidArgument, OutputError
 
 
@@ -100,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
         spec = replace(spec, max_step_up=step_h, max_step_down=step_h)
     fset = load_footstep_set(args.footstep_set, spec) if args.footstep_set else None
     is_bt = str(args.world).lower().endswith(".bt")
-    world = load_world(args.world) if is_bt else load_world(args.world, resolution=args.resolution)
+    world = load_world(args.world) if is_bt else load_world(args.world, resolution=args.resolution,
+                                                            **sdf_options(args))
     surfaces = None
     if args.three_d:  # a band of the robot's height (and 10 %) above each surface; its step as edges
         from passo.world.floor_projection import SurfaceBand

@@ -1,4 +1,4 @@
-"""``passo map MESH -o OUT.bt`` (mesh → OctoMap) and ``passo map-info MAP`` (what a map holds)."""
+"""``passo map MESH -o OUT.bt`` (mesh or SDF → OctoMap) and ``passo map-info MAP`` (what a map holds)."""
 
 from __future__ import annotations
 
@@ -8,19 +8,22 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from passo.commands._common import add_sdf_options, sdf_options
 from passo.errors import InvalidArgument, OutputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
-        "map", help="mesh (or built-in world) → OctoMap .bt (exact voxelization)",
-        description="Voxelize a mesh (.obj .stl .ply .off .dae, or a built-in world name) by exact "
-        "triangle–box overlap and write an OctoMap binary octree (.bt) that octovis and "
-        "octomap_server read. COLLADA units are applied automatically.",
+        "map", help="mesh, Gazebo SDF or built-in world → OctoMap .bt (exact voxelization)",
+        description="Voxelize a mesh (.obj .stl .ply .off .dae), a Gazebo SDF world or model (.sdf, "
+        ".world, a model folder) or a built-in world by exact triangle–box overlap and write an "
+        "OctoMap binary octree (.bt) that octovis and octomap_server read. COLLADA units are "
+        "applied automatically.",
     )
-    p.add_argument("mesh", metavar="MESH", help="mesh file or built-in world name")
+    p.add_argument("mesh", metavar="MESH", help="mesh file, SDF file or model folder, or built-in world name")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bt", help="OctoMap file to write")
     _add_mesh_options(p)
+    add_sdf_options(p)
     p.add_argument("--png", metavar="DIR", help="also write floor_map.png and octree_slices.png into DIR")
     p.add_argument("--floor-resolution", type=float, default=0.02, metavar="M",
                    help="floor map cell size for --png [m] (default 0.02)")
@@ -28,13 +31,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
     q = sub.add_parser(
         "map-info", help="what a map holds: bounds, resolution, counts, occupied volume",
-        description="Load a map (.bt, mesh or built-in world name) and print its bounds, "
-        "resolution, node and leaf counts, occupied and free volume, and the floor height.",
+        description="Load a map (.bt, mesh, SDF file or model folder, or built-in world name) and print "
+        "its bounds, resolution, node and leaf counts, occupied and free volume, the floor height, "
+        "and for SDF the models found with their poses.",
     )
-    q.add_argument("map", metavar="MAP", help=".bt file, mesh file or built-in world name")
+    q.add_argument("map", metavar="MAP", help=".bt file, mesh file, SDF file or model folder, or built-in world name")
     q.add_argument("--resolution", type=float, default=0.05, metavar="M",
                    help="voxel size when MAP is a mesh [m] (default 0.05)")
     q.add_argument("--json", action="store_true", help="print the summary as JSON")
+    add_sdf_options(q)
     q.set_defaults(func=run_info)
 
 
@@ -60,6 +65,7 @@ def world_summary(world: Any) -> dict[str, Any]:
         "floor_z_m": world.floor_z,
         "floor_in_model": world.has_floor,
         **st,
+        "models": list(getattr(world, "models", [])),
     }
 
 
@@ -71,7 +77,7 @@ def run_map(args: argparse.Namespace) -> int:
     if out.suffix.lower() != ".bt":
         raise InvalidArgument(f"-o must name an OctoMap file ending in .bt, got {out.name}")
     world = load_world(args.mesh, resolution=args.resolution, scale=args.scale, up=args.up,
-                       bbox=args.bbox, fill=args.fill or None, mark_free=args.mark_free)
+                       bbox=args.bbox, fill=args.fill or None, mark_free=args.mark_free, **sdf_options(args))
     fm = world.floor_map(args.floor_resolution) if args.png else None
     world.save(out)
     if fm is not None:
@@ -90,7 +96,7 @@ def run_map(args: argparse.Namespace) -> int:
 def run_info(args: argparse.Namespace) -> int:
     from passo.world import load_world
 
-    world = load_world(args.map, resolution=args.resolution)
+    world = load_world(args.map, resolution=args.resolution, **sdf_options(args))
     s = world_summary(world)
     if args.json:
         json.dump(s, sys.stdout, indent=2)
@@ -108,4 +114,11 @@ def run_info(args: argparse.Namespace) -> int:
     print(f"  floor           z = {s['floor_z_m']:.3f} m "
           + ("(in the model)" if s["floor_in_model"] else "(ground plane assumed)"))
     print(f"  memory          {s['memory_bytes'] / 2**20:.1f} MiB")
+    if s["models"]:
+        print(f"  models          {len(s['models'])} (x y z [m], roll pitch yaw [rad])")
+        width = max(len(m["name"]) for m in s["models"])
+        for m in s["models"]:
+            x, y, z, r, p, w = m["pose"]
+            print(f"    {m['name']:<{width}}  {x:8.3f} {y:8.3f} {z:7.3f}  {r:6.3f} {p:6.3f} {w:6.3f}  "
+                  f"{'static' if m['static'] else 'non-static'}, {m['geometries']} shape(s)")
     return 0

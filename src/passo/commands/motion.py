@@ -14,6 +14,7 @@ from passo.commands._common import (
     add_world,
     parse_floats,
     parse_pose2d,
+    sdf_options,
 )
 
 
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     space = group_space(robot, group_joints(robot, args.group))
     check_group_values(space, start, "--start")
     check_group_values(space, goal, "--goal")
-    world = resolve_world(args.world, resolution=args.resolution)
+    world = resolve_world(args.world, resolution=args.resolution, **sdf_options(args))
     setup = LimbSetup(robot, world, args.group, base_pose=pose)
     plan = plan_limb_motion(setup, np.array(start), np.array(goal), options, rng=args.seed)
     png = out.with_suffix(".png")

@@ -13,13 +13,14 @@ import numpy as np
 from passo.errors import InputError
 
 
-def resolve_world(source: str, *, resolution: float = 0.02) -> Any:
-    """A world object the collision checkers take (``World`` or ``WorldGeometry``)."""
+def resolve_world(source: str, *, resolution: float = 0.02, **sdf: Any) -> Any:
+    """A world object the collision checkers take (``World`` or ``WorldGeometry``); ``sdf``:
+    ``model_path`` / ``geometry`` for SDF worlds."""
     import passo.world
 
     loader = getattr(passo.world, "load_world", None)
     if loader is not None:
-        return loader(source, resolution=resolution)
+        return loader(source, resolution=resolution, **sdf)
     from passo.collision import WorldGeometry
     from passo.world.builtin import BUILTIN_WORLDS, builtin_world
 

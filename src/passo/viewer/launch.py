@@ -10,7 +10,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from passo.commands._common import parse_pose2d
+from passo.commands._common import parse_pose2d, sdf_options
 from passo.errors import FileMissing, ViewerError
 from passo.viewer.app import Viewer
 from passo.viewer.config import DisplayConfig
@@ -18,15 +18,15 @@ from passo.viewer.server import check_port_free
 from passo.viewer.walk_data import WalkData
 
 
-def _load_world(source: str | dict[str, Any], package_paths: list[str]) -> Any:
+def _load_world(source: str | dict[str, Any], package_paths: list[str], **sdf: Any) -> Any:
     from passo.world import load_world
 
     if isinstance(source, dict):
         opts = dict(source)
         src = opts.pop("source")
-        allowed = {"resolution", "scale", "up", "bbox", "fill", "mark_free"}
-        return load_world(src, **{k: v for k, v in opts.items() if k in allowed})
-    return load_world(source)
+        allowed = {"resolution", "scale", "up", "bbox", "fill", "mark_free", "model_path", "geometry"}
+        return load_world(src, **{**{k: v for k, v in opts.items() if k in allowed}, **sdf})
+    return load_world(source, **sdf)
 
 
 def _load_robot(source: str, package_paths: list[str]) -> Any:
@@ -71,7 +71,7 @@ def viewer_from_args(args: argparse.Namespace) -> Viewer:
 
         world_src = next(iter(BUILTIN_WORLDS))
         start, goal = builtin_world_route(world_src)
-    world = _load_world(world_src, pkg) if world_src is not None else None
+    world = _load_world(world_src, pkg, **sdf_options(args)) if world_src is not None else None
     if robot_src is None:
         from passo.robot.builtin import BUILTIN_ROBOTS
 

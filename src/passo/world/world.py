@@ -1,7 +1,8 @@
 """The world: where it came from, its octree, its floor, and the views other stages need.
 
-``load_world`` turns a mesh file, an OctoMap ``.bt`` or a built-in world name into a
-:class:`World` (binvox → binvox2bt → octomap_server of the thesis, ch. 4, in one call).
+``load_world`` turns a mesh file, an OctoMap ``.bt``, a Gazebo SDF world or model (file or
+model folder, :mod:`passo.world.sdf`) or a built-in world name into a :class:`World` (binvox →
+binvox2bt → octomap_server of the thesis, ch. 4, in one call).
 """
 
 from __future__ import annotations
@@ -44,6 +45,8 @@ class World:
         has_floor: Whether the floor is in the model (else a ground plane at ``floor_z`` — z = 0,
             or the lowest point if lower — is assumed under every floor map cell, as Gazebo's
             ground plane under Willow Garage).
+        models: The SDF models it was read from (``{"name", "pose": [x, y, z, roll, pitch, yaw],
+            "static", "file", "geometries"}``); empty for a mesh, a ``.bt`` or a built-in world.
     """
 
     name: str
@@ -54,6 +57,7 @@ class World:
     has_floor: bool = False
     source: str = ""
     _boxes: NDArray[np.float64] | None = field(default=None, repr=False)
+    models: list[dict[str, Any]] = field(default_factory=list, repr=False)
 
     @property
     def resolution(self) -> float:
@@ -215,11 +219,12 @@ def _world_from_mesh(name: str, mesh: trimesh.Trimesh, resolution: float, *, fil
 
 def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scale: float | None = None,
                up: str = "z", bbox: Any = None, fill: bool | None = None, mark_free: bool = False,
-               max_bytes: int | None = None) -> World:
-    """A world from a mesh file, an OctoMap ``.bt`` file or a built-in world name.
+               max_bytes: int | None = None, model_path: Any = None, geometry: str = "collision") -> World:
+    """A world from a mesh file, an OctoMap ``.bt`` file, an SDF file or model folder, or a built-in name.
 
     Args:
-        source: Path (``.obj .stl .ply .off .dae .bt``) or a name in ``BUILTIN_WORLDS``.
+        source: Path (``.obj .stl .ply .off .dae .bt``, ``.sdf``/``.world``, a Gazebo model folder)
+            or a name in ``BUILTIN_WORLDS``.
         resolution: Voxel size [m] for meshes (a ``.bt`` keeps its own).
         scale: Metres per mesh unit (default: 1, or the COLLADA ``<unit meter>``).
         up: ``"z"`` or ``"y"``: the mesh's up axis.
@@ -227,6 +232,9 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
         fill: Fill closed interiors (default: yes for built-in worlds, whose boxes are solid).
         mark_free: Mark the unknown space inside the bounds free.
         max_bytes: Memory budget for voxelization (default: the memory available).
+        model_path: SDF only: extra folders for ``model://`` URIs (searched before
+            ``GZ_SIM_RESOURCE_PATH``, ``GAZEBO_MODEL_PATH``, ``SDF_PATH``).
+        geometry: SDF only: ``"collision"`` (default) or ``"visual"`` shapes.
 
     Raises:
         PassoError: Missing file, unknown name or format, bad mesh, bad arguments, too fine a
@@ -244,9 +252,16 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
     p = Path(text)
     ext = p.suffix.lower()
     if not p.exists():
-        if ext in (*MESH_FORMATS, ".bt") or os.sep in text:
+        if ext in (*MESH_FORMATS, ".bt", ".sdf", ".world") or os.sep in text:
             raise FileMissing(p, "world file")
         raise UnknownName("world (not a file, not a built-in world)", text, BUILTIN_WORLDS)
+    from passo.world.sdf import is_sdf_source, load_sdf_world
+
+    if is_sdf_source(p):
+        if scale is not None or up != "z":
+            raise InvalidArgument("an SDF world carries its own <scale> and is Z-up; drop --scale/--up")
+        return load_sdf_world(p, resolution=resolution, model_path=model_path, geometry=geometry,
+                              fill=fill, bbox=box, mark_free=mark_free, max_bytes=max_bytes)
     if ext == ".bt":
         with stage(f"reading {p.name}"):
             octree = OccupancyOctree.read(p)
@@ -254,7 +269,7 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
         floor_z, has_floor = _detect_floor(octree, bounds)
         return World(p.name, octree, None, bounds, floor_z, has_floor, str(p.resolve()))
     if ext not in MESH_FORMATS:
-        raise UnsupportedFormat(p, (*MESH_FORMATS, ".bt"), "world")
+        raise UnsupportedFormat(p, (*MESH_FORMATS, ".bt", ".sdf", ".world", "a Gazebo model folder"), "world")
     mesh = load_mesh(p, scale=scale, up=up, bbox=box)
     return _world_from_mesh(p.name, mesh, resolution, fill=bool(fill), mark_free=mark_free,
                             box=box, max_bytes=max_bytes, source=str(p.resolve()))
