@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
+from typing import Any
 
 from passo.errors import InvalidArgument
 
@@ -39,9 +40,9 @@ def add_sdf_options(p: argparse.ArgumentParser) -> None:
                    help="SDF shapes to map: collision (default) or visual")
 
 
-def sdf_options(args: argparse.Namespace) -> dict[str, object]:
+def sdf_options(args: argparse.Namespace) -> dict[str, Any]:
     """The ``load_world`` keywords of ``--model-path`` / ``--geometry``, only those given."""
-    out: dict[str, object] = {}
+    out: dict[str, Any] = {}
     if getattr(args, "model_path", None):
         out["model_path"] = [str(Path(p).resolve()) for p in args.model_path]
     if getattr(args, "geometry", None):

@@ -9,7 +9,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d, sdf_options
+from passo.commands._common import (
+    add_package_path,
+    add_robot,
+    add_seed,
+    add_world,
+    parse_pose2d,
+    sdf_options,
+)
 from passo.errors import InvalidArgument
 
 

@@ -13,7 +13,14 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d, sdf_options
+from passo.commands._common import (
+    add_package_path,
+    add_robot,
+    add_seed,
+    add_world,
+    parse_pose2d,
+    sdf_options,
+)
 from passo.errors import InvalidArgument, OutputError
 
 

@@ -5,16 +5,24 @@
 trajectory.csv, com_zmp.csv, summary.json, report.html and the PNGs (and sim.json when
 simulated). Exit status 0 when every check passes, 1 when the walk was written but a check
 failed (ZMP margin, collision, joint limits, or a fall in the simulation), 2 on bad input
-(nothing is written then).
+(nothing is written then). ``--mcap OUT`` also writes the walk as a ROS 2 bag
+(:func:`passo.export.export_ros2`, as ``passo export``).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
-from passo.commands._common import add_package_path, add_seed, parse_pose2d
-from passo.errors import InvalidArgument
+from passo.commands._common import (
+    add_package_path,
+    add_sdf_options,
+    add_seed,
+    parse_pose2d,
+    sdf_options,
+)
+from passo.errors import InvalidArgument, OutputError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -29,7 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "directory is still written), 2 on bad input.",
     )
     p.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario file (TOML)")
-    p.add_argument("--world", metavar="W", help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, or built-in world")
+    p.add_argument("--world", metavar="W", help="mesh (.obj .stl .ply .off .dae), OctoMap .bt, Gazebo .sdf/.world "
+                   "or model folder, or built-in world")
     p.add_argument("--robot", metavar="R", help="URDF or xacro file, or built-in robot name")
     p.add_argument("--start", metavar="x,y,yaw", help="start stance [m, m, rad]")
     p.add_argument("--goal", metavar="x,y,yaw", help="goal stance [m, m, rad]")
@@ -38,6 +47,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--generator", choices=("lipm", "preview"), help="walking pattern generator "
                    "(default: the scenario's, else lipm)")
     p.add_argument("--simulate", action="store_true", help="also run the MuJoCo simulation (sim.json)")
+    p.add_argument("--mcap", metavar="OUT.mcap", help="also write the walk as a ROS 2 bag (as passo export)")
+    add_sdf_options(p)
     add_package_path(p)
     add_seed(p)
     p.set_defaults(func=run)
@@ -47,6 +58,9 @@ def run(args: argparse.Namespace) -> int:
     from passo.pipeline import run_scenario
     from passo.scenario import load_scenario, scenario_from_options
     from passo.walking import WalkingParams
+
+    if args.mcap and not os.path.isdir(os.path.dirname(os.path.abspath(args.mcap))):
+        raise OutputError(f"--mcap {args.mcap}: its folder does not exist; create it first")
 
     if args.scenario:
         given = [f"--{k}" for k in ("world", "robot", "start", "goal") if getattr(args, k)]
@@ -71,8 +85,17 @@ def run(args: argparse.Namespace) -> int:
             args.world, args.robot, parse_pose2d(args.start, "--start"), parse_pose2d(args.goal, "--goal"),
             package_paths=args.package_path, simulate=args.simulate, seed=args.seed,
             out_dir=args.output or "passo-walk", walking=WalkingParams(generator=args.generator or "lipm"))
+    if sdf_options(args):  # SDF worlds: --model-path / --geometry
+        from dataclasses import replace as _replace
+
+        scenario = _replace(scenario, world={**scenario.world, **sdf_options(args)})
     outcome = run_scenario(scenario, args.output, simulate=True if args.simulate else None)
-    return report_outcome(outcome)
+    status = report_outcome(outcome)
+    if args.mcap:
+        from passo.export import export_ros2
+
+        print(f"wrote {export_ros2(outcome.out_dir, mcap=args.mcap).mcap}")  # type: ignore[attr-defined]
+    return status
 
 
 def report_outcome(outcome: object) -> int:

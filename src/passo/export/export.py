@@ -10,7 +10,13 @@ import numpy as np
 
 from passo.errors import FileMissing, InvalidArgument, OutputError
 from passo.export.joint_trajectory_yaml import joint_trajectory_yaml
-from passo.export.ros2_bag import Topic, limb_path_trajectory, path_json_topics, walk_topics, write_bag
+from passo.export.ros2_bag import (
+    Topic,
+    limb_path_trajectory,
+    path_json_topics,
+    walk_topics,
+    write_bag,
+)
 
 
 @dataclass(frozen=True)

@@ -207,7 +207,14 @@ def path_json_topics(path: str | os.PathLike[str]) -> list[Topic]:
 
 
 def _qos(latched: bool) -> Any:
-    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+    from rosbags.interfaces import (
+        Qos,
+        QosDurability,
+        QosHistory,
+        QosLiveliness,
+        QosReliability,
+        QosTime,
+    )
 
     inf = QosTime(9223372036, 854775807)
     return Qos(QosHistory.KEEP_LAST, 1 if latched else 10, QosReliability.RELIABLE,

@@ -53,11 +53,12 @@ JointTrajectory = _T["trajectory_msgs/msg/JointTrajectory"]
 JointTrajectoryPoint = _T["trajectory_msgs/msg/JointTrajectoryPoint"]
 
 _EMPTY = np.zeros(0, dtype=np.float64)
+_LINE_STRIP, _ADD = 4, 0  # visualization_msgs/Marker constants
 
 
 def nanoseconds(t: float) -> int:
     """Time [s] as integer nanoseconds (the bag's log time)."""
-    return int(round(float(t) * 1e9))
+    return round(float(t) * 1e9)
 
 
 def stamp(t: float) -> Any:
@@ -114,7 +115,7 @@ def polygon_stamped(t: float, pts: NDArray[np.float64]) -> Any:
 
 def sole_outline(step: dict[str, Any], sole: NDArray[np.float64]) -> NDArray[np.float64]:
     """The sole polygon around a footstep's sole centre, in the world, as ``(n, 3)`` at its z."""
-    xy = sole_polygon_from_pose(sole, (step["x"], step["y"], step["yaw"]))
+    xy = sole_polygon_from_pose(sole.tolist(), (step["x"], step["y"], step["yaw"]))
     return np.column_stack([xy, np.full(len(xy), float(step.get("z", 0.0)))])
 
 
@@ -130,7 +131,7 @@ def footstep_markers(t: float, steps: Sequence[dict[str, Any]], soles: dict[str,
         pts = sole_outline(st, soles[st["side"]])
         pts = np.vstack([pts, pts[:1]])
         markers.append(Marker(
-            header=header(t), ns="footsteps", id=i, type=Marker.LINE_STRIP, action=Marker.ADD,
+            header=header(t), ns="footsteps", id=i, type=_LINE_STRIP, action=_ADD,
             pose=Pose(position=Point(x=0.0, y=0.0, z=0.0), orientation=Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)),
             scale=Vector3(x=0.004, y=0.0, z=0.0),
             color=_color(LEFT_RGB if st["side"] == "left" else RIGHT_RGB),

@@ -21,7 +21,14 @@ read: a humanoid still comes as a URDF.
 """
 
 from passo.world.sdf.paths import MODEL_PATH_VARIABLES, ModelPaths, is_sdf_source, resolve_uri
-from passo.world.sdf.reader import GEOMETRY_KINDS, SUPPORTED_VERSIONS, SdfGeometry, SdfModel, SdfScene, read_sdf
+from passo.world.sdf.reader import (
+    GEOMETRY_KINDS,
+    SUPPORTED_VERSIONS,
+    SdfGeometry,
+    SdfModel,
+    SdfScene,
+    read_sdf,
+)
 from passo.world.sdf.sdf_world import load_sdf_world
 from passo.world.sdf.writer import write_boxes_sdf
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import os
 import xml.etree.ElementTree as ET
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import unquote, urlparse
@@ -43,7 +43,7 @@ class ModelPaths:
 
     @classmethod
     def from_options(cls, model_path: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None = None,
-                     env: os.PathLike[str] | None = None) -> ModelPaths:
+                     env: Mapping[str, str] | None = None) -> ModelPaths:
         """The explicit folders (missing ones are an error) and those of the environment."""
         if model_path is None:
             given: list[str | os.PathLike[str]] = []
@@ -61,7 +61,7 @@ class ModelPaths:
         environ = os.environ if env is None else env
         pairs = []
         for var in MODEL_PATH_VARIABLES:
-            for part in str(environ.get(var, "")).split(os.pathsep):  # type: ignore[attr-defined]
+            for part in environ.get(var, "").split(os.pathsep):
                 if part.strip():
                     pairs.append((var, Path(part).expanduser()))
         return cls(tuple(explicit), tuple(pairs))

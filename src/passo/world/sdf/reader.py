@@ -19,6 +19,7 @@ the included model's own.
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -338,7 +339,7 @@ class _Reader:
                        + ", ".join(GEOMETRY_KINDS) + " (convert it to a mesh)")
 
 
-def read_sdf(source: str | Path, *, model_path: Any = None, geometry: str = "collision") -> SdfScene:
+def read_sdf(source: str | os.PathLike[str], *, model_path: Any = None, geometry: str = "collision") -> SdfScene:
     """The models and geometries an SDF file (or a Gazebo model folder) places in the world.
 
     Args:

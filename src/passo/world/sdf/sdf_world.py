@@ -22,7 +22,6 @@ from typing import Any
 
 import numpy as np
 import trimesh
-from numpy.typing import NDArray
 
 from passo.errors import SdfError
 from passo.progress import stage
@@ -155,15 +154,16 @@ def load_sdf_world(source: str | os.PathLike[str], *, resolution: float = 0.05,
                 k = fill_interiors(k, max_bytes=max_bytes, resolution=r)
             keys_all.append(k)
         keys = np.concatenate(keys_all)
-    mesh = trimesh.util.concatenate([m for m, _ in parts])
-    bounds = np.array(mesh.bounds, dtype=float)
+    union = trimesh.util.concatenate([m for m, _ in parts])
+    assert isinstance(union, trimesh.Trimesh)
+    bounds = np.array(union.bounds, dtype=float)
     if box is not None:
         lo_k, hi_k = np.floor(box[0] / r), np.ceil(box[1] / r) - 1
         keys = keys[np.all((keys >= lo_k) & (keys <= hi_k), axis=1)]
         bounds = np.stack([np.maximum(bounds[0], box[0]), np.minimum(bounds[1], box[1])])
         if len(keys) == 0:
             raise SdfError(f"nothing of {scene.file} lies inside bbox {box.ravel().tolist()}; the world spans "
-                           f"{np.round(mesh.bounds, 3).tolist()} m")
+                           f"{np.round(union.bounds, 3).tolist()} m")
     free_box = None
     if mark_free:
         lo = np.floor(bounds[0] / r).astype(np.int64)
@@ -176,4 +176,4 @@ def load_sdf_world(source: str | os.PathLike[str], *, resolution: float = 0.05,
         floor_z, has_floor = _detect_floor(octree, bounds)
     models = [{"name": m.name, "pose": m.pose(), "static": m.static, "file": m.file, "geometries": m.geometries}
               for m in scene.models]
-    return World(scene.name, octree, mesh, bounds, floor_z, has_floor, str(scene.file), models=models)
+    return World(scene.name, octree, union, bounds, floor_z, has_floor, str(scene.file), models=models)
