@@ -5,7 +5,8 @@ typestore): one pure-Python dependency that serializes CDR, writes the ``ros2msg
 Foxglove and ``ros2 bag`` read, the QoS profiles of each topic (``/robot_description``
 transient-local, as a latched topic) and ``metadata.yaml``, and reads bags back for the tests.
 ``mcap`` + ``mcap-ros2-support`` would need every message definition text and the
-``metadata.yaml`` written by hand.
+``metadata.yaml`` written by hand. The MCAP chunks are zstd-compressed (as rosbag2's MCAP
+plugin writes them; every MCAP reader decompresses them).
 
 ``OUT`` ending in ``.mcap`` is that single MCAP file (Foxglove, ``mcap``, rosbags and Jazzy's
 ``ros2 bag play OUT.mcap`` open it); any other ``OUT`` is a ROS 2 bag folder ``OUT/`` holding
@@ -229,6 +230,7 @@ def write_bag(topics: list[Topic], out: str | os.PathLike[str]) -> Path:
         OutputError: The folder to write in does not exist, or ``OUT`` is in the way.
     """
     from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
     final = Path(out)
     as_file = final.suffix.lower() == ".mcap"
@@ -240,7 +242,9 @@ def write_bag(topics: list[Topic], out: str | os.PathLike[str]) -> Path:
     tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".part", dir=parent))
     try:
         bag = tmp / (final.stem if as_file else final.name)
-        with Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+        w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)  # MCAP's zstd chunks
+        with w:
             events = []
             for k, tp in enumerate(topics):
                 conn = w.add_connection(tp.name, tp.msgtype, typestore=m.TYPESTORE,
