@@ -115,6 +115,10 @@ def test_visual_geometry_on_request_and_collision_by_default(tmp_path: Path) -> 
     d = model_folder(tmp_path, "two", body)
     assert keys_of(load_world(d, resolution=R)) == {(0, 0, 0), (40, 0, 0)}
     assert keys_of(load_world(d, resolution=R, geometry="visual")) == {(20, 0, 0), (40, 0, 0)}
+    only_collision = model_folder(tmp_path, "c", body.split('<link name="only_visual">')[0].replace(
+        '<visual name="v"><pose>2.05 0.05 0.05 0 0 0</pose><geometry><box><size>0.04 0.04 0.04</size></box>'
+        "</geometry></visual>", ""))
+    assert keys_of(load_world(only_collision, resolution=R, geometry="visual")) == {(0, 0, 0)}
 
 
 # --- poses, includes, paths --------------------------------------------------------------
@@ -312,3 +316,34 @@ def test_map_info_lists_the_models_and_their_poses(tmp_path: Path, capsys: pytes
                  "--resolution", "0.1"]) == 0
     bt = load_world(tmp_path / "w.bt")
     assert keys_of(bt) == keys_of(load_world(world, resolution=0.1, model_path=models))
+
+
+# --- where a world is accepted, an SDF world is too ----------------------------------------
+
+
+def test_a_scenario_world_source_may_be_a_model_folder_with_its_model_path(tmp_path: Path) -> None:
+    from passo.pipeline import load_scenario_world
+    from passo.scenario import load_scenario
+
+    models = tmp_path / "models"
+    model_folder(models, "crate", "<static>true</static>" + box_link("c", "0.24 0.24 0.24", "0.15 0.15 0.15 0 0 0"))
+    (tmp_path / "yard.sdf").write_text(sdf('<world name="yard"><include><uri>model://crate</uri></include></world>'))
+    (tmp_path / "s.toml").write_text('start = [0, 0, 0]\ngoal = [1, 0, 0]\n[world]\nsource = "yard.sdf"\n'
+                                     'model_path = "models"\nresolution = 0.1\ngeometry = "visual"\n'
+                                     '[robot]\nsource = "passo-mini"\n')
+    sc = load_scenario(tmp_path / "s.toml")
+    assert sc.world["model_path"] == [str(models.resolve())]
+    w = load_scenario_world(sc)
+    assert keys_of(w) == box_keys((0.03, 0.03, 0.03), (0.27, 0.27, 0.27)) and w.models[0]["name"] == "crate"
+
+
+def test_footsteps_on_the_room_as_sdf_plan_as_on_the_builtin_room(tmp_path: Path) -> None:
+    folder = write_boxes_sdf(builtin_world("room").boxes, tmp_path / "models" / "room", name="room")
+    plans = []
+    for w in ("room", str(folder)):
+        out = tmp_path / f"{len(plans)}.json"
+        assert main(["footsteps", "--world", w, "--robot", "passo-mini", "--start", "0.6,0.7,0",
+                     "--goal", "3.3,0.8,0", "--time-limit", "5", "--first-solution", "--no-png",
+                     "-o", str(out)]) == 0
+        plans.append(json.loads(out.read_text()))
+    assert plans[0]["footsteps"] == plans[1]["footsteps"] and plans[0]["cost"] == plans[1]["cost"]

@@ -5,8 +5,8 @@ What is read: ``<world>`` and ``<model>`` files (a model folder's ``model.sdf``)
 through :mod:`passo.world.sdf.paths`), ``<pose>`` of models, links, frames, joints, collisions
 and visuals with ``relative_to`` (SDFormat ≥ 1.7; the ``frame`` attribute of 1.5/1.6 is read
 the same way), ``degrees="true"`` and ``rotation_format="quat_xyzw"`` (1.9+), scoped names
-(``child::link``), ``<static>``, and each link's ``<collision>`` geometry — or its ``<visual>``
-geometry with ``geometry="visual"``, or when a link has no collision at all. Links stand at
+(``child::link``), ``<static>``, and each link's ``<collision>`` geometry (or, with
+``geometry="visual"``, its ``<visual>`` geometry; a link without the kind asked for gives the other). Links stand at
 their initial poses: a non-static model is an obstacle where it starts. Everything else (joints'
 motion, physics, plugins, lights, actors, ``<state>``) is left out.
 
@@ -297,7 +297,7 @@ class _Reader:
             lname = link.get("name", "")
             T_link = T_world_model @ scope.resolve(lname)
             cols, vis = link.findall("collision"), link.findall("visual")
-            chosen = vis if self.geometry == "visual" or not cols else cols
+            chosen = (vis or cols) if self.geometry == "visual" else (cols or vis)
             for el in chosen:
                 T_rel, rel = parse_pose(el.find("pose"), scope.file)
                 T = (T_world_model @ scope.resolve(rel) @ T_rel) if rel else T_link @ T_rel
@@ -345,7 +345,8 @@ def read_sdf(source: str | os.PathLike[str], *, model_path: Any = None, geometry
     Args:
         source: A ``.sdf`` / ``.world`` file, or a model folder (``model.config`` + ``model.sdf``).
         model_path: Extra folders for ``model://`` (``--model-path``), searched first.
-        geometry: ``"collision"`` (default; a link without collisions gives its visuals) or ``"visual"``.
+        geometry: ``"collision"`` (default) or ``"visual"``; a link without the kind asked for
+            gives the other.
 
     Raises:
         SdfError: Malformed XML, an unsupported version or geometry, an include on no search
