@@ -8,8 +8,8 @@ transient-local, as a latched topic) and ``metadata.yaml``, and reads bags back 
 ``metadata.yaml`` written by hand. The MCAP chunks are zstd-compressed (as rosbag2's MCAP
 plugin writes them; every MCAP reader decompresses them).
 
-``OUT`` ending in ``.mcap`` is that single MCAP file (Foxglove, ``mcap``, rosbags and Jazzy's
-``ros2 bag play OUT.mcap`` open it); any other ``OUT`` is a ROS 2 bag folder ``OUT/`` holding
+``OUT`` ending in ``.mcap`` is that single MCAP file (Foxglove, ``mcap`` and rosbags open it,
+and recent ``ros2 bag`` releases); any other ``OUT`` is a ROS 2 bag folder ``OUT/`` holding
 ``metadata.yaml`` and ``OUT.mcap`` (what ``ros2 bag info|play OUT`` reads). Either is written
 under a temporary name and renamed into place once complete: a failure leaves nothing.
 
