@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 
 from passo.cli import main
-from passo.pipeline import run_scenario
 from passo.progress import set_quiet
-from passo.scenario import scenario_from_dict
 
 set_quiet(True)
 
@@ -33,15 +31,20 @@ TOPICS = {
 
 
 @pytest.fixture(scope="module")
-def walk_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One short simulated walk of passo-mini on the empty floor (as tests/test_pipeline.py's)."""
-    out = tmp_path_factory.mktemp("walks") / "walk"
-    scenario = scenario_from_dict({
-        "start": [-0.25, 0.0, 0.0], "goal": [0.1, 0.05, 0.4], "world": {"source": "empty"},
-        "robot": {"source": "passo-mini"}, "footsteps": {"time_limit": 3.0, "until_first_solution": True},
-        "walking": {"generator": "preview"}, "simulation": {}})
-    run_scenario(scenario, out)
-    return out
+def walk_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """One short simulated walk of passo-mini on the empty floor (as tests/test_pipeline.py's),
+    through ``passo walk SCENARIO --mcap OUT``: the walk directory and the bag written with it."""
+    d = tmp_path_factory.mktemp("walks")
+    (d / "s.toml").write_text('start = [-0.25, 0.0, 0.0]\ngoal = [0.1, 0.05, 0.4]\n[world]\nsource = "empty"\n'
+                              '[robot]\nsource = "passo-mini"\n[footsteps]\ntime_limit = 3.0\n'
+                              'until_first_solution = true\n[walking]\ngenerator = "preview"\n[simulation]\n')
+    assert main(["walk", str(d / "s.toml"), "-o", str(d / "walk"), "--mcap", str(d / "walk.mcap")]) in (0, 1)
+    return d / "walk", d / "walk.mcap"
+
+
+@pytest.fixture(scope="module")
+def walk_dir(walk_run: tuple[Path, Path]) -> Path:
+    return walk_run[0]
 
 
 @pytest.fixture(scope="module")
@@ -178,12 +181,14 @@ def test_the_urdf_and_the_static_transforms(walk_dir: Path, exported: dict[str, 
         (j.find("parent").get("link"), j.find("child").get("link")) for j in fixed]
 
 
-def test_the_single_mcap_file_decodes_with_the_mcap_reader(exported: dict[str, Path]) -> None:
+@pytest.mark.parametrize("which", ["export", "walk"])
+def test_the_single_mcap_file_decodes_with_the_mcap_reader(exported: dict[str, Path], walk_run: tuple[Path, Path],
+                                                           which: str) -> None:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
     _, msgs, _ = read_bag(exported["folder"])
-    with open(exported["file"], "rb") as f:
+    with open(exported["file"] if which == "export" else walk_run[1], "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
         assert summary is not None

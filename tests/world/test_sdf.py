@@ -19,6 +19,7 @@ from passo.errors import FileMissing, SdfError
 from passo.world import BUILTIN_WORLDS, load_world
 from passo.world.builtin import builtin_world
 from passo.world.sdf import read_sdf, write_boxes_sdf
+from passo.world.sdf.reader import parse_pose
 
 R = 0.1  # [m] voxel size of the hand-computed tests
 
@@ -121,7 +122,43 @@ def test_visual_geometry_on_request_and_collision_by_default(tmp_path: Path) -> 
     assert keys_of(load_world(only_collision, resolution=R, geometry="visual")) == {(0, 0, 0)}
 
 
+def test_a_y_up_collada_mesh_is_turned_z_up(tmp_path: Path) -> None:
+    dae = trimesh.exchange.dae.export_collada(trimesh.creation.box(extents=(0.2, 0.4, 0.6)))  # says Y_UP
+    (tmp_path / "m.dae").write_bytes(dae if isinstance(dae, bytes) else dae.encode())
+    (tmp_path / "m.sdf").write_text(sdf('<model name="m"><static>true</static><link name="l"><collision name="c">'
+                                        "<geometry><mesh><uri>m.dae</uri></mesh></geometry></collision></link></model>"))
+    np.testing.assert_allclose(np.ptp(load_world(tmp_path / "m.sdf", resolution=0.05).bounds, axis=0),
+                               [0.2, 0.6, 0.4], atol=1e-9)  # (x, y, z) → (x, −z, y)
+
+
 # --- poses, includes, paths --------------------------------------------------------------
+
+
+def test_pose_forms_agree() -> None:
+    import xml.etree.ElementTree as ET
+
+    f = Path("x.sdf")
+    rpy, _ = parse_pose(ET.fromstring("<pose>1 2 3 0.1 -0.4 2.5</pose>"), f)
+    deg, _ = parse_pose(ET.fromstring(f'<pose degrees="true">1 2 3 {math.degrees(0.1)} {math.degrees(-0.4)} '
+                                      f"{math.degrees(2.5)}</pose>"), f)
+    from scipy.spatial.transform import Rotation
+
+    q = Rotation.from_euler("xyz", [0.1, -0.4, 2.5]).as_quat()  # extrinsic x, y, z = Rz·Ry·Rx
+    quat, rel = parse_pose(ET.fromstring(f'<pose rotation_format="quat_xyzw" relative_to="a">1 2 3 '
+                                         f"{q[0]} {q[1]} {q[2]} {q[3]}</pose>"), f)
+    np.testing.assert_allclose(deg, rpy, atol=1e-12)
+    np.testing.assert_allclose(quat, rpy, atol=1e-12)
+    assert rel == "a" and np.allclose(rpy[:3, 3], [1, 2, 3])
+
+
+def test_an_include_pose_replaces_the_models_own(tmp_path: Path) -> None:
+    model_folder(tmp_path / "models", "crate", "<static>true</static><pose>1 0 0 0 0 0</pose>"
+                 + box_link("c", "0.24 0.24 0.24", "0.05 0.05 0.15 0 0 0"))
+    for pose, x in (("", 1.0), ("<pose>3 0 0 0 0 0</pose>", 3.0)):
+        (tmp_path / "w.sdf").write_text(sdf(f'<world name="w"><include><uri>model://crate</uri>{pose}</include></world>'))
+        w = load_world(tmp_path / "w.sdf", resolution=R, model_path=tmp_path / "models")
+        assert w.models[0]["pose"][0] == x
+        assert keys_of(w) == box_keys((x - 0.07, -0.07, 0.03), (x + 0.17, 0.17, 0.27))
 
 
 def test_nested_includes_two_levels_deep_compose_their_poses(tmp_path: Path) -> None:
