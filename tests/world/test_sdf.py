@@ -331,6 +331,17 @@ def test_bad_sdf_inputs_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.
     err = _cli_error(capsys, str(rel))
     assert "frame 'nope'" in err and "__model__" in err
 
+    twice = tmp_path / "twice.sdf"
+    twice.write_text(sdf('<world name="w"><include><uri>model://ping</uri></include>'
+                         "<include><uri>model://ping</uri></include></world>"))
+    err = _cli_error(capsys, str(twice), "--model-path", str(tmp_path / "none"))
+    assert "is not a folder" in err
+    model_folder(tmp_path / "solo", "crate", box_link("c", "1 1 1"))
+    twice.write_text(sdf('<world name="w"><include><uri>model://crate</uri></include>'
+                         "<include><uri>model://crate</uri></include></world>"))
+    err = _cli_error(capsys, str(twice), "--model-path", str(tmp_path / "solo"))
+    assert "two models named 'crate' in the world" in err
+
     mesh = tmp_path / "mesh.sdf"
     mesh.write_text(sdf('<model name="m"><link name="l"><collision name="c"><geometry><mesh><uri>gone.stl</uri>'
                         "</mesh></geometry></collision></link></model>"))

@@ -73,7 +73,7 @@ def _urdf_frames(text: str, where: str) -> tuple[str, list[tuple[str, str, list[
         raise InputError(f"{where}: the URDF has no root link")
     fixed = []
     for j in root.findall("joint"):
-        if j.get("type") != "fixed":
+        if j.get("type") != "fixed" or j.find("parent") is None or j.find("child") is None:
             continue
         o = j.find("origin")
         xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]

@@ -192,6 +192,9 @@ class _Scope:
         self._memo: dict[str, NDArray[np.float64]] = {}
         self._busy: set[str] = set()
         for child in reader.children(elem, file, stack):
+            if child.name in self.children:
+                raise SdfError(f"{file}: two models named {child.name!r} in "
+                               f"{'the world' if world else 'model ' + repr(name)}; give each <include> its own <name>")
             self.children[child.name] = child
             self._add(child.name, child.pose)
         for tag in ("link", "frame", "joint"):
