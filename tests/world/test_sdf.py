@@ -151,6 +151,17 @@ def test_pose_forms_agree() -> None:
     assert rel == "a" and np.allclose(rpy[:3, 3], [1, 2, 3])
 
 
+def test_a_placement_frame_is_what_the_include_pose_places(tmp_path: Path) -> None:
+    model_folder(tmp_path / "models", "crate", '<static>true</static><frame name="corner">'
+                 "<pose>-0.1 -0.1 0 0 0 0</pose></frame>" + box_link("c", "0.2 0.2 0.2", "0 0 0.1 0 0 0"))
+    (tmp_path / "w.sdf").write_text(sdf('<world name="w"><include><uri>model://crate</uri>'
+                                        "<placement_frame>corner</placement_frame>"
+                                        "<pose>1.03 1.03 0.03 0 0 0</pose></include></world>"))
+    w = load_world(tmp_path / "w.sdf", resolution=R, model_path=tmp_path / "models")
+    np.testing.assert_allclose(w.models[0]["pose"][:3], [1.13, 1.13, 0.03], atol=1e-12)
+    assert keys_of(w) == box_keys((1.03, 1.03, 0.03), (1.23, 1.23, 0.23))
+
+
 def test_an_include_pose_replaces_the_models_own(tmp_path: Path) -> None:
     model_folder(tmp_path / "models", "crate", "<static>true</static><pose>1 0 0 0 0 0</pose>"
                  + box_link("c", "0.24 0.24 0.24", "0.05 0.05 0.15 0 0 0"))

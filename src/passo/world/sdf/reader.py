@@ -4,7 +4,8 @@ What is read: ``<world>`` and ``<model>`` files (a model folder's ``model.sdf``)
 ``<model>``s, ``<include>`` (``<uri>``, ``<name>``, ``<pose>``, ``<static>``; ``model://``
 through :mod:`passo.world.sdf.paths`), ``<pose>`` of models, links, frames, joints, collisions
 and visuals with ``relative_to`` (SDFormat ≥ 1.7; the ``frame`` attribute of 1.5/1.6 is read
-the same way), ``degrees="true"`` and ``rotation_format="quat_xyzw"`` (1.9+), scoped names
+the same way), ``degrees="true"`` and ``rotation_format="quat_xyzw"`` (1.9+), ``<placement_frame>`` (1.8+: the
+pose places that frame of the model instead of the model frame), scoped names
 (``child::link``), ``<static>``, and each link's ``<collision>`` geometry (or, with
 ``geometry="visual"``, its ``<visual>`` geometry; a link without the kind asked for gives the other). Links stand at
 their initial poses: a non-static model is an obstacle where it starts. Everything else (joints'
@@ -177,6 +178,7 @@ class _Child:
     pose: tuple[NDArray[np.float64], str | None]
     static: bool | None
     stack: tuple[Path, ...]
+    placement: str | None = None  # the frame of the model its pose places (``<placement_frame>``)
 
 
 class _Scope:
@@ -237,6 +239,9 @@ class _Scope:
         self._busy.add(name)
         rel, T = self.entries[name]
         out = self.resolve(rel) @ T
+        child = self.children.get(name)
+        if child is not None and child.placement:  # the pose places that frame, not the model's
+            out = out @ np.linalg.inv(self.scope_of(name).resolve(child.placement))
         self._busy.discard(name)
         self._memo[name] = out
         return out
@@ -253,7 +258,7 @@ class _Reader:
         for el in parent:
             if el.tag == "model":
                 out.append(_Child(el.get("name", ""), el, file, parse_pose(el.find("pose"), file),
-                                  None, stack))
+                                  None, stack, (el.findtext("placement_frame") or "").strip() or None))
             elif el.tag == "include":
                 child = self._include(el, file, stack)
                 if child is not None:
@@ -281,7 +286,10 @@ class _Reader:
         pose = parse_pose(pose_el if pose_el is not None else model.find("pose"), sdf if pose_el is None else file)
         if pose_el is None:
             pose = (pose[0], None)  # the model's own pose is relative to the includer's frame
-        return _Child(name, model, sdf, pose, _bool(el.find("static")), (*stack, sdf))
+        placement = (el.findtext("placement_frame") or "").strip() or None
+        if pose_el is None:
+            placement = (model.findtext("placement_frame") or "").strip() or None
+        return _Child(name, model, sdf, pose, _bool(el.find("static")), (*stack, sdf), placement)
 
     def walk(self, scope: _Scope, T_world_scope: NDArray[np.float64], prefix: str, static: bool) -> None:
         for name, child in scope.children.items():
