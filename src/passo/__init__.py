@@ -65,6 +65,8 @@ _EXPORTS: dict[str, str] = {
     "SimulationParams": "passo.simulation",
     "simulate_walk_dir": "passo.simulation",
     "simulate_trajectory": "passo.simulation",
+    # export
+    "export_ros2": "passo.export",
     # trajectories, viewer
     "JointTrajectory": "passo.trajectory",
     "Viewer": "passo.viewer",
