@@ -406,3 +406,19 @@ def test_footsteps_on_the_room_as_sdf_plan_as_on_the_builtin_room(tmp_path: Path
                      "-o", str(out)]) == 0
         plans.append(json.loads(out.read_text()))
     assert plans[0]["footsteps"] == plans[1]["footsteps"] and plans[0]["cost"] == plans[1]["cost"]
+
+
+def test_the_viewer_takes_an_sdf_world(tmp_path: Path) -> None:
+    import argparse
+
+    from passo.viewer.launch import viewer_from_args
+    from passo.viewer.server import find_free_port
+
+    models = tmp_path / "models"
+    model_folder(models, "crate", "<static>true</static>" + box_link("c", "0.24 0.24 0.24", "0.15 0.15 0.15 0 0 0"))
+    (tmp_path / "w.sdf").write_text(sdf('<world name="w"><include><uri>model://crate</uri></include></world>'))
+    ns = argparse.Namespace(source=None, world=str(tmp_path / "w.sdf"), robot="passo-mini", package_path=[], seed=0,
+                            port=find_free_port(), host="127.0.0.1", config=None, start=None, goal=None,
+                            model_path=[str(models)], geometry=None)
+    v = viewer_from_args(ns)
+    assert v.world is not None and [m["name"] for m in v.world.models] == ["crate"]
