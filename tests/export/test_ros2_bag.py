@@ -277,3 +277,45 @@ def test_walk_with_an_mcap_in_a_missing_folder_fails_before_walking(tmp_path: Pa
     assert main(["walk", "--world", "empty", "--robot", "passo-mini", "--start", "0,0,0", "--goal", "0.3,0,0",
                  "-o", str(tmp_path / "w"), "--mcap", str(tmp_path / "nope" / "w.mcap")]) == 2
     assert "its folder does not exist" in capsys.readouterr().err and not (tmp_path / "w").exists()
+
+
+def test_link_tf_places_every_link_as_pinocchio_does(walk_dir: Path, tmp_path: Path, mini) -> None:
+    """``--link-tf``: composing ``/tf`` from ``world`` to each link gives pinocchio's forward kinematics."""
+    from scipy.spatial.transform import Rotation
+
+    from passo.kinematics import frame_pose
+    from passo.trajectory import JointTrajectory
+
+    assert main(["export", str(walk_dir), "--mcap", str(tmp_path / "bag"), "--link-tf"]) == 0
+    _, msgs, _ = read_bag(tmp_path / "bag")
+    traj = JointTrajectory.from_csv(walk_dir / "trajectory.csv")
+    ticks = [0, len(traj.time) // 3, len(traj.time) - 1]
+    import xml.etree.ElementTree as ET
+
+    urdf = json.loads((walk_dir / "summary.json").read_text())["robot_urdf"]
+    links = [el.get("name") for el in ET.parse(urdf).getroot().findall("link")]
+    assert len(links) > 10
+    for i in ticks:
+        tfs = msgs["/tf"][i][1].transforms  # type: ignore[attr-defined]
+        parent = {t.child_frame_id: t for t in tfs}
+        statics = {t.child_frame_id: t for t in msgs["/tf_static"][0][1].transforms}  # type: ignore[attr-defined]
+        parent.update(statics)
+
+        def world_T(link: str, parent: dict = parent) -> np.ndarray:
+            T = np.eye(4)
+            while link in parent:
+                tr = parent[link].transform
+                A = np.eye(4)
+                A[:3, :3] = Rotation.from_quat([tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w]).as_matrix()
+                A[:3, 3] = [tr.translation.x, tr.translation.y, tr.translation.z]
+                T = A @ T
+                link = parent[link].header.frame_id
+            assert link == "world"
+            return T
+
+        q = mini.q_from(traj.base[i], traj.reorder(mini.joint_names)[i])
+        for link in links:
+            M = frame_pose(mini, q, link)
+            T = world_T(link)
+            np.testing.assert_allclose(T[:3, 3], M.translation, atol=1e-9)
+            np.testing.assert_allclose(T[:3, :3], M.rotation, atol=1e-9)

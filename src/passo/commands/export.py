@@ -18,13 +18,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--mcap", metavar="OUT.mcap", help="the MCAP file to write (or a bag folder OUT without .mcap)")
     p.add_argument("--joint-trajectory", metavar="OUT.yaml",
                    help="also write a trajectory_msgs/JointTrajectory as YAML for ros2 topic pub")
+    p.add_argument("--link-tf", action="store_true",
+                   help="also every moving joint's transform on /tf (what robot_state_publisher would "
+                   "publish): for Foxglove without ROS")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from passo.export import export_ros2
 
-    res = export_ros2(args.source, mcap=args.mcap, joint_trajectory=args.joint_trajectory)
+    res = export_ros2(args.source, mcap=args.mcap, joint_trajectory=args.joint_trajectory, link_tf=args.link_tf)
     if res.mcap is not None:
         size = sum(f.stat().st_size for f in ([res.mcap] if res.mcap.is_file() else res.mcap.iterdir()))
         print(f"wrote {res.mcap}: {len(res.counts)} topics, {sum(res.counts.values())} messages, "

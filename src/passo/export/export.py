@@ -41,7 +41,7 @@ def _yaml_of(source: Path) -> str:
 
 
 def export_ros2(source: str | os.PathLike[str], *, mcap: str | os.PathLike[str] | None = None,
-                joint_trajectory: str | os.PathLike[str] | None = None) -> ExportResult:
+                joint_trajectory: str | os.PathLike[str] | None = None, link_tf: bool = False) -> ExportResult:
     """Export a walk directory (or a ``path.json``) for ROS 2.
 
     Args:
@@ -50,6 +50,8 @@ def export_ros2(source: str | os.PathLike[str], *, mcap: str | os.PathLike[str] 
             see :mod:`passo.export.ros2_bag`.
         joint_trajectory: ``OUT.yaml``: the whole-body trajectory (a walk) or the limb path
             (``path.json``) as a ``trajectory_msgs/JointTrajectory`` for ``ros2 topic pub``.
+        link_tf: Also every moving joint's transform on ``/tf`` (robot_state_publisher's output),
+            for Foxglove without ROS.
 
     Raises:
         PassoError: A missing or broken source, or an output that cannot be written; nothing is
@@ -66,7 +68,8 @@ def export_ros2(source: str | os.PathLike[str], *, mcap: str | os.PathLike[str] 
         jt = Path(joint_trajectory)
         if not (jt.parent if str(jt.parent) else Path(".")).is_dir():
             raise OutputError(f"output directory does not exist: {jt.parent}; create it first")
-    topics: list[Topic] = (walk_topics(src) if src.is_dir() else path_json_topics(src)) if mcap is not None else []
+    topics: list[Topic] = ((walk_topics(src, link_tf=link_tf) if src.is_dir() else path_json_topics(src))
+                           if mcap is not None else [])
     text = _yaml_of(src) if joint_trajectory is not None else None
     out = write_bag(topics, mcap) if mcap is not None else None
     if text is not None:

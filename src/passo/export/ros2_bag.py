@@ -20,6 +20,7 @@ Topics of a walk directory (times: the plan's, from t = 0 s; frames ``world`` an
 ``/tf_static``             ``tf2_msgs/TFMessage``                the URDF's fixed joints, once
 ``/joint_states``          ``sensor_msgs/JointState``            every control tick
 ``/tf``                    ``tf2_msgs/TFMessage``                ``world → root link``, every tick
+                                                                 (``link_tf``: every joint too)
 ``/footsteps``             ``visualization_msgs/MarkerArray``    sole outlines, once
 ``/footsteps/path``        ``nav_msgs/Path``                     sole centres, once
 ``/com``, ``/zmp``         ``geometry_msgs/PointStamped``        every row of ``com_zmp.csv``
@@ -41,6 +42,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from passo.balance.support import support_polygon
@@ -83,14 +85,65 @@ def _urdf_frames(text: str, where: str) -> tuple[str, list[tuple[str, str, list[
     return roots[0], fixed
 
 
-def _trajectory_topics(traj: JointTrajectory, root: str, prefix: str) -> list[Topic]:
+def _floats(text: str | None, default: str) -> NDArray[np.float64]:
+    return np.array([float(v) for v in (text or default).split()], dtype=float)
+
+
+def joint_transforms(urdf: str, traj: JointTrajectory) -> list[tuple[str, str, NDArray[np.float64], NDArray[np.float64]]]:
+    """``(parent, child, xyz (N, 3), quaternion xyzw (N, 4))`` of every moving joint of a URDF at
+    each row of ``traj``: what robot_state_publisher puts on ``/tf``.
+
+    ``T_parent_child = T_origin · motion(q)``: a rotation of ``q`` about the joint axis
+    (revolute, continuous) or a translation of ``q`` along it (prismatic); mimic joints follow
+    their joint (``multiplier · q + offset``); a joint without a column stands at 0.
+    """
+    root = ET.fromstring(urdf)
+    col = {n: i for i, n in enumerate(traj.joint_names)}
+    els = {j.get("name", ""): j for j in root.findall("joint")}
+    n = len(traj.time)
+
+    def q_of(name: str, depth: int = 0) -> NDArray[np.float64]:
+        if name in col:
+            return np.asarray(traj.positions[:, col[name]], dtype=float)
+        mimic = els[name].find("mimic") if name in els else None
+        if mimic is not None and mimic.get("joint") in els and depth < 8:
+            return (float(mimic.get("multiplier", "1")) * q_of(mimic.get("joint", ""), depth + 1)
+                    + float(mimic.get("offset", "0")))
+        return np.zeros(n)
+
+    out = []
+    for name, j in els.items():
+        kind = j.get("type")
+        if kind not in ("revolute", "continuous", "prismatic") or j.find("parent") is None or j.find("child") is None:
+            continue
+        o = j.find("origin")
+        xyz = _floats(o.get("xyz") if o is not None else None, "0 0 0")
+        R0 = Rotation.from_euler("xyz", _floats(o.get("rpy") if o is not None else None, "0 0 0"))
+        ax_el = j.find("axis")
+        axis = _floats(ax_el.get("xyz") if ax_el is not None else None, "1 0 0")
+        axis = axis / max(float(np.linalg.norm(axis)), 1e-12)
+        q = q_of(name)
+        if kind == "prismatic":
+            quat = np.tile(R0.as_quat(), (n, 1))
+            t = xyz + R0.apply(np.outer(q, axis))
+        else:
+            quat = (R0 * Rotation.from_rotvec(np.outer(q, axis))).as_quat()
+            t = np.tile(xyz, (n, 1))
+        out.append((j.find("parent").get("link", ""), j.find("child").get("link", ""), t, quat))  # type: ignore[union-attr]
+    return out
+
+
+def _trajectory_topics(traj: JointTrajectory, root: str, prefix: str, urdf: str | None = None) -> list[Topic]:
     t = np.asarray(traj.time, dtype=float)
     qd = np.gradient(traj.positions, t, axis=0) if len(t) > 1 else np.zeros_like(traj.positions)
     js, tf = Topic(f"{prefix}/joint_states", "sensor_msgs/msg/JointState"), Topic(f"{prefix}/tf", "tf2_msgs/msg/TFMessage")
+    links = joint_transforms(urdf, traj) if urdf is not None else []
     for i, ti in enumerate(t):
         js.messages.append((ti, m.joint_state(ti, traj.joint_names, traj.positions[i], qd[i])))
         b = traj.base[i]
-        tf.messages.append((ti, m.tf_message([m.transform(ti, m.WORLD_FRAME, root, b[:3], b[3:7])])))
+        tfs = [m.transform(ti, m.WORLD_FRAME, root, b[:3], b[3:7])]
+        tfs += [m.transform(ti, p, c, xyz[i], q[i]) for p, c, xyz, q in links]
+        tf.messages.append((ti, m.tf_message(tfs)))
     return [js, tf]
 
 
@@ -106,8 +159,15 @@ def _support_feet(phase: dict[str, Any], steps: list[dict[str, Any]]) -> list[di
     return out
 
 
-def walk_topics(directory: str | os.PathLike[str]) -> list[Topic]:
+def walk_topics(directory: str | os.PathLike[str], *, link_tf: bool = False) -> list[Topic]:
     """Every topic of a walk directory (see the module docstring).
+
+    Args:
+        directory: The walk directory.
+        link_tf: Also put every moving joint's transform on ``/tf`` (and ``/sim/tf``), as
+            robot_state_publisher would: for viewers that place the links from ``/tf`` alone
+            (Foxglove without ROS). Off by default: with ``ros2 bag play``, robot_state_publisher
+            publishes them.
 
     Raises:
         PassoError: A missing or broken walk directory (no summary.json, trajectory.csv,
@@ -135,7 +195,7 @@ def walk_topics(directory: str | os.PathLike[str]) -> list[Topic]:
     topics = [Topic("/robot_description", "std_msgs/msg/String", [(0.0, m.string(urdf))]),
               Topic("/tf_static", "tf2_msgs/msg/TFMessage",
                     [(0.0, m.tf_message([m.transform(0.0, p, c, xyz, q) for p, c, xyz, q in fixed]))])]
-    topics += _trajectory_topics(data.trajectory, root, "")
+    topics += _trajectory_topics(data.trajectory, root, "", urdf if link_tf else None)
     topics.append(Topic("/footsteps", "visualization_msgs/msg/MarkerArray", [(0.0, m.footstep_markers(0.0, steps, soles))]))
     topics.append(Topic("/footsteps/path", "nav_msgs/msg/Path", [(0.0, m.footstep_path(0.0, steps))]))
     phases = [p for p in data.summary.get("phases", []) if isinstance(p, dict) and "t0" in p]
@@ -161,7 +221,7 @@ def walk_topics(directory: str | os.PathLike[str]) -> list[Topic]:
     if poly.messages:
         topics.append(poly)
     if data.sim_trajectory is not None:
-        topics += _trajectory_topics(data.sim_trajectory, root, "/sim")
+        topics += _trajectory_topics(data.sim_trajectory, root, "/sim", urdf if link_tf else None)
     if (d / "path.json").is_file():
         topics.append(limb_path_topic(d / "path.json"))
     return topics
