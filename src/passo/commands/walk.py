@@ -94,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     if args.mcap:
         from passo.export import export_ros2
 
-        print(f"wrote {export_ros2(outcome.out_dir, mcap=args.mcap).mcap}")  # type: ignore[attr-defined]
+        print(f"wrote {export_ros2(str(outcome.out_dir), mcap=args.mcap).mcap}")
     return status
 
 
