@@ -48,3 +48,10 @@ def stage(name: str) -> Iterator[None]:
     yield
     if not _quiet:
         print(f"{name}: done in {time.perf_counter() - t0:.2f} s", file=sys.stderr, flush=True)
+
+
+def note(message: str) -> None:
+    """Print one ``passo: note: …`` line to stderr (nothing when quiet): something the user
+    should know about an input that was accepted anyway."""
+    if not _quiet:
+        print(f"passo: note: {message}", file=sys.stderr, flush=True)

@@ -44,14 +44,40 @@ def find_package(name: str, roots: Sequence[Path]) -> Path:
     raise PackageNotFound(name, [str(r) for r in roots])
 
 
-def resolve_uri(uri: str, urdf_dir: Path, roots: Sequence[Path], *, what: str = "mesh") -> Path:
+def on_disk(path: Path) -> Path | None:
+    """``path`` if it is a file, else the one file in its folder whose name differs only in
+    upper/lower case (``pelvis.STL`` for ``pelvis.stl``: URDFs made on Windows or macOS), else ``None``."""
+    if path.is_file():
+        return path
+    folder = path.parent
+    if not folder.is_dir():
+        return None
+    want = path.name.casefold()
+    found = [c for c in folder.iterdir() if c.name.casefold() == want and c.is_file()]
+    return found[0] if len(found) == 1 else None
+
+
+def resolve_uri(uri: str, urdf_dir: Path, roots: Sequence[Path], *, what: str = "mesh",
+                case_fixed: list[tuple[str, Path]] | None = None) -> Path:
     """The absolute path of a mesh ``uri`` (``package://``, ``file://``, absolute or relative).
+
+    A relative path (``meshes/pelvis.stl``, ``file:meshes/pelvis.stl``) is relative to
+    ``urdf_dir``, the folder of the URDF. A file whose name on disk differs from the URI only
+    in upper/lower case is taken (as on the case-insensitive file systems the URDF was made
+    on); ``case_fixed`` then receives ``(uri, path on disk)``.
 
     Raises:
         PackageNotFound: the package is on no search path.
         FileMissing: the file does not exist (the message lists the paths tried).
     """
     uri = uri.strip()
+
+    def found(cand: Path) -> Path | None:
+        hit = on_disk(cand)
+        if hit is not None and hit.name != cand.name and case_fixed is not None:
+            case_fixed.append((uri, hit.resolve()))
+        return None if hit is None else hit.resolve()
+
     if uri.startswith("package://"):
         rest = uri[len("package://"):].lstrip("/")  # some files write package:///NAME/...
         name, _, sub = rest.partition("/")
@@ -65,17 +91,24 @@ def resolve_uri(uri: str, urdf_dir: Path, roots: Sequence[Path], *, what: str = 
                     found_pkg = True
                     cand = pkg / sub
                     tried.append(cand)
-                    if cand.is_file():
-                        return cand.resolve()
+                    hit = found(cand)
+                    if hit is not None:
+                        return hit
         if not found_pkg:
             raise PackageNotFound(name, [str(r) for r in roots])
         raise FileMissing(uri, what=what, searched=tried)
-    if uri.startswith("file://"):
-        path = Path(unquote(urlparse(uri).path))
+    if uri.startswith("file:"):
+        parsed = urlparse(uri)
+        # file:///abs/a.stl; file://localhost/abs/a.stl; file://meshes/a.stl and file:meshes/a.stl
+        # (relative, as some exporters write them)
+        host = parsed.netloc if parsed.netloc not in ("", "localhost") else ""
+        text = unquote(host + parsed.path) if host else unquote(parsed.path)
+        path = Path(text)
     else:
         path = Path(uri)
     if not path.is_absolute():
         path = urdf_dir / path
-    if not path.is_file():
+    hit = found(path)
+    if hit is None:
         raise FileMissing(uri, what=what, searched=[path])
-    return path.resolve()
+    return hit

@@ -19,12 +19,14 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid, URDFError
+from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid
+from passo.progress import note
 from passo.robot.humanoid import HumanoidSpec
+from passo.robot.loaded_check import ROOT_JOINT, build_models, compare_with_urdf
 from passo.robot.mesh_axes import apply_up_axis, has_turned_collada
 from passo.robot.urdf import URDFDescription, read_urdf
 
-ROOT_JOINT = "root_joint"
+__all__ = ["ROOT_JOINT", "Robot", "load_robot"]
 
 
 @dataclass
@@ -181,16 +183,11 @@ class Robot:
 
 
 def _build(desc: URDFDescription, package_paths: list[Path], *, collada_up_axis: bool = False) -> Robot:
-    try:
-        model = pin.buildModelFromXML(desc.xml, pin.JointModelFreeFlyer(), ROOT_JOINT)
-    except Exception as e:
-        raise URDFError(f"pinocchio could not build {desc.source}: {e}") from e
-    dirs = [str(p) for p in desc.package_roots]
-    try:
-        collision = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.COLLISION, None, dirs)
-        visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
-    except Exception as e:
-        raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
+    model, collision, visual, noise = build_models(desc)
+    if not collada_up_axis:  # the second build (COLLADA turned) loads the same elements
+        for line in compare_with_urdf(desc, model, collision, visual, noise):
+            desc.warnings.append(line)
+            note(line)
     if collision.ngeoms == 0 and visual.ngeoms > 0:
         # a URDF with visuals only (Alexander's lower body, the human model): check collisions
         # with what it shows rather than with nothing

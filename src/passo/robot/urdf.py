@@ -5,10 +5,11 @@ gets a message that names the problem (pinocchio's own errors are terse or crash
 XML, unknown joint types, a missing parent or child link, two root links or a loop, a lower
 limit above the upper, a non-positive mass or an inertia that is not positive definite or
 breaks the triangle inequality, a ``package://`` that cannot be found, a missing mesh.
-It also rewrites the XML for pinocchio: mesh URIs become absolute paths (so the geometry
-loader needs no package search of its own) and ``continuous`` joints become ``revolute``
-joints limited to [-π, π] — so that every one-DoF joint has exactly one entry in ``q``
-(pinocchio would otherwise use (cos θ, sin θ)).
+It rewrites the XML once as every stage reads it (:mod:`passo.robot.urdf_normalize`: named
+materials, meshes as absolute paths to the files on disk): ``URDFDescription.urdf_xml``, which
+MuJoCo's import reads too; and, for pinocchio, ``URDFDescription.xml``, where ``continuous``
+joints also become ``revolute`` joints limited to [-π, π] — so that every one-DoF joint has
+exactly one entry in ``q`` (pinocchio would otherwise use (cos θ, sin θ)).
 """
 
 from __future__ import annotations
@@ -23,11 +24,12 @@ from pathlib import Path
 import numpy as np
 
 from passo.errors import FileMissing, URDFError
-from passo.robot.packages import package_search_roots, resolve_uri
+from passo.robot.packages import package_search_roots
+from passo.robot.urdf_normalize import MESH_FORMATS, normalize_urdf
 from passo.robot.xacro_expand import expand_xacro, expanded_file
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
-MESH_FORMATS = (".stl", ".dae", ".obj")
+__all__ = ["JOINT_TYPES", "MESH_FORMATS", "URDFDescription", "URDFJoint", "URDFLink", "read_urdf"]
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,14 @@ class URDFLink:
 
 @dataclass
 class URDFDescription:
-    """A checked URDF: the tree of links and joints and the XML text to give pinocchio."""
+    """A checked URDF: the tree of links and joints and the XML texts the stages read.
+
+    ``urdf_xml`` is the normalized URDF (:mod:`passo.robot.urdf_normalize`), for any URDF
+    reader (MuJoCo's import); ``xml`` the same with ``continuous`` joints made revolute, for
+    pinocchio. ``links[name].n_collision`` / ``n_visual`` count the geometry in them.
+    ``fixes``: what was made acceptable to every reader; ``warnings``: what was dropped,
+    guessed or is suspicious.
+    """
 
     name: str
     path: Path
@@ -71,6 +80,8 @@ class URDFDescription:
     package_roots: list[Path]
     meshes: list[Path] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    urdf_xml: str = ""
+    fixes: list[str] = field(default_factory=list)
 
     @property
     def children(self) -> dict[str, list[URDFJoint]]:
@@ -291,32 +302,25 @@ def read_urdf(
         if j.name in joints:
             raise URDFError(f"{src}: two joints are named {j.name!r}")
         joints[j.name] = j
-        if j.type == "continuous":  # one q entry per one-DoF joint (see module docstring)
+    root = _find_root(name, link_els, joints)
+    links: dict[str, URDFLink] = {}
+    for lname, el in link_els.items():
+        inertial = el.find("inertial")
+        mass = _check_inertial(lname, inertial, warnings) if inertial is not None else 0.0
+        links[lname] = URDFLink(lname, 0, 0, mass)
+    normalized = normalize_urdf(root_el, src.parent, roots)
+    for lname, el in link_els.items():
+        links[lname] = URDFLink(lname, len(el.findall("collision")), len(el.findall("visual")),
+                                links[lname].mass)
+    urdf_xml = ET.tostring(root_el, encoding="unicode")
+    for el in root_el.findall("joint"):
+        if el.get("type") == "continuous":  # one q entry per one-DoF joint (see module docstring)
             el.set("type", "revolute")
             lim = el.find("limit")
             if lim is None:
                 lim = ET.SubElement(el, "limit", effort="1e6", velocity="1e6")
             lim.set("lower", repr(-math.pi))
             lim.set("upper", repr(math.pi))
-    root = _find_root(name, link_els, joints)
-    links: dict[str, URDFLink] = {}
-    meshes: list[Path] = []
-    for lname, el in link_els.items():
-        mass = 0.0
-        inertial = el.find("inertial")
-        if inertial is not None:
-            mass = _check_inertial(lname, inertial, warnings)
-        for kind in ("visual", "collision"):
-            for g in el.findall(f"{kind}/geometry/mesh"):
-                uri = g.get("filename")
-                if not uri:
-                    raise URDFError(f"link {lname!r} {kind} <mesh> has no filename")
-                p = resolve_uri(uri, src.parent, roots, what=f"mesh of link {lname!r}")
-                if p.suffix.lower() not in MESH_FORMATS:
-                    raise URDFError(f"link {lname!r}: mesh {p} has format {p.suffix!r}; "
-                                    "use one of " + ", ".join(MESH_FORMATS))
-                g.set("filename", str(p))
-                meshes.append(p)
-        links[lname] = URDFLink(lname, len(el.findall("collision")), len(el.findall("visual")), mass)
     xml = ET.tostring(root_el, encoding="unicode")
-    return URDFDescription(name, path, src, xml, links, joints, root, roots, meshes, warnings)
+    return URDFDescription(name, path, src, xml, links, joints, root, roots, normalized.meshes,
+                           warnings + normalized.warnings, urdf_xml, normalized.fixes)

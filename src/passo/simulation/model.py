@@ -123,9 +123,13 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
     params = params or SimulationParams()
     # the folders passo's loader resolved package:// URIs with: an expanded xacro lives in the
     # temp folder, far from the packages its URIs name
-    roots = [str(p) for p in getattr(getattr(robot, "description", None), "package_roots", ())]
+    desc = getattr(robot, "description", None)
+    roots = [str(p) for p in getattr(desc, "package_roots", ())]
+    # the URDF as passo's loader normalized it (meshes found, materials named): the robot
+    # MuJoCo builds is the one passo planned for
     spec = urdf_to_spec(robot.urdf_path, (*package_paths, *roots),
-                        collada_up_axis=bool(getattr(robot, "collada_up_axis", False)))
+                        collada_up_axis=bool(getattr(robot, "collada_up_axis", False)),
+                        text=getattr(desc, "urdf_xml", None) or None)
     roots = list(spec.worldbody.bodies)
     if len(roots) != 1:
         raise SimulationError(
