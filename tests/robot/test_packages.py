@@ -48,3 +48,19 @@ def test_explicit_package_path_and_ros_package_path(tmp_path: Path, monkeypatch:
     monkeypatch.setenv("ROS_PACKAGE_PATH", f"/nonexistent:{tmp_path / 'pkgs'}")
     r3 = load_robot(lone, humanoid=False)
     assert len(r3.description.meshes) == len(r.description.meshes)
+
+
+@pytest.mark.parametrize("form", ["file://{abs}", "file://localhost{abs}", "file:meshes/a.stl",
+                                  "file://meshes/a.stl", "meshes/a.stl", "meshes/A.STL", "{abs}"])
+def test_mesh_uri_forms(tmp_path: Path, form: str) -> None:
+    """Every way real URDFs write a mesh path finds the file: relative ones from the URDF's
+    folder; a name in another case than the file's is taken and reported."""
+    from passo.robot.packages import resolve_uri
+
+    (tmp_path / "meshes").mkdir()
+    mesh = tmp_path / "meshes" / "a.stl"
+    mesh.write_text("solid a\nendsolid a\n")
+    fixed: list[tuple[str, Path]] = []
+    uri = form.format(abs=mesh)
+    assert resolve_uri(uri, tmp_path, [], case_fixed=fixed) == mesh.resolve()
+    assert fixed == ([(uri, mesh.resolve())] if "A.STL" in form else [])

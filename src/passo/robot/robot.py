@@ -280,12 +280,50 @@ def load_robot(
                                      "read raw, the robot's feet would be wider than long")
                 robot, spec, q, error = turned, spec2, q2, None
         if error is not None:
-            raise error
+            raise _without_geometry(desc, error)
         assert spec is not None and q is not None
         robot.humanoid, robot.q_standing = spec, q
     else:
         robot.q_standing = robot.neutral()
     return robot
+
+
+def _without_geometry(desc: URDFDescription, error: NotAHumanoid) -> NotAHumanoid:
+    """``error``, or a clearer one when chain ends that could be feet have no geometry at all.
+
+    A rigid body is an actuated joint's child link with the links fixed to it; one that ends a
+    chain of ≥ 3 actuated joints from the root (no actuated joint below it) and has neither
+    collision nor visual geometry cannot be found as a foot, since feet and soles are read
+    from geometry.
+    """
+    moving = {j.child: j for j in desc.joints.values() if j.type != "fixed"}
+    kids = desc.children
+
+    def body(link: str) -> tuple[list[str], bool]:
+        links, ends = [link], True
+        stack = [link]
+        while stack:
+            for j in kids[stack.pop()]:
+                if j.type == "fixed":
+                    links.append(j.child)
+                    stack.append(j.child)
+                else:
+                    ends = False
+        return links, ends
+
+    bare = []
+    for link in moving:
+        links, ends = body(link)
+        depth = sum(j.type != "fixed" for j in desc.path_to_root(link))
+        if ends and depth >= 3 and not any(desc.links[n].n_collision or desc.links[n].n_visual for n in links):
+            bare.append(link)
+    if not bare:
+        return error
+    which = ", ".join(repr(n) for n in sorted(bare))
+    return NotAHumanoid(
+        f"link(s) {which} end a chain of 3 or more moving joints from the root but have no "
+        "<collision> and no <visual> geometry, so passo cannot find them as feet (feet and soles "
+        "are read from their geometry); give each foot a <collision> shaped like its sole")
 
 
 def _feet_turned(spec: HumanoidSpec) -> bool:
