@@ -3,10 +3,11 @@
 Obstacles come from the octree as merged axis-aligned boxes (``World.occupied_boxes()``), or
 from the world mesh cut into convex pieces, because MuJoCo collides every mesh as its convex
 hull. No Python library shipped with passo does approximate convex decomposition (CoACD and
-V-HACD are not dependencies), so :func:`convex_pieces` does a simple one: convex connected
-components as they are, the others clipped into grid cells, each piece replaced by its hull.
-Only obstacles within ``margin`` of the walk are added, and the floor slab itself is left to
-the plane (its voxels would otherwise raise the ground by half a voxel).
+V-HACD are not dependencies), so :func:`passo.simulation.mesh_pieces.convex_pieces` does a
+simple one that takes any mesh: convex connected components as they are, the others clipped
+exactly into grid cells, flat pieces given a thickness, points and edges skipped and counted.
+Only obstacles in the walk's region are added, and the floor slab itself is left to the plane
+(its voxels would otherwise raise the ground by half a voxel).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import mujoco
 import numpy as np
 import trimesh
 
+from passo.simulation.mesh_pieces import convex_pieces
 from passo.simulation.params import SimulationParams
 
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
@@ -71,60 +73,16 @@ def add_boxes(spec: mujoco.MjSpec, boxes: np.ndarray, params: SimulationParams, 
     return int(keep.sum())
 
 
-def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.3) -> list[np.ndarray]:
-    """Vertex sets whose convex hulls approximate ``mesh``.
-
-    Each connected component that is (nearly) convex — watertight with a volume within 2 % of
-    its hull's — is one piece. Any other component is cut into the cells of a ``cell`` [m]
-    grid: the triangles overlapping a cell, their vertices clamped into it, give one hull per
-    cell (exact for faces along the axes; concavities narrower than a cell get filled).
-    """
-    pieces: list[np.ndarray] = []
-    for comp in mesh.split(only_watertight=False):
-        if len(comp.faces) == 0:
-            continue
-        with np.errstate(invalid="ignore", divide="ignore"):  # flat parts have no volume
-            hull = comp.convex_hull
-            convex = comp.is_watertight and hull.volume > 0 and abs(comp.volume) >= 0.98 * hull.volume
-        if convex:
-            pieces.append(np.asarray(hull.vertices))
-            continue
-        tri = comp.triangles
-        tmin, tmax = tri.min(axis=1), tri.max(axis=1)
-        lo, hi = comp.bounds
-        counts = np.maximum(np.ceil((hi - lo) / cell).astype(int), 1)
-        for ijk in np.ndindex(*counts):
-            clo = lo + np.array(ijk) * cell
-            chi = np.minimum(clo + cell, hi)
-            near = np.flatnonzero(np.all(tmax >= clo - 1e-9, axis=1) & np.all(tmin <= chi + 1e-9, axis=1))
-            if len(near) == 0:
-                continue
-            # clamp the patch's vertices into the cell: exact for faces along the grid axes,
-            # a slight overfill of the cell for oblique ones
-            pts = np.unique(np.clip(tri[near].reshape(-1, 3), clo, chi).round(9), axis=0)
-            if len(pts) >= 4 and np.linalg.matrix_rank(pts - pts[0], tol=1e-6) == 3:
-                pieces.append(pts)
-    return pieces
-
-
 def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: SimulationParams, *,
-                    floor_top: float, region: np.ndarray | None) -> int:
-    """Add the world mesh as static convex pieces near the walk; returns how many were added."""
-    if region is not None:
-        lo = np.r_[region[0], -np.inf]
-        hi = np.r_[region[1], np.inf]
-        centers = mesh.triangles_center
-        inside = np.all((centers >= lo) & (centers <= hi), axis=1)
-        if not inside.any():
-            return 0
-        cut = mesh.submesh([np.flatnonzero(inside)], append=True)
-        if not isinstance(cut, trimesh.Trimesh):
-            return 0
-        mesh = cut
-    if len(mesh.faces) == 0:
-        return 0
+                    floor_top: float, region: np.ndarray | None) -> dict[str, int]:
+    """Add the world mesh as static convex pieces near the walk (:func:`convex_pieces`).
+
+    Returns:
+        ``{"count": pieces added, "whole", "clipped", "thickened", "skipped_degenerate"}``.
+    """
+    stats = convex_pieces(mesh, region=region)
     n = 0
-    for pts in convex_pieces(mesh):
+    for pts in stats.pieces:
         if pts[:, 2].max() <= floor_top:
             continue
         name = f"passo_piece_{n}"
@@ -135,7 +93,7 @@ def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: Simulati
             contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
         )
         n += 1
-    return n
+    return {"count": n, **stats.as_dict()}
 
 
 def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
@@ -150,7 +108,7 @@ def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
     use_mesh = params.obstacles in ("mesh", "auto") and getattr(world, "mesh", None) is not None
     if use_mesh:
         info["obstacles"] = "mesh"
-        info["count"] = add_mesh_pieces(spec, world.mesh, params, floor_top=floor_top, region=region)
+        info.update(add_mesh_pieces(spec, world.mesh, params, floor_top=floor_top, region=region))
     else:
         info["obstacles"] = "boxes"
         info["count"] = add_boxes(spec, world.occupied_boxes(), params, floor_top=floor_top, region=region)
