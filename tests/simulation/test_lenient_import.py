@@ -61,3 +61,5 @@ def test_relative_meshes_of_a_xacro_are_found_from_its_folder(tmp_path: Path) ->
     assert robot.urdf_path.parent != xacro.parent
     res, _ = simulate_trajectory(robot, standing(robot, 0.5), PARAMS)
     assert not res.fell
+    again = load_robot(robot.urdf_path)  # as `passo simulate DIR` does from summary.json
+    assert again.collision_model.ngeoms == robot.collision_model.ngeoms == n_collision(urdf.read_text())

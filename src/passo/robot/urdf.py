@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from passo.errors import FileMissing, URDFError
+from passo.progress import note
 from passo.robot.packages import package_search_roots
 from passo.robot.urdf_normalize import MESH_FORMATS, normalize_urdf
 from passo.robot.xacro_expand import expand_xacro, expanded_file
@@ -277,7 +278,6 @@ def read_urdf(
     roots = package_search_roots(src.parent, package_paths)
     if is_xacro:
         text = expand_xacro(src, xacro_args, roots)
-        path = expanded_file(src, text)
     try:
         root_el = ET.fromstring(text)
     except ET.ParseError as e:
@@ -309,10 +309,14 @@ def read_urdf(
         mass = _check_inertial(lname, inertial, warnings) if inertial is not None else 0.0
         links[lname] = URDFLink(lname, 0, 0, mass)
     normalized = normalize_urdf(root_el, src.parent, roots)
+    for line in normalized.warnings:  # dropped or guessed: said once per load
+        note(line)
     for lname, el in link_els.items():
         links[lname] = URDFLink(lname, len(el.findall("collision")), len(el.findall("visual")),
                                 links[lname].mass)
     urdf_xml = ET.tostring(root_el, encoding="unicode")
+    if is_xacro:  # the expansion kept as a file, normalized: its meshes found from anywhere
+        path = expanded_file(src, urdf_xml)
     for el in root_el.findall("joint"):
         if el.get("type") == "continuous":  # one q entry per one-DoF joint (see module docstring)
             el.set("type", "revolute")
