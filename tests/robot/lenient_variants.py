@@ -26,11 +26,19 @@ def n_collision(text: str) -> int:
 
 
 def _unname_materials(root: ET.Element) -> None:
+    """Visual materials as exporters write them: without a name (urdfdom: "Visual material must
+    contain a name attribute") and with their colour; naming a material defined nowhere, with no
+    colour; without a name and with a ``<color>`` lacking ``rgba`` (MuJoCo refuses it)."""
     colours = {m.get("name"): m.find("color") for m in root.findall("material")}
-    for mat in root.findall("link/visual/material"):
+    for k, mat in enumerate(root.findall("link/visual/material")):
         colour = colours.get(mat.get("name"))
-        del mat.attrib["name"]  # urdfdom: "Visual material must contain a name attribute"
-        if colour is not None:
+        if k % 3 == 1:
+            mat.set("name", f"undefined_{k}")
+            continue
+        del mat.attrib["name"]
+        if k % 3 == 2:
+            ET.SubElement(mat, "color")
+        elif colour is not None:
             ET.SubElement(mat, "color", rgba=str(colour.get("rgba")))
 
 

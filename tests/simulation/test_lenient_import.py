@@ -63,3 +63,26 @@ def test_relative_meshes_of_a_xacro_are_found_from_its_folder(tmp_path: Path) ->
     assert not res.fell
     again = load_robot(robot.urdf_path)  # as `passo simulate DIR` does from summary.json
     assert again.collision_model.ngeoms == robot.collision_model.ngeoms == n_collision(urdf.read_text())
+
+
+@pytest.mark.slow
+def test_cli_walk_and_simulate_a_quirky_robot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`passo walk … --simulate` of the variant with every quirk: planned, simulated, kept (it
+    used to stop at the MuJoCo import with exit 2 and throw the finished walk away); `passo
+    simulate DIR` reloads the robot from summary.json and runs again."""
+    import json
+
+    from passo.cli import main
+
+    urdf = write_variant(tmp_path, "all")
+    out = tmp_path / "walk"
+    code = main(["walk", "--world", "empty", "--robot", str(urdf), "--start", "0,0,0", "--goal", "0.3,0,0",
+                 "--simulate", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert "upper/lower case" in err and err.count("upper/lower case") <= 2  # walk's load + sim's
+    sim = json.loads((out / "sim.json").read_text())
+    assert not sim["fell"] and sim["goal_error_m"] < 0.05
+    (out / "sim.json").unlink()
+    assert main(["simulate", str(out)]) == 0
+    assert not json.loads((out / "sim.json").read_text())["fell"]
