@@ -109,6 +109,26 @@ def test_a_flat_wall_with_a_door_keeps_its_door_open() -> None:
     assert _inside_any(beside, stats.pieces, 1e-6).all()
 
 
+def test_a_finely_meshed_flat_platform_with_a_hole_goes_to_cells() -> None:
+    """A flat component of thousands of faces (beyond the greedy merge) is clipped into cells,
+    each a thin piece; the hole in its middle stays open."""
+    n, size = 40, 0.1  # 4 m × 4 m in 0.1 m squares, a 1.2 m square hole in the middle
+    quads = [(i, j) for i in range(n) for j in range(n) if not (14 <= i < 26 and 14 <= j < 26)]
+
+    def idx(i: int, j: int) -> int:
+        return i * (n + 1) + j
+
+    xy = np.array([(i * size, j * size) for i in range(n + 1) for j in range(n + 1)]) - 2.0
+    faces = [f for i, j in quads for f in ((idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)),
+                                           (idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)))]
+    plate = trimesh.Trimesh(np.column_stack([xy, np.full(len(xy), 0.3)]), faces)
+    assert len(plate.faces) > 1000 and len(plate.split(only_watertight=False, repair=False)) == 1
+    stats = convex_pieces(plate)
+    assert stats.clipped > 100 and stats.thickened == stats.clipped and stats.flat_parts == 0
+    assert not _inside_any(np.array([[0.0, 0.0, 0.3], [0.3, -0.3, 0.3]]), stats.pieces, 1e-6).any()
+    assert _inside_any(np.array([[1.5, 1.5, 0.3], [-1.5, 0.0, 0.3]]), stats.pieces, 1e-6).all()
+
+
 def test_region_keeps_only_what_reaches_into_it() -> None:
     long_wall = trimesh.creation.box(extents=[20.0, 0.1, 2.0])  # one convex solid: kept whole
     far = trimesh.creation.box(extents=[0.5, 0.5, 0.5])

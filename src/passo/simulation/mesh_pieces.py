@@ -11,7 +11,8 @@ any triangle soup a voxelizer accepts into point sets whose hulls approximate it
 - a component that is convex as it is — a closed solid with the volume of its hull, or a
   flat polygon with the area of its 2D hull (a wall quad) — is one piece;
 - a flat component that is not convex (a wall with a door, a floor round a stairwell) is cut
-  into convex polygons along its own edges (:func:`flat_convex_parts`), each one piece;
+  into convex polygons along its own edges (:func:`flat_convex_parts`), each one piece (up to
+  ``MAX_MERGED_FACES`` faces; a larger one is clipped into cells as below);
 - any other component is clipped exactly into the cells of a ``cell`` [m] grid (its triangles
   split by the grid planes, :func:`split_triangles`) and each (component, cell) patch is one
   piece (concavities narrower than a cell get filled; a face on a grid plane belongs to the
@@ -32,6 +33,8 @@ import trimesh
 from scipy.spatial import ConvexHull, QhullError
 
 EPS_M = 1e-4  # thinner than this [m] counts as flat (far below any voxel size)
+MAX_MERGED_FACES = 1000  # larger flat components (a finely meshed floor) go to the cells: the
+# greedy merge takes a 2D hull per neighbouring pair, quadratic in the faces of a growing part
 
 
 @dataclass
@@ -255,7 +258,8 @@ def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.3, *, region: np.ndarra
                 stats.pieces.append(pts)
                 stats.whole += 1
             continue
-        if _principal(np.asarray(comp.vertices))[0][2] < EPS_M:  # flat: convex polygons, exact
+        flat = _principal(np.asarray(comp.vertices))[0][2] < EPS_M
+        if flat and len(comp.faces) <= MAX_MERGED_FACES:  # flat: convex polygons, exact
             for idx in flat_convex_parts(comp):
                 tri = np.asarray(comp.triangles[idx]).reshape(-1, 3)
                 if region is not None and not (np.all(tri[:, :2].max(axis=0) >= region[0])
