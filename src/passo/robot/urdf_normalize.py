@@ -170,8 +170,3 @@ def normalize_urdf(root: ET.Element, urdf_dir: Path, roots: Sequence[Path]) -> N
     _meshes(root, urdf_dir, roots, out)
     return out
 
-
-def is_normalized(root: ET.Element) -> bool:
-    """Whether every mesh of ``root`` already names an existing absolute file (a normalized tree)."""
-    files = [m.get("filename") or "" for m in root.iter("mesh")]
-    return all(Path(f).is_absolute() and Path(f).is_file() for f in files)
