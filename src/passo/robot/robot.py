@@ -19,12 +19,14 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid, URDFError
+from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid
+from passo.progress import note
 from passo.robot.humanoid import HumanoidSpec
+from passo.robot.loaded_check import ROOT_JOINT, build_models, compare_with_urdf
 from passo.robot.mesh_axes import apply_up_axis, has_turned_collada
 from passo.robot.urdf import URDFDescription, read_urdf
 
-ROOT_JOINT = "root_joint"
+__all__ = ["ROOT_JOINT", "Robot", "load_robot"]
 
 
 @dataclass
@@ -181,16 +183,11 @@ class Robot:
 
 
 def _build(desc: URDFDescription, package_paths: list[Path], *, collada_up_axis: bool = False) -> Robot:
-    try:
-        model = pin.buildModelFromXML(desc.xml, pin.JointModelFreeFlyer(), ROOT_JOINT)
-    except Exception as e:
-        raise URDFError(f"pinocchio could not build {desc.source}: {e}") from e
-    dirs = [str(p) for p in desc.package_roots]
-    try:
-        collision = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.COLLISION, None, dirs)
-        visual = pin.buildGeomFromUrdfString(model, desc.xml, pin.GeometryType.VISUAL, None, dirs)
-    except Exception as e:
-        raise URDFError(f"pinocchio could not load the geometry of {desc.source}: {e}") from e
+    model, collision, visual, noise = build_models(desc)
+    if not collada_up_axis:  # the second build (COLLADA turned) loads the same elements
+        for line in compare_with_urdf(desc, model, collision, visual, noise):
+            desc.warnings.append(line)
+            note(line)
     if collision.ngeoms == 0 and visual.ngeoms > 0:
         # a URDF with visuals only (Alexander's lower body, the human model): check collisions
         # with what it shows rather than with nothing
@@ -283,12 +280,50 @@ def load_robot(
                                      "read raw, the robot's feet would be wider than long")
                 robot, spec, q, error = turned, spec2, q2, None
         if error is not None:
-            raise error
+            raise _without_geometry(desc, error)
         assert spec is not None and q is not None
         robot.humanoid, robot.q_standing = spec, q
     else:
         robot.q_standing = robot.neutral()
     return robot
+
+
+def _without_geometry(desc: URDFDescription, error: NotAHumanoid) -> NotAHumanoid:
+    """``error``, or a clearer one when chain ends that could be feet have no geometry at all.
+
+    A rigid body is an actuated joint's child link with the links fixed to it; one that ends a
+    chain of ≥ 3 actuated joints from the root (no actuated joint below it) and has neither
+    collision nor visual geometry cannot be found as a foot, since feet and soles are read
+    from geometry.
+    """
+    moving = {j.child: j for j in desc.joints.values() if j.type != "fixed"}
+    kids = desc.children
+
+    def body(link: str) -> tuple[list[str], bool]:
+        links, ends = [link], True
+        stack = [link]
+        while stack:
+            for j in kids[stack.pop()]:
+                if j.type == "fixed":
+                    links.append(j.child)
+                    stack.append(j.child)
+                else:
+                    ends = False
+        return links, ends
+
+    bare = []
+    for link in moving:
+        links, ends = body(link)
+        depth = sum(j.type != "fixed" for j in desc.path_to_root(link))
+        if ends and depth >= 3 and not any(desc.links[n].n_collision or desc.links[n].n_visual for n in links):
+            bare.append(link)
+    if not bare:
+        return error
+    which = ", ".join(repr(n) for n in sorted(bare))
+    return NotAHumanoid(
+        f"link(s) {which} end a chain of 3 or more moving joints from the root but have no "
+        "<collision> and no <visual> geometry, so passo cannot find them as feet (feet and soles "
+        "are read from their geometry); give each foot a <collision> shaped like its sole")
 
 
 def _feet_turned(spec: HumanoidSpec) -> bool:
