@@ -22,8 +22,9 @@ import numpy as np
 
 from passo.errors import InvalidArgument, SimulationError
 
-#: the limb model's time step [s] (simulation's range is 1-2 ms)
-LIMB_TIMESTEP = 0.002
+#: the limb model's time step [s]: without contacts (passo's checks keep the limb clear) a
+#: smooth limb needs no 1-2 ms step; 4 ms halves the cost of a propagation
+LIMB_TIMESTEP = 0.004
 
 
 @dataclass
@@ -139,6 +140,8 @@ def build_limb_model(robot: Any, joint_names: Sequence[str], q_stance: np.ndarra
         a.gainprm = [1.0] + [0.0] * 9
         a.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         a.ctrlrange = [-float(t), float(t)]
+    for g in list(spec.geoms):  # inertias come from the URDF's <inertial>; shapes are passo's
+        spec.delete(g)
     spec.compiler.fusestatic = True  # the welded bodies merge: MuJoCo steps the limb alone
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
