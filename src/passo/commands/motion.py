@@ -32,7 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--group", required=True, help="planning group, e.g. left_arm (several: left_arm+head)")
     p.add_argument("--start", required=True, metavar="q,…", help="start joint values of the group [rad]")
     p.add_argument("--goal", required=True, metavar="q,…", help="goal joint values of the group [rad] (write --goal=-1,0,… when it starts with a minus)")
-    p.add_argument("--planner", default="RRTConnect", help="planner (default RRTConnect)")
+    p.add_argument("--planner", default=None,
+                   help="planner (default RRTConnect; with --kinodynamic SST, or RRT, KPIECE1, EST, PDST)")
     p.add_argument("--time-limit", type=float, default=5.0, metavar="S", help="planning time [s] (default 5)")
     p.add_argument("--validity", default="spheres", choices=("spheres", "exact"),
                    help="planning check: batched spheres with exact fallback (default) or exact only")
@@ -42,6 +43,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--joint-limits", metavar="YAML",
                    help="joint_limits.yaml (arm_navigation/MoveIt) for the time parameterization")
     p.add_argument("--no-png", action="store_true", help="do not write the PNG beside path.json")
+    k = p.add_argument_group("kinodynamic planning (docs/planning_control.md)")
+    k.add_argument("--kinodynamic", action="store_true",
+                   help="plan controls through MuJoCo (the rest of the robot welded in its stance)")
+    k.add_argument("--control", default="torque", metavar="torque|acceleration",
+                   help="what the planned controls are (default torque)")
+    k.add_argument("--torque-limit", metavar="N[,…]", help="motor limits [N m] (default: the URDF's)")
+    k.add_argument("--goal-tolerance", type=float, default=0.1, metavar="R",
+                   help="goal region radius [rad] (default 0.1)")
+    k.add_argument("--max-steps", type=int, default=20, metavar="N",
+                   help="longest control, in 0.02 s propagation steps (default 20)")
+    k.add_argument("--optimize", action="store_true",
+                   help="keep improving the plan's duration until --time-limit (SST)")
     p.add_argument("-o", "--output", required=True, metavar="path.json", help="output file")
     add_package_path(p)
     add_seed(p)
@@ -66,8 +79,17 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     if not out.parent.exists() and str(out.parent) not in ("", "."):
         raise OutputError(f"output directory does not exist: {out.parent}; create it first")
-    options = LimbOptions(planner=args.planner, time_limit=args.time_limit, validity=args.validity,
-                          joint_limits=args.joint_limits)
+    if args.kinodynamic:
+        from passo.planning.control.control_space import check_control_type
+        from passo.planning.control.planner import control_planner_class
+        from passo.planning.problem import Termination
+
+        check_control_type(args.control)
+        control_planner_class(args.planner or "SST")
+        Termination(args.time_limit)
+    options = None if args.kinodynamic else LimbOptions(
+        planner=args.planner or "RRTConnect", time_limit=args.time_limit, validity=args.validity,
+        joint_limits=args.joint_limits)
     if args.joint_limits:
         from passo.planning.path.joint_limits import load_joint_limits
 
@@ -80,6 +102,10 @@ def run(args: argparse.Namespace) -> int:
     check_group_values(space, start, "--start")
     check_group_values(space, goal, "--goal")
     world = resolve_world(args.world, resolution=args.resolution)
+    if args.kinodynamic:
+        from passo.planning.control.command import run_kinodynamic
+
+        return run_kinodynamic(args, robot, world, pose, start, goal)
     setup = LimbSetup(robot, world, args.group, base_pose=pose)
     plan = plan_limb_motion(setup, np.array(start), np.array(goal), options, rng=args.seed)
     png = out.with_suffix(".png")
