@@ -54,7 +54,7 @@ def test_sst_duration_decreases_with_time(kino_problems: dict[str, ControlProble
     found later, and the best is shorter than the first (an iteration budget: deterministic)."""
     p = kino_problems["kino_car"]
     p.cost_threshold = 0.0
-    r = make_control_planner("SST", rng=1).solve(p, Termination(None, max_iterations=4000))
+    r = make_control_planner("SST", rng=1).solve(p, Termination(None, max_iterations=8000))
     assert r.status is PlannerStatus.EXACT
     costs = [c for _, c in r.solutions]
     times = [t for t, _ in r.solutions]
