@@ -39,9 +39,13 @@ def run(args: argparse.Namespace) -> int:
     from passo.planning.benchmark import BUILTIN_PROBLEMS, benchmark, summarize, write_log
     from passo.planning.benchmark.problems import DESCRIPTIONS
 
+    from passo.planning.control.problems import KINODYNAMIC_DESCRIPTIONS, KINODYNAMIC_PROBLEMS
+
     if args.list:
         for name in BUILTIN_PROBLEMS:
             print(f"{name}: {DESCRIPTIONS.get(name, '')}")
+        for name in KINODYNAMIC_PROBLEMS:  # only when named with --problem
+            print(f"{name}: {KINODYNAMIC_DESCRIPTIONS[name]} (control planners RRT, KPIECE1, EST, PDST, SST)")
         return 0
     if not args.output:
         raise InvalidArgument("passo bench needs -o OUT.log (or --list)")
@@ -56,9 +60,22 @@ def run(args: argparse.Namespace) -> int:
     planners = planner_names() if args.planners.strip().lower() == "all" else [
         s.strip() for s in args.planners.split(",") if s.strip()]
     problems = args.problem or list(BUILTIN_PROBLEMS)
+    kino = [p for p in problems if p in KINODYNAMIC_PROBLEMS]
+    problems = [p for p in problems if p not in KINODYNAMIC_PROBLEMS]
     exps = benchmark(problems, planners, runs=args.runs, time_limit=args.time_limit, seed=args.seed,
                      ompl=args.ompl, default=args.default, workers=args.workers,
-                     ray_address=args.ray)
+                     ray_address=args.ray) if problems else []
+    if kino:
+        from passo.planning.control.bench import benchmark_control
+        from passo.planning.control.planner import control_planner_names
+
+        names = control_planner_names() if args.planners.strip().lower() == "all" else [
+            p for p in planners if p.lower() in {n.lower() for n in control_planner_names()}]
+        if not names:
+            raise InvalidArgument(f"--planners {args.planners} names no control planner for "
+                                  f"{', '.join(kino)}; give RRT, KPIECE1, EST, PDST or SST")
+        exps += benchmark_control(kino, names, runs=args.runs, time_limit=args.time_limit,
+                                  seed=args.seed, ompl=args.ompl)
     write_log(args.output, exps)
     for exp in exps:
         for row in summarize(exp):

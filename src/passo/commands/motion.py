@@ -80,13 +80,9 @@ def run(args: argparse.Namespace) -> int:
     if not out.parent.exists() and str(out.parent) not in ("", "."):
         raise OutputError(f"output directory does not exist: {out.parent}; create it first")
     if args.kinodynamic:
-        from passo.planning.control.control_space import check_control_type
-        from passo.planning.control.planner import control_planner_class
-        from passo.planning.problem import Termination
+        from passo.planning.control.command import check_kinodynamic_args
 
-        check_control_type(args.control)
-        control_planner_class(args.planner or "SST")
-        Termination(args.time_limit)
+        check_kinodynamic_args(args)  # before anything is loaded
     options = None if args.kinodynamic else LimbOptions(
         planner=args.planner or "RRTConnect", time_limit=args.time_limit, validity=args.validity,
         joint_limits=args.joint_limits)

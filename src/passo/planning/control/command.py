@@ -41,23 +41,42 @@ def kinodynamic_dict(setup: Any, problem: Any, result: Any, check: Any) -> dict[
     return d
 
 
+def check_kinodynamic_args(args: argparse.Namespace) -> None:
+    """Raise the one-line error of a bad kinodynamic option of ``passo motion``."""
+    from passo.commands._common import parse_floats
+    from passo.errors import InvalidArgument
+    from passo.planning.control.control_space import check_control_type
+    from passo.planning.control.planner import control_planner_class
+    from passo.planning.problem import Termination
+
+    check_control_type(args.control)
+    control_planner_class(args.planner or "SST")
+    Termination(args.time_limit)
+    tol = float(args.goal_tolerance)
+    if not (np.isfinite(tol) and tol > 0):
+        raise InvalidArgument(f"goal tolerance must be > 0, got {args.goal_tolerance}")
+    if args.torque_limit:
+        tau = np.asarray(parse_floats(args.torque_limit, None, "--torque-limit"), float)
+        if not np.all(np.isfinite(tau) & (tau > 0)):
+            raise InvalidArgument(f"torque limits must be positive numbers, got {args.torque_limit}")
+    if args.max_steps < 1:
+        raise InvalidArgument(f"--max-steps must be >= 1, got {args.max_steps}")
+
+
 def run_kinodynamic(args: argparse.Namespace, robot: Any, world: Any, pose: Any,
                     start: list[float], goal: list[float]) -> int:
     """The kinodynamic branch of ``passo motion`` (inputs parsed and checked by the caller)."""
     from passo._io import write_json
-    from passo.errors import InvalidArgument
     from passo.planning.control.limb import KinodynamicLimbSetup
-    from passo.planning.control.planner import control_planner_class, make_control_planner
+    from passo.planning.control.planner import make_control_planner
     from passo.planning.control.plot import plot_control_plan
     from passo.planning.control.replay import replay, verify_plan
     from passo.planning.problem import Termination
 
+    check_kinodynamic_args(args)
     planner = args.planner or "SST"
-    control_planner_class(planner)
     term = Termination(args.time_limit)
     tol = float(args.goal_tolerance)
-    if not (np.isfinite(tol) and tol > 0):
-        raise InvalidArgument(f"goal tolerance must be > 0, got {args.goal_tolerance}")
     torque = None
     if args.torque_limit:
         from passo.commands._common import parse_floats
