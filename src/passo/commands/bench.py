@@ -38,7 +38,6 @@ def run(args: argparse.Namespace) -> int:
     from passo.planning import planner_names
     from passo.planning.benchmark import BUILTIN_PROBLEMS, benchmark, summarize, write_log
     from passo.planning.benchmark.problems import DESCRIPTIONS
-
     from passo.planning.control.problems import KINODYNAMIC_DESCRIPTIONS, KINODYNAMIC_PROBLEMS
 
     if args.list:

@@ -3,6 +3,8 @@ loop from the start stays within the limits at every step, collision-free, and e
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -59,8 +61,8 @@ def test_sst_duration_decreases_with_time(kino_problems: dict[str, ControlProble
     costs = [c for _, c in r.solutions]
     times = [t for t, _ in r.solutions]
     assert len(costs) >= 2
-    assert all(b < a for a, b in zip(costs, costs[1:]))
-    assert all(b >= a for a, b in zip(times, times[1:]))
+    assert all(b < a for a, b in itertools.pairwise(costs))
+    assert all(b >= a for a, b in itertools.pairwise(times))
     assert r.duration == pytest.approx(costs[-1]) and costs[-1] < costs[0]
     assert verify_plan(p, r).ok
 

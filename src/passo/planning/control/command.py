@@ -77,12 +77,12 @@ def run_kinodynamic(args: argparse.Namespace, robot: Any, world: Any, pose: Any,
     planner = args.planner or "SST"
     term = Termination(args.time_limit)
     tol = float(args.goal_tolerance)
-    torque = None
+    torque: float | list[float] | None = None
     if args.torque_limit:
         from passo.commands._common import parse_floats
 
-        torque = parse_floats(args.torque_limit, None, "--torque-limit")
-        torque = torque[0] if len(torque) == 1 else torque
+        values = list(parse_floats(args.torque_limit, None, "--torque-limit"))
+        torque = values[0] if len(values) == 1 else values
     setup = KinodynamicLimbSetup(robot, world, args.group, base_pose=pose, control=args.control,
                                  torque_limit=torque)
     problem = setup.problem(start, goal, tol, max_steps=args.max_steps)
@@ -92,7 +92,7 @@ def run_kinodynamic(args: argparse.Namespace, robot: Any, world: Any, pose: Any,
     if result.states is not None:
         check = verify_plan(problem, result, setup.collision_free_exact)
     out = Path(args.output)
-    if not args.no_png and result.states is not None:
+    if not args.no_png and result.controls is not None and result.durations is not None:
         rep = replay(problem.propagator, problem.start, result.controls, result.durations)
         plot_control_plan(problem, rep, result.controls, result.durations, out.with_suffix(".png"),
                           f"{result.planner} ({setup.control}) — {setup.limb.group}")

@@ -99,7 +99,8 @@ class KinodynamicLimbSetup:
                             velocity_tolerance=velocity_tolerance)
         p = ControlProblem(self.propagator, self.is_valid, np.concatenate([q0, v0]), region,
                            name=name or f"{self.robot.name}:{self.limb.group}", **kw)
-        self.limb._check_ends(q0, q0) if not bool(self.is_valid(p.start[None])[0]) else None
+        if not bool(self.is_valid(p.start[None])[0]):
+            self.limb._check_ends(q0, q0)  # names the colliding links
         p.check()
         p.meta["setup"] = self
         return p

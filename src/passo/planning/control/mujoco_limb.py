@@ -56,9 +56,9 @@ def _weld(body: Any, joint: Any, value: float) -> None:
 
     The body frame ``T`` becomes ``T · Tr(p) · M(value) · Tr(-p)``, ``p`` the joint's position in
     the body, ``M`` the joint's motion (rotation about the axis, or translation along it)."""
-    R = np.zeros(9)
-    mujoco.mju_quat2Mat(R, np.asarray(body.quat, float))
-    R = R.reshape(3, 3)
+    r9 = np.zeros(9)
+    mujoco.mju_quat2Mat(r9, np.asarray(body.quat, float))
+    R = r9.reshape(3, 3)
     p = np.asarray(joint.pos, float)
     axis = np.asarray(joint.axis, float)
     if joint.type == mujoco.mjtJoint.mjJNT_HINGE:

@@ -53,7 +53,7 @@ class MuJoCoPropagator(StatePropagator):
         if abs(n - round(n)) > 1e-6 or round(n) < 1:
             raise InvalidArgument(f"propagation step {self.dt} s must be a whole number of MuJoCo "
                                   f"steps ({h} s)")
-        self.substeps = int(round(n))
+        self.substeps = round(n)
         k = len(limb.joint_names)
         if space.nq != k or control_space.dim != k:
             raise InvalidArgument(f"the limb has {k} joints: the space and controls need {k} each")

@@ -153,7 +153,7 @@ class ControlContext:
         g = np.zeros(inside.shape, bool)
         if inside.any():
             g[inside] = self.goal.satisfied(traj[inside])
-        hit = g.any(axis=1)
+        hit = np.asarray(g.any(axis=1))
         valid = np.where(hit, np.argmax(g, axis=1) + 1, valid)
         end = traj[np.arange(len(traj)), np.maximum(valid, 1) - 1]
         return Motions(np.asarray(parents, int), u, valid, end, traj, hit)

@@ -53,7 +53,7 @@ class ControlPlanResult:
             "status": self.status.value,
             "planner": self.planner,
             "kinodynamic": True,
-            "states": np.round(self.states, 12).tolist() if has else [],
+            "states": np.round(np.asarray(self.states), 12).tolist() if has else [],
             "controls": np.asarray(self.controls).tolist() if has else [],
             "durations": np.asarray(self.durations, int).tolist() if has else [],
             "step_s": self.dt,

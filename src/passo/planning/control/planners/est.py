@@ -15,6 +15,7 @@ from passo.planning.control.planner import (
     ControlContext,
     ControlOutcome,
     ControlPlanner,
+    ControlPlannerOptions,
     register_control_planner,
 )
 from passo.planning.control.tree import ControlTree
@@ -50,17 +51,18 @@ class ControlEST(ControlPlanner):
 
     def _solve(self, ctx: ControlContext) -> tuple[ControlOutcome, ControlTree]:  # type: ignore[override]
         o = self.options
+        assert isinstance(o, ControlPlannerOptions)
         tree = ctx.new_tree()
         cells = CellIndex(ctx)
         cells.add(0, ctx.problem.start)
         while not ctx.done():
             ctx.iterations += o.batch
             w = 1.0 / (1.0 + np.array([len(m) for m in cells.members], float))
-            pick = ctx.rng.choice(len(w), size=o.batch, p=w / w.sum())
+            pick = np.asarray(ctx.rng.choice(len(w), size=o.batch, p=w / w.sum()))
             sel = np.array([cells.members[c][int(ctx.rng.integers(len(cells.members[c])))]
                             for c in pick])
             targets = ctx.space.sample_uniform_near(ctx.rng, tree.x[sel], ctx.range)
-            goal = ctx.rng.random(o.batch) < o.goal_bias
+            goal = np.asarray(ctx.rng.random(o.batch) < o.goal_bias)
             if goal.any():
                 targets[goal] = ctx.goal.sample(ctx.rng, int(goal.sum()))
             m = ctx.sample_to(tree, sel, targets)

@@ -20,6 +20,7 @@ from passo.planning.control.planner import (
     ControlContext,
     ControlOutcome,
     ControlPlanner,
+    ControlPlannerOptions,
     register_control_planner,
 )
 from passo.planning.control.tree import ControlTree
@@ -78,6 +79,7 @@ class PDST(ControlPlanner):
 
     def _solve(self, ctx: ControlContext) -> tuple[ControlOutcome, ControlTree]:  # type: ignore[override]
         o = self.options
+        assert isinstance(o, ControlPlannerOptions)
         sp = ctx.space
         tree = ctx.new_tree()
         p = sp.project(sp.sample_uniform(np.random.default_rng(0), 2000))

@@ -14,6 +14,7 @@ from passo.planning.control.planner import (
     ControlContext,
     ControlOutcome,
     ControlPlanner,
+    ControlPlannerOptions,
     register_control_planner,
 )
 from passo.planning.control.tree import ControlTree
@@ -27,6 +28,7 @@ class ControlRRT(ControlPlanner):
 
     def _solve(self, ctx: ControlContext) -> tuple[ControlOutcome, ControlTree]:  # type: ignore[override]
         o = self.options
+        assert isinstance(o, ControlPlannerOptions)
         tree = ctx.new_tree()
         while not ctx.done():
             ctx.iterations += o.batch
