@@ -3,13 +3,13 @@ propagator and goal.
 
 Problem ``kino_car`` (:mod:`passo.planning.control.car`): a second-order car (SE(2) pose,
 forward speed and turn rate; accelerations as controls; RK4 at 0.1 s; durations 1-10 steps,
-OMPL's defaults) around a wall. OMPL's control planners (``ompl.control``: RRT, KPIECE1, EST,
-SST — its Python package cannot construct PDST) get passo's propagator as their Python
+OMPL's defaults) around a wall. OMPL's control planners (``ompl.control``: RRT, KPIECE1 and
+EST; its Python package cannot construct PDST and SST) get passo's propagator as their Python
 callback (one state per call), passo's validity (limits and the wall) and passo's goal region
 (distance, threshold, goal samples); passo's planners propagate their batches in one call.
-SST stops at its first plan in both (the time to a first solution is what compares).
+passo's SST stops at its first plan.
 Prints median solve times (unsolved runs count with the time limit), passo/OMPL (target
-≤ 1.0) and both success rates (target: equal within noise); PDST is passo's alone.
+≤ 1.0) and both success rates (target: equal within noise); PDST and SST are passo's alone.
 
 Run: ``.venv/bin/python benchmarks/bench_planning_control.py [--runs N] [--time-limit S]``
 """

@@ -1,10 +1,10 @@
 """Benchmarks of the control planners on the kinodynamic problems, in OMPL's log format.
 
 ``passo bench --problem kino_car --planners RRT,SST [--ompl]`` runs passo's control planners
-(labelled ``control_<name>``) and, with ``--ompl``, OMPL's own (``ompl_control_<name>``, the
-same propagator and goal through :mod:`passo.planning.control.ompl_control`) on the same
-problem, one run after the other in this process (the problems hold MuJoCo models and thread
-pools that do not fork well). Each run logs OMPL's properties plus ``control duration REAL``
+(labelled ``control_<name>``) and, with ``--ompl``, OMPL's own where its Python package can
+make them — RRT, KPIECE1, EST — (``ompl_control_<name>``, the same propagator and goal through
+:mod:`passo.planning.control.ompl_control`) on the same problem, one run after the other in
+this process (the problems hold MuJoCo models and thread pools that do not fork well). Each run logs OMPL's properties plus ``control duration REAL``
 (the plan's duration [s]) and ``propagations INTEGER``.
 """
 

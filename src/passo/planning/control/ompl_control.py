@@ -22,8 +22,9 @@ from passo.planning.control.problem import ControlProblem
 from passo.planning.control.result import ControlPlanResult
 from passo.planning.result import PlannerStats, PlannerStatus
 
-#: the control planners OMPL's Python package can make (its PDST has no constructor there)
-OMPL_CONTROL_PLANNERS = ("RRT", "KPIECE1", "EST", "SST")
+#: the control planners OMPL's Python package can make (its PDST and SST have no constructor
+#: there: "no constructor defined")
+OMPL_CONTROL_PLANNERS = ("RRT", "KPIECE1", "EST")
 
 _STATUS = {
     "Exact solution": PlannerStatus.EXACT,
