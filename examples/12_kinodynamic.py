@@ -52,7 +52,7 @@ def swing(out: Path) -> None:
         plot_control_plan(p, replay(p.propagator, p.start, r.controls, r.durations), r.controls,
                           r.durations, out / "swing.png", "SST: the shoulder swings up")
         print(f"swing  SST {r.status.value}: {r.duration:.2f} s of motion "
-              f"({len(r.solutions)} better plans found), replay ends "
+              f"({len(r.solutions)} plans, each shorter than the last), replay ends "
               f"{check.goal_distance:.3f} rad from the goal → {out / 'swing.json'}")
 
 
