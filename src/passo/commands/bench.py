@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         for name in BUILTIN_PROBLEMS:
             print(f"{name}: {DESCRIPTIONS.get(name, '')}")
         for name in KINODYNAMIC_PROBLEMS:  # only when named with --problem
-            print(f"{name}: {KINODYNAMIC_DESCRIPTIONS[name]} (control planners RRT, KPIECE1, EST, PDST, SST)")
+            print(f"{name}: {KINODYNAMIC_DESCRIPTIONS[name]}; control planners RRT, KPIECE1, EST, PDST, SST")
         return 0
     if not args.output:
         raise InvalidArgument("passo bench needs -o OUT.log (or --list)")

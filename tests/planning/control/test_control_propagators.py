@@ -124,3 +124,34 @@ def test_propagate_while_valid_cuts_at_the_velocity_limit() -> None:
     traj, valid = p.propagate_while_valid(p.start[None], np.array([[1.0, 0.0]]), np.array([30]))
     # v = a t reaches the 1 m/s limit after 1 s = 10 steps
     assert valid[0] == 10 and traj[0, 9, 3] <= 1.0 + 1e-9 < traj[0, 10, 3]
+
+
+@pytest.mark.parametrize("robot_name", ["passo-mini", "robovie-x"])
+def test_welded_model_of_each_builtin_robot_matches_pinocchio(robot_name: str) -> None:
+    """Every built-in robot's right arm in MuJoCo, the rest welded at the standing pose:
+    the arm's bodies where pinocchio puts them and MuJoCo's rollout equal to mj_step."""
+    from passo.planning.control.mujoco_limb import build_limb_model
+    from passo.planning.control.mujoco_propagator import MuJoCoPropagator
+    from passo.planning.limb_setup import group_joints, group_space
+    from passo.robot import load_robot
+
+    robot = load_robot(robot_name)
+    joints = group_joints(robot, "right_arm")
+    q = robot.q_from((0.3, -0.2, 0.4))
+    lm = build_limb_model(robot, joints, q, 0.5)
+    m = lm.model
+    assert m.nq == m.nv == m.nu == len(joints)
+    d = mujoco.MjData(m)
+    d.qpos[lm.qpos_adr] = q[[robot.joint_q_index(j) for j in joints]]
+    mujoco.mj_forward(m, d)
+    pd = robot.new_data()
+    pin.framesForwardKinematics(robot.model, pd, q)
+    for b in range(1, m.nbody):
+        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b)
+        np.testing.assert_allclose(d.xpos[b], pd.oMf[robot.frame_id(name)].translation, atol=1e-9)
+    sp = PhaseSpace(group_space(robot, joints), 6.0)
+    cs = RealVectorControlSpace([-0.5] * len(joints), [0.5] * len(joints))
+    prop = MuJoCoPropagator(lm, sp, cs, 0.02)
+    x0 = np.concatenate([sp.q(d.qpos[lm.qpos_adr][None]), np.zeros((1, len(joints)))], axis=1)
+    u = cs.sample_uniform(np.random.default_rng(0), 1)
+    assert np.array_equal(prop.propagate(x0, u, 3)[0], prop.step_mujoco(x0[0], u[0], 3))

@@ -73,7 +73,7 @@ KINODYNAMIC_PROBLEMS: dict[str, Callable[[], ControlProblem]] = {
 }
 
 KINODYNAMIC_DESCRIPTIONS = {
-    "kino_car": "second-order car in SE(2) around a wall (RK4; control planners)",
+    "kino_car": "second-order car in SE(2) around a wall (RK4)",
     "kino_arm_torque": "passo-mini shoulder+elbow in MuJoCo, motors too weak to hold the arm level",
     "kino_swing": "passo-mini shoulder as a pendulum: the goal needs momentum (MuJoCo)",
 }
