@@ -16,6 +16,7 @@ test on *every* propagated state — a motion that passes through the goal regio
 
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -239,6 +240,6 @@ class ControlPlanner(Planner):
         return ControlPlanResult(status, states, controls, durations, problem.dt, stats,
                                  self.name, solutions=ctx.solutions)
 
+    @abc.abstractmethod
     def _solve(self, ctx: ControlContext) -> tuple[ControlOutcome, ControlTree]:  # type: ignore[override]
         """Grow a tree until the goal is reached or ``ctx.done()``."""
-        raise NotImplementedError
