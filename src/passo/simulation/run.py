@@ -12,6 +12,7 @@ the planned soles, or tilting past ``fall_tilt_rad``; the run stops shortly afte
 from __future__ import annotations
 
 import time as wallclock
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,7 +22,8 @@ import numpy as np
 from passo.simulation.model import SimModel
 from passo.simulation.params import SimulationParams
 from passo.simulation.reference import Reference
-from passo.simulation.sensing import ContactSensor, quat_to_mat, tilt_angle, yaw_of
+from passo.simulation.recording import Recorder, TickSchedule, planned_up, tilt_of
+from passo.simulation.sensing import ContactSensor, yaw_of
 from passo.simulation.stabilizer import AnkleStabilizer
 
 AFTER_FALL_S = 0.4
@@ -111,7 +113,8 @@ def foot_slip(sole_xy: np.ndarray, loaded: np.ndarray) -> np.ndarray:
 
 def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
              zmp_ref: np.ndarray | None = None, com_ref: np.ndarray | None = None,
-             planned_final_stance: np.ndarray | None = None) -> SimResult:
+             planned_final_stance: np.ndarray | None = None,
+             disturb: Callable[[SimModel, mujoco.MjData, float], None] | None = None) -> SimResult:
     """Run the reference on the model and measure it (see the module docstring).
 
     Args:
@@ -122,6 +125,8 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         com_ref: ``(N, 3)`` planned CoM (defaults to the reference's own).
         planned_final_stance: ``(2,)`` planned midpoint of the final feet (defaults to the
             reference's last soles).
+        disturb: called at every control tick with the model, the data and the plan time
+            [s], after the set-points are written (a push: :mod:`passo.sweep.push`).
     """
     m = sim.model
     d = mujoco.MjData(m)
@@ -149,39 +154,41 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         return set((np.round(steps / k) * k).astype(int).tolist())
 
     key_times = on_ticks(np.linspace(0, n_steps - 1, params.keyframes)) if params.keyframes > 0 else set()
-    rec: dict[str, list] = {k: [] for k in ("t_sim", "time", "base", "joints", "tilt", "cop", "zmp_ref", "sole",
-                                            "foot_fz", "com", "base_ref", "h_ratio")}
+    sched = TickSchedule.build(ref, dt=dt, k=k, n_steps=n_steps, settle_time=params.settle_time)
+    rec = Recorder(sim, len(sched.tau))
     keyframes: list[tuple[float, np.ndarray]] = []
     dq = np.zeros(m.nu)
     fell_at: float | None = None
     stop_step = n_steps
-    plan_h = ref.qpos[:, 2] - ref.sole[:, :, 2].min(axis=1)
-    R_plan = [quat_to_mat(q) for q in ref.qpos[:, 3:7]]
+    plan_h = (ref.qpos[:, 2] - ref.sole[:, :, 2].min(axis=1)).tolist()
+    sole_floor = ref.sole[:, :, 2].min(axis=1).tolist()
+    up_plan = planned_up(ref)
+    rb = int(sim.root_body)
     com_vel = np.zeros(3)
     first_bump: tuple[float, tuple[int, ...]] | None = None
     bumped: set[int] = set()
+    ticks_i, ticks_tau, ctrl = sched.i.tolist(), sched.tau.tolist(), sched.ctrl
     start = wallclock.perf_counter()
     step = 0
-    def plan_time(step: float) -> float:
-        return min(max(step * dt - params.settle_time, 0.0), t_end - t0) + t0
-
     while step < stop_step:
-        tau = plan_time(step)
-        i, a = ref.index(tau)
-        j = min(i + 1, len(ref.time) - 1)
+        tick = step // k
+        tau, i = ticks_tau[tick], ticks_i[tick]
         contact = None
         if stab is not None and step % stab_every == 0:
             contact = sensor.read(d)
-            com = d.subtree_com[sim.root_body]
+            com = d.subtree_com[rb]
             if params.stabilizer == "dcm":
                 mujoco.mj_subtreeVel(m, d)
-                com_vel = d.subtree_linvel[sim.root_body]
+                com_vel = d.subtree_linvel[rb]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
             dq = stab.update(d, contact, p_des, stab_every * dt, weight)
-        # the set-point is held for k steps (a servo updated at 1 / control_dt): take it mid-hold
-        ci, ca = ref.index(plan_time(step + 0.5 * k))
-        cj = min(ci + 1, len(ref.time) - 1)
-        d.ctrl[:] = ref.ctrl[ci] + ca * (ref.ctrl[cj] - ref.ctrl[ci]) + dq
+            d.ctrl[:] = ctrl[tick] + dq
+        elif stab is not None:
+            d.ctrl[:] = ctrl[tick] + dq
+        else:
+            d.ctrl[:] = ctrl[tick]
+        if disturb is not None:
+            disturb(sim, d, tau)
         if step % sample_every == 0 or step in key_times:
             if step in key_times:
                 keyframes.append((step * dt, d.qpos.copy()))
@@ -190,21 +197,9 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
                 if first_bump is None:
                     first_bump = (tau, contact.obstacle_bodies)
                 bumped.update(contact.obstacle_bodies)
-            R = d.xmat[sim.root_body].reshape(3, 3)
-            tilt = tilt_angle(R, R_plan[i])
-            h = d.xpos[sim.root_body][2] - ref.sole[i, :, 2].min()
-            rec["t_sim"].append(step * dt)
-            rec["time"].append(tau)
-            rec["base"].append(np.concatenate([d.xpos[sim.root_body], d.xquat[sim.root_body]]))
-            rec["joints"].append(d.qpos[sim.qpos_adr].copy())
-            rec["tilt"].append(tilt)
-            rec["cop"].append(contact.cop)
-            rec["zmp_ref"].append(zmp_ref[i] + a * (zmp_ref[j] - zmp_ref[i]))
-            rec["sole"].append(np.stack([d.site_xpos[sim.sole_sites[s]] for s in ("left", "right")]))
-            rec["foot_fz"].append(contact.foot_fz)
-            rec["com"].append(d.subtree_com[sim.root_body].copy())
-            rec["base_ref"].append(ref.qpos[i, :3])
-            rec["h_ratio"].append(h / max(plan_h[i], 1e-6))
+            tilt = tilt_of(d.xmat[rb, 6:9].tolist(), up_plan[i])
+            h = float(d.xpos[rb, 2]) - sole_floor[i]
+            rec.record(d, tick, step * dt, tilt, h / max(plan_h[i], 1e-6), contact.cop, contact.foot_fz)
             if fell_at is None and (tilt > params.fall_tilt_rad
                                     or h < params.fall_height_fraction * plan_h[i]):
                 fell_at = tau
@@ -218,7 +213,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         mujoco.mj_step(m, d, n)
         step += n
     wall = wallclock.perf_counter() - start
-    samples = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
+    samples = rec.samples(sched, ref, zmp_ref)
     R_end = d.xmat[sim.root_body].reshape(3, 3)
     p_end = d.xpos[sim.root_body]
     soles_end = np.stack([d.site_xpos[sim.sole_sites[s]] for s in ("left", "right")])

@@ -60,42 +60,63 @@ class ContactSensor:
         self._floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "passo_floor")
         self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._f6 = np.zeros(6)
+        self._robot_geom_list = self._robot_geom.tolist()
+        self._geom_body_list = self._geom_body.tolist()
+        self._foot_of_body_list = self._foot_of_body.tolist()
 
     def read(self, d: mujoco.MjData) -> ContactState:
-        """The contact state of ``d`` (after a step or ``mj_forward``), vectorized over contacts."""
+        """The contact state of ``d`` (after a step or ``mj_forward``).
+
+        A loop over the few contacts in plain Python floats: at a handful of contacts, each
+        numpy call on them costs more than the arithmetic (measured: ~10x faster than the
+        same sums as array operations, and the same numbers — the sums run in the same order;
+        ``tests/simulation/test_sensing_fast.py`` holds the array version as the oracle).
+        """
         n = d.ncon
+        if n == 0:
+            return self._empty()
         con = d.contact
-        if n:
-            geom = con.geom
-            adr = con.efc_address
-            rg = self._robot_geom[geom]
-            idx = np.flatnonzero((rg[:, 0] != rg[:, 1]) & (adr >= 0))
-        if n == 0 or len(idx) == 0:
-            return ContactState(cop=np.full(2, np.nan), fz=0.0, foot_fz=np.zeros(2),
-                                foot_cop=np.full((2, 2), np.nan))
-        a = adr[idx]
-        frame = con.frame[idx]
-        ef = d.efc_force
-        if self._elliptic and np.all(con.dim[idx] >= 3):
-            fz = np.abs(ef[a] * frame[:, 2] + ef[a + 1] * frame[:, 5] + ef[a + 2] * frame[:, 8])
-        else:
-            fz = np.array([self._normal_force(d, int(i)) for i in idx]) * np.abs(frame[:, 2])
-        p = con.pos[idx, :2]
-        g = geom[idx]
-        robot_first = rg[idx, 0]
-        body = self._geom_body[np.where(robot_first, g[:, 0], g[:, 1])]
-        other = np.where(robot_first, g[:, 1], g[:, 0])
-        bumped = tuple(int(b) for b in np.unique(body[other != self._floor]))
-        foot = self._foot_of_body[body] + 1
-        w = np.bincount(foot, weights=fz, minlength=3)
-        mx = np.bincount(foot, weights=fz * p[:, 0], minlength=3)
-        my = np.bincount(foot, weights=fz * p[:, 1], minlength=3)
-        total = w.sum()
-        cop = np.array([mx.sum(), my.sum()]) / total if total > 1e-9 else np.full(2, np.nan)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            foot_cop = np.where(w[1:, None] > 1e-9, np.column_stack([mx[1:], my[1:]]) / w[1:, None], np.nan)
-        return ContactState(cop=cop, fz=float(total), foot_fz=w[1:].copy(), foot_cop=foot_cop,
-                            obstacle_bodies=bumped)
+        geom = con.geom.tolist()
+        adr = con.efc_address.tolist()
+        rg = self._robot_geom_list
+        sel = [c for c in range(n) if rg[geom[c][0]] != rg[geom[c][1]] and adr[c] >= 0]
+        if not sel:
+            return self._empty()
+        frame = con.frame.tolist()
+        pos = con.pos.tolist()
+        elliptic = self._elliptic and min(con.dim[sel].tolist()) >= 3
+        ef = d.efc_force.tolist() if elliptic else None
+        gb, fb, floor = self._geom_body_list, self._foot_of_body_list, self._floor
+        w, mx, my = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        bumped: set[int] = set()
+        for c in sel:
+            fr = frame[c]
+            if ef is not None:
+                a = adr[c]
+                fz = abs(ef[a] * fr[2] + ef[a + 1] * fr[5] + ef[a + 2] * fr[8])
+            else:
+                fz = self._normal_force(d, c) * abs(fr[2])
+            g0, g1 = geom[c]
+            body, other = (gb[g0], g1) if rg[g0] else (gb[g1], g0)
+            if other != floor:
+                bumped.add(body)
+            f = fb[body] + 1
+            w[f] += fz
+            mx[f] += fz * pos[c][0]
+            my[f] += fz * pos[c][1]
+        total = w[0] + w[1] + w[2]
+        cop = (np.array([mx[0] + mx[1] + mx[2], my[0] + my[1] + my[2]]) / total if total > 1e-9
+               else np.full(2, np.nan))
+        foot_cop = np.full((2, 2), np.nan)
+        for k in (1, 2):
+            if w[k] > 1e-9:
+                foot_cop[k - 1] = (mx[k] / w[k], my[k] / w[k])
+        return ContactState(cop=cop, fz=float(total), foot_fz=np.array(w[1:]), foot_cop=foot_cop,
+                            obstacle_bodies=tuple(sorted(bumped)))
+
+    @staticmethod
+    def _empty() -> ContactState:
+        return ContactState(cop=np.full(2, np.nan), fz=0.0, foot_fz=np.zeros(2), foot_cop=np.full((2, 2), np.nan))
 
     def _normal_force(self, d: mujoco.MjData, i: int) -> float:
         mujoco.mj_contactForce(self.sim.model, d, i, self._f6)

@@ -70,8 +70,10 @@ def simulate_trajectory(robot: Any, traj: JointTrajectory, params: SimulationPar
                         world: Any = None, com_zmp: Mapping[str, np.ndarray] | None = None,
                         phases: list[dict] | None = None,
                         planned_final_stance: Sequence[float] | np.ndarray | None = None,
-                        package_paths: Sequence[str] = ()) -> tuple[SimResult, Any]:
+                        package_paths: Sequence[str] = (), disturb: Any = None) -> tuple[SimResult, Any]:
     """Build the model, the set-points and run them; returns the result and the model.
+
+    ``disturb``: see :func:`passo.simulation.simulate` (a push during the walk).
 
     Raises:
         TrajectoryError: the trajectory's columns are not the robot's joints.
@@ -89,7 +91,8 @@ def simulate_trajectory(robot: Any, traj: JointTrajectory, params: SimulationPar
         com = np.column_stack([np.interp(traj.time, tz, com_zmp["com"][:, k]) for k in range(3)])
     ref = build_reference(sim, traj, feedforward=params.feedforward, zmp_xy=zmp, phases=phases)
     result = simulate(sim, ref, params, zmp_ref=zmp, com_ref=com,
-                      planned_final_stance=None if planned_final_stance is None else np.asarray(planned_final_stance))
+                      planned_final_stance=None if planned_final_stance is None else np.asarray(planned_final_stance),
+                      disturb=disturb)
     result.extra["world_obstacles"] = sim.world_info
     if sim.effort_fallback:
         result.extra["effort_fallback_joints"] = sim.effort_fallback
@@ -157,7 +160,7 @@ def write_outputs(result: SimResult, sim: Any, params: SimulationParams, out_dir
 
 def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams | None = None, *,
                       robot: Any = None, world: Any = None, package_paths: Sequence[str] = (),
-                      write: bool = True) -> SimResult:
+                      write: bool = True, disturb: Any = None) -> SimResult:
     """Simulate the walk in ``walk_dir``; write ``sim.json``, plots, keyframes, summary entry.
 
     Args:
@@ -168,6 +171,7 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
             when present, else a bare floor).
         package_paths: extra folders for ``package://`` URIs.
         write: write the outputs (``False``: only return the result).
+        disturb: a disturbance during the run (:func:`passo.simulation.simulate`).
 
     Raises:
         FileMissing: the directory or its ``trajectory.csv`` does not exist.
@@ -196,7 +200,7 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
     with stage("simulation (MuJoCo)"):
         result, sim = simulate_trajectory(
             robot, traj, params, world=world, com_zmp=com_zmp, phases=summary.get("phases"),
-            planned_final_stance=final_stance_of(footsteps), package_paths=package_paths)
+            planned_final_stance=final_stance_of(footsteps), package_paths=package_paths, disturb=disturb)
     if write:
         result.extra["files"] = write_outputs(result, sim, params, d)
         simulated_trajectory(result, robot.joint_names).to_csv(d / "sim_trajectory.csv")
