@@ -50,13 +50,6 @@ def test_cli_list_and_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
 )
 def test_bad_inputs(args: list[str], message: str, tmp_path: Path,
                     capsys: pytest.CaptureFixture[str]) -> None:
-    try:
-        import ray  # noqa: F401
-
-        if "--ray" in args:
-            pytest.skip("ray is installed")
-    except ImportError:
-        pass
     out = tmp_path / "x.log"
     assert main(["bench", "--problem", "narrow_passage", "--runs", "1", *args, "-o", str(out)]) == 2
     err = capsys.readouterr().err.strip()

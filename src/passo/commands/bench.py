@@ -26,8 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="also run passo's default limb set-up (sphere checks + exact re-check)")
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="worker processes (default: one per core)")
-    p.add_argument("--ray", metavar="ADDRESS|auto", default=None,
-                   help="run on a Ray cluster (optional extra: pip install 'passo[ray]')")
+    p.add_argument("--ray", metavar="ADDRESS|local", default=None,
+                   help="run on a Ray cluster: 'local' starts one on this machine, or a cluster's "
+                   "address ('auto', 'ray://HOST:10001'); the same runner as passo sweep "
+                   "(optional extra: pip install 'passo[ray]')")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", metavar="OUT.log", help="the benchmark log to write")
     p.set_defaults(func=run)

@@ -119,10 +119,14 @@ def _run_ray(fn: Callable[[Any], Any], jobs: list[Any], address: str, workers: i
         raise InvalidArgument("--ray needs the optional Ray extra, which is not installed: "
                               "pip install 'passo[ray]' (or pip install ray)") from e
     if not ray.is_initialized():
-        if address == "local":
-            ray.init(num_cpus=workers, log_to_driver=False, include_dashboard=False)
-        else:
-            ray.init(address=address, log_to_driver=False)
+        try:
+            if address == "local":
+                ray.init(num_cpus=workers, log_to_driver=False, include_dashboard=False)
+            else:
+                ray.init(address=address, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as e:
+            raise InvalidArgument(f"--ray {address}: no Ray cluster to join there ({' '.join(str(e).split())[:160]}); "
+                                  "start one (ray start --head) or use --ray local") from e
     task = ray.remote(fn).options(max_retries=1, num_cpus=1)
     refs = {task.remote(job): k for k, job in enumerate(jobs)}
     while refs:

@@ -16,8 +16,9 @@ the other). The same seed gives the same scene, to the bit.
 * ``world`` — any world ``W`` (a built-in name or a file) with a random start and goal
   ``distance`` apart on its free floor.
 
-Stances face the way to the goal (``heading = "toward"``: a robot that cannot turn its feet
-walks it too) or a random way (``"random"``).
+Both stances face +x (``heading = "fixed"``, the default: a robot that cannot turn its feet
+walks any route sideways or backwards), the way to the goal (``"toward"``) or random ways
+(``"random"``).
 """
 
 from __future__ import annotations
@@ -72,12 +73,14 @@ class Scene:
 
 
 def _heading(rng: np.random.Generator, heading: str, start: np.ndarray, goal: np.ndarray) -> tuple[Pose, Pose]:
-    if heading == "toward":
+    if heading == "fixed":
+        yaw0 = yaw1 = 0.0
+    elif heading == "toward":
         yaw0 = yaw1 = math.atan2(goal[1] - start[1], goal[0] - start[0])
     elif heading == "random":
         yaw0, yaw1 = (float(v) for v in rng.uniform(-math.pi, math.pi, 2))
     else:
-        raise ScenarioError(f"heading must be 'toward' or 'random', got {heading!r}")
+        raise ScenarioError(f"heading must be 'fixed', 'toward' or 'random', got {heading!r}")
     r = lambda v: round(float(v), 4)  # noqa: E731 - short, and the files stay readable
     return (r(start[0]), r(start[1]), r(yaw0)), (r(goal[0]), r(goal[1]), r(yaw1))
 
@@ -94,7 +97,7 @@ def _box(cx: float, cy: float, sx: float, sy: float, sz: float) -> Box:
 
 def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0), density: float = 0.1,
             box_size: tuple[float, float] = (0.08, 0.3), box_height: tuple[float, float] = (0.1, 0.4),
-            distance: float = 1.5, clearance: float = 0.15, heading: str = "toward",
+            distance: float = 1.5, clearance: float = 0.15, heading: str = "fixed",
             inflate: float = 0.05) -> Scene:
     """Random boxes on a floor (module docstring); ``inflate`` [m]: see :func:`box_floor_map`."""
     w, h = (float(v) for v in size)
@@ -135,7 +138,7 @@ def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0),
 
 def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.8, doors: int = 2,
              door_widths: tuple[float, ...] = (0.45, 0.6), wall: float = 0.1, clearance: float = 0.15,
-             heading: str = "toward", inflate: float = 0.05) -> Scene:
+             heading: str = "fixed", inflate: float = 0.05) -> Scene:
     """A corridor cut by partitions with doorways (module docstring)."""
     if not door_widths or min(door_widths) <= 0 or max(door_widths) > width:
         raise ScenarioError(f"corridor door_widths must be > 0 and at most the width {width} m; got {door_widths}")
@@ -166,7 +169,7 @@ def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.
 
 def rooms(rng: np.random.Generator, *, nx: int = 2, ny: int = 2, room_size: float = 1.5,
           door_width: float = 0.5, boxes_per_room: int = 1, box_size: tuple[float, float] = (0.1, 0.3),
-          wall: float = 0.1, clearance: float = 0.15, heading: str = "toward", inflate: float = 0.05) -> Scene:
+          wall: float = 0.1, clearance: float = 0.15, heading: str = "fixed", inflate: float = 0.05) -> Scene:
     """A grid of rooms joined by doorways (module docstring)."""
     if nx * ny < 2 or not 0 < door_width < room_size:
         raise ScenarioError("rooms needs at least two rooms (nx × ny ≥ 2) and 0 < door_width < room_size")
@@ -214,7 +217,7 @@ _FLOOR_MAPS: dict[tuple[Any, ...], Any] = {}
 
 def world(rng: np.random.Generator, *, source: str = "room", distance: float = 1.5, clearance: float = 0.15,
           height: float = 0.5, floor_resolution: float = 0.02, tolerance: float = 0.1,
-          heading: str = "toward") -> Scene:
+          heading: str = "fixed") -> Scene:
     """Random start and goal on an existing world's free floor (module docstring).
 
     ``height`` [m]: the band above the floor whose obstacles block it (a robot's height);

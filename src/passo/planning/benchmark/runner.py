@@ -5,19 +5,18 @@ says ``"passo"`` (passo's planner, exact validity), ``"default"`` (passo's defau
 batched spheres while planning, exact re-check) or ``"ompl"`` (OMPL's planner, same exact
 validity one state at a time) or ``"ompl_full"`` (OMPL's planner with the plain exact check of
 the whole robot, as a straightforward OMPL set-up has it). Jobs go to a process pool (``fork``: problems are built once per
-worker and cached) or, with ``ray_address``, to Ray tasks; Ray is an optional extra.
+worker and cached) or, with ``ray_address``, to Ray tasks; Ray is an optional extra. Both go
+through the sweep's runner, :func:`passo.sweep.executor.map_jobs`.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from passo.errors import InvalidArgument
+from passo.errors import InvalidArgument, PassoError
 from passo.planning.benchmark.log import Experiment, PlannerRuns
 from passo.planning.benchmark.problems import BenchProblem, load_problem
 from passo.planning.planner import make_planner
@@ -83,33 +82,22 @@ def run_job(job: Job) -> dict[str, object]:
     }
 
 
-def _run_ray(jobs: list[Job], address: str) -> list[dict[str, object]]:
-    try:
-        import ray
-    except ImportError as e:
-        raise InvalidArgument(
-            "--ray needs the optional Ray extra: pip install 'passo[ray]' (or pip install ray)"
-        ) from e
-    ray.init(address=None if address == "local" else address, ignore_reinit_error=True,
-             log_to_driver=False)
-    task = ray.remote(run_job)
-    return list(ray.get([task.remote(j) for j in jobs]))
-
-
 def run_jobs(
     jobs: Sequence[Job], *, workers: int | None = None, ray_address: str | None = None
 ) -> list[dict[str, object]]:
-    """Run ``jobs``; in worker processes when ``workers > 1``, on Ray with ``ray_address``."""
+    """Run ``jobs`` through the sweep's runner (:func:`passo.sweep.executor.map_jobs`): in this
+    process, in forked worker processes when ``workers > 1``, or as Ray tasks with ``ray_address``."""
+    from passo.sweep.executor import Crashed, default_workers, map_jobs
+
     jobs = list(jobs)
-    if ray_address is not None:
-        return _run_ray(jobs, ray_address)
-    n = workers if workers is not None else (os.cpu_count() or 1)
-    if n <= 1 or len(jobs) <= 1:
-        return [run_job(j) for j in jobs]
-    for name in {j.problem for j in jobs}:
-        _problem(name)  # build once in the parent: forked workers inherit it
-    with mp.get_context("fork").Pool(min(n, len(jobs))) as pool:
-        return pool.map(run_job, jobs, chunksize=1)
+    if ray_address is None and (workers or default_workers()) > 1:
+        for name in {j.problem for j in jobs}:
+            _problem(name)  # build once in the parent: forked workers inherit it
+    results = map_jobs(run_job, jobs, workers=workers, ray_address=ray_address)
+    for job, r in zip(jobs, results):
+        if isinstance(r, Crashed):
+            raise PassoError(f"benchmark run {job.problem}/{job.label}#{job.run}: {r.message}")
+    return results
 
 
 def benchmark(
