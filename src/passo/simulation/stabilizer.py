@@ -28,6 +28,8 @@ better on the built-in robots, measured). No joint names are assumed.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -70,15 +72,19 @@ class AnkleStabilizer:
     def update(self, d: mujoco.MjData, contact: ContactState, p_des: np.ndarray, dt: float,
                weight: float) -> np.ndarray:
         """Joint set-point corrections ``(n,)`` [rad] after ``dt`` [s] of feedback."""
-        loaded = contact.foot_fz > 0.1 * weight
-        e = p_des - contact.cop if np.all(np.isfinite(contact.cop)) else np.zeros(2)
-        rate = self.gain * np.array([-e[1], e[0]])
+        fz = contact.foot_fz.tolist()
+        cop = contact.cop.tolist()
+        ex, ey = (p_des[0] - cop[0], p_des[1] - cop[1]) if math.isfinite(cop[0] + cop[1]) else (0.0, 0.0)
+        rate = (self.gain * -ey, self.gain * ex)
         dq = np.zeros(len(self.sim.joint_names))
+        lim, leak = self.max_rad, self.leak_time
         for k, side in enumerate(SIDES):
-            drive = rate if loaded[k] else np.zeros(2)
-            self.theta[k] += dt * (drive - self.theta[k] / self.leak_time)
-            self.theta[k] = np.clip(self.theta[k], -self.max_rad, self.max_rad)
-            if not np.any(self.theta[k]) or len(self._col[side]) < 2:
+            drive = rate if fz[k] > 0.1 * weight else (0.0, 0.0)
+            t0, t1 = self.theta[k].tolist()
+            t0 = min(max(t0 + dt * (drive[0] - t0 / leak), -lim), lim)
+            t1 = min(max(t1 + dt * (drive[1] - t1 / leak), -lim), lim)
+            self.theta[k] = (t0, t1)
+            if (t0 == 0.0 and t1 == 0.0) or len(self._col[side]) < 2:
                 continue
             mujoco.mj_jacSite(self.sim.model, d, self._jacp, self._jacr, self.sim.sole_sites[side])
             dofs = self.sim.leg_dofs[side]
@@ -86,11 +92,30 @@ class AnkleStabilizer:
             if len(dofs) >= 6 and self.whole_leg:
                 # the whole leg turns the sole about its centre, which stays put
                 J = np.vstack([self._jacp[:, dofs], self._jacr[:, dofs]])
-                twist = np.array([0.0, 0.0, 0.0, self.theta[k, 0], self.theta[k, 1], 0.0])
+                twist = np.array([0.0, 0.0, 0.0, t0, t1, 0.0])
                 dq[cols] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(J.shape[1]), J.T @ twist)
             else:
                 # fewer joints cannot hold the sole still while turning it: the two joints
                 # nearest the foot (the ankle) take the roll and pitch alone
-                J = self._jacr[:2, dofs[-2:]]
-                dq[cols[-2:]] += np.linalg.solve(J.T @ J + 1e-8 * np.eye(2), J.T @ self.theta[k])
+                x0, x1 = _ankle_solve(self._jacr, int(dofs[-2]), int(dofs[-1]), t0, t1)
+                dq[cols[-2]] += x0
+                dq[cols[-1]] += x1
         return dq
+
+
+def _ankle_solve(jacr: np.ndarray, a: int, b: int, t0: float, t1: float) -> tuple[float, float]:
+    """``(J^T J + 1e-8 I)^-1 J^T theta`` for the 2 × 2 ``J = jacr[:2, [a, b]]``, in closed form.
+
+    The same regularised least squares as ``np.linalg.solve`` (equal to rounding), without its
+    per-call overhead: with the contact sums in plain floats, this took the DCM stabilizer's
+    update from ~2 ms to ~0.5 ms per call on the loaded 2-core machine (robovie-x demo walk).
+    """
+    r = jacr[:2, [a, b]].tolist()
+    j00, j01, j10, j11 = r[0][0], r[0][1], r[1][0], r[1][1]
+    m00 = j00 * j00 + j10 * j10 + 1e-8
+    m01 = j00 * j01 + j10 * j11
+    m11 = j01 * j01 + j11 * j11 + 1e-8
+    r0 = j00 * t0 + j10 * t1
+    r1 = j01 * t0 + j11 * t1
+    det = m00 * m11 - m01 * m01
+    return (m11 * r0 - m01 * r1) / det, (m00 * r1 - m01 * r0) / det
