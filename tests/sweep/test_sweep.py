@@ -219,3 +219,18 @@ def test_example_spec_is_valid() -> None:
     spec = spec_from_text(EXAMPLE)
     assert len(jobs(spec)) == len(spec.robots) * len(spec.scenes) * len(spec.seeds)
     assert spec.push is not None
+
+
+def test_cli_example_and_bad_input(tmp_path, capsys) -> None:
+    from passo.cli import main
+
+    assert main(["sweep", "--example"]) == 0
+    assert "[[scenes]]" in capsys.readouterr().out
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMALL.replace("density = 0.04", "densty = 0.04"))
+    out = tmp_path / "out"
+    assert main(["sweep", str(bad), "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "densty" in err
+    assert not out.exists()
+    assert main(["sweep", str(tmp_path / "missing.toml"), "-o", str(out)]) == 2

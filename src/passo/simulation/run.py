@@ -21,8 +21,8 @@ import numpy as np
 
 from passo.simulation.model import SimModel
 from passo.simulation.params import SimulationParams
-from passo.simulation.reference import Reference
 from passo.simulation.recording import Recorder, TickSchedule, planned_up, tilt_of
+from passo.simulation.reference import Reference
 from passo.simulation.sensing import ContactSensor, yaw_of
 from passo.simulation.stabilizer import AnkleStabilizer
 

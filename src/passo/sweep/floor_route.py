@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy import ndimage
 
 from passo.world.floor_map import FREE, OCCUPIED, FloorMap
@@ -56,14 +56,14 @@ def walkable(fm: FloorMap, clearance: float) -> NDArray[np.bool_]:
     return np.asarray(fm.distance >= clearance - 1e-9)
 
 
-def stance_free(fm: FloorMap, xy: Sequence[float], clearance: float) -> bool:
+def stance_free(fm: FloorMap, xy: ArrayLike, clearance: float) -> bool:
     """Whether a stance at ``xy`` keeps ``clearance`` [m] from everything blocked."""
     if not bool(fm.in_bounds(np.asarray(xy, dtype=float))):
         return False
     return bool(fm.distance_at(np.asarray(xy, dtype=float)) >= clearance - 1e-9)
 
 
-def route_exists(fm: FloorMap, start_xy: Sequence[float], goal_xy: Sequence[float], clearance: float) -> bool:
+def route_exists(fm: FloorMap, start_xy: ArrayLike, goal_xy: ArrayLike, clearance: float) -> bool:
     """Whether a disc of radius ``clearance`` slides from start to goal (module docstring)."""
     if not (stance_free(fm, start_xy, clearance) and stance_free(fm, goal_xy, clearance)):
         return False

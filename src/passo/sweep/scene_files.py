@@ -74,7 +74,8 @@ def world_obj(scene: Scene) -> str | None:
     from passo.world.builtin import boxes_to_mesh
 
     text = boxes_to_mesh(scene.mesh_boxes()).export(file_type="obj")
-    return text if isinstance(text, str) else text.decode()
+    assert isinstance(text, str)
+    return text
 
 
 def write_scene_files(directory: Path, scenario_toml: str, obj: str | None) -> Path:
