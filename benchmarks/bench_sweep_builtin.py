@@ -1,8 +1,8 @@
 """Walks-what-it-plans score of the built-in robots on seeded box clutter (goal ≥ 95 % each).
 
 Figure: both built-in robots, ``--scenes`` scenes each (default 200) of box clutter (a 3 m × 3 m
-floor, 10 % covered, start and goal 1 m apart with a route 0.15 m wide guaranteed on the floor
-map), each job the whole pipeline and the MuJoCo simulation (``passo sweep``). Printed: the
+floor, 10 % covered, start and goal 1 m apart and 0.25 m clear of boxes, a route for a disc of
+radius 0.15 m guaranteed on the floor map), each job the whole pipeline and the MuJoCo simulation (``passo sweep``). Printed: the
 score per robot — the fraction of jobs that walk to the goal and stay up — with its Wilson 95 %
 interval, against the 95 % goal; the failures by cause; jobs per minute of the sweep (a process
 per core, or ``--ray``); and its ratio to a sequential loop of the same jobs in one process

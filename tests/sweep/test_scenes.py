@@ -28,8 +28,8 @@ def test_scenes_have_free_stances_and_a_route_on_the_floor_map(tmp_path, name, p
         assert scenario.start == scene.start and scenario.goal == scene.goal
         world = load_scenario_world(scenario)  # the world as the pipeline loads it (voxels and all)
         fm = world.floor_map(resolution=0.02, z_band=(world.floor_z, world.floor_z + 0.4))
-        assert stance_free(fm, scene.start[:2], scene.clearance)
-        assert stance_free(fm, scene.goal[:2], scene.clearance)
+        assert stance_free(fm, scene.start[:2], scene.stance_clearance)
+        assert stance_free(fm, scene.goal[:2], scene.stance_clearance)
         assert route_exists(fm, scene.start[:2], scene.goal[:2], scene.clearance)
         if "distance" in params:
             d = np.hypot(scene.goal[0] - scene.start[0], scene.goal[1] - scene.start[1])
@@ -59,7 +59,7 @@ def test_clutter_keeps_its_density_and_the_stances_clear() -> None:
         for p in (s.start, s.goal):
             dx = max(b[0] - p[0], 0.0, p[0] - b[3])
             dy = max(b[1] - p[1], 0.0, p[1] - b[4])
-            assert np.hypot(dx, dy) >= s.clearance
+            assert np.hypot(dx, dy) >= s.stance_clearance
 
 
 def test_bad_generator_parameters_are_errors_that_name_them() -> None:

@@ -126,7 +126,7 @@ robots = ["robovie-x"]
 simulate = false
 
 [[scenes]]
-name = "slit"                 # a 0.08 m doorway: on the floor map a 2 cm disc passes, no robot does
+name = "slit"                 # a 0.2 m doorway: on the floor map a 2 cm disc passes, no robot does
 generator = "corridor"
 length = 1.0
 doors = 1

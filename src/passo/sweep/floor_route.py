@@ -73,11 +73,13 @@ def route_exists(fm: FloorMap, start_xy: ArrayLike, goal_xy: ArrayLike, clearanc
 
 
 def pick_pair(fm: FloorMap, rng: np.random.Generator, *, distance: float, clearance: float,
-              tolerance: float = 0.1, tries: int = 200) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
-    """A random start and goal on the free floor, ``distance`` ± ``tolerance`` apart [m], joined
-    by a route; ``None`` when ``tries`` draws found none."""
-    ok = walkable(fm, clearance)
-    labels, _ = ndimage.label(ok)
+              tolerance: float = 0.1, tries: int = 200, stance_clearance: float | None = None
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """A random start and goal on the free floor, ``distance`` ± ``tolerance`` apart [m], each
+    ``stance_clearance`` (default ``clearance``) from anything blocked, joined by a route of
+    ``clearance``; ``None`` when ``tries`` draws found none."""
+    labels, _ = ndimage.label(walkable(fm, clearance))
+    ok = walkable(fm, max(clearance, clearance if stance_clearance is None else stance_clearance))
     iy, ix = np.nonzero(ok)
     if len(iy) == 0:
         return None

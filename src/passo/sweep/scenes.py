@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from passo.errors import ScenarioError
-from passo.sweep.floor_route import Box, box_floor_map, pick_pair, route_exists
+from passo.sweep.floor_route import Box, box_floor_map, pick_pair, route_exists, stance_free
 from passo.world.builtin import FLOOR_THICKNESS, WALL_HEIGHT
 
 Pose = tuple[float, float, float]
@@ -52,6 +52,9 @@ class Scene:
             of the floor slab (top at z = 0) [m], or ``None``.
         world: the existing world's source (``world`` generator), else ``None``.
         clearance: the radius [m] of the route guaranteed on the floor map.
+        stance_clearance: the radius [m] kept free around the start and the goal (a standing
+            robot's two soles and the footstep planner's body clearance need more room than
+            its walk through a gap).
         info: what else the generator measured (covered fraction, door widths, …).
     """
 
@@ -63,6 +66,7 @@ class Scene:
     floor: tuple[float, float, float, float] | None
     world: str | None
     clearance: float
+    stance_clearance: float
     info: dict[str, Any] = field(default_factory=dict)
 
     def mesh_boxes(self) -> list[Box]:
@@ -97,13 +101,13 @@ def _box(cx: float, cy: float, sx: float, sy: float, sz: float) -> Box:
 
 def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0), density: float = 0.1,
             box_size: tuple[float, float] = (0.08, 0.3), box_height: tuple[float, float] = (0.1, 0.4),
-            distance: float = 1.5, clearance: float = 0.15, heading: str = "fixed",
-            inflate: float = 0.05) -> Scene:
+            distance: float = 1.5, clearance: float = 0.15, stance_clearance: float = 0.25,
+            heading: str = "fixed", inflate: float = 0.05) -> Scene:
     """Random boxes on a floor (module docstring); ``inflate`` [m]: see :func:`box_floor_map`."""
     w, h = (float(v) for v in size)
     if not 0.0 <= density < 0.6:
         raise ScenarioError(f"clutter density is the covered fraction of the floor, 0 to 0.6; got {density}")
-    margin = clearance + inflate + 0.05
+    margin = max(clearance, stance_clearance) + inflate + 0.05
     if distance > math.hypot(w, h) - 2 * margin:
         raise ScenarioError(f"clutter distance {distance} m does not fit on a {w} × {h} m floor; "
                             "shorten it or enlarge size")
@@ -123,14 +127,14 @@ def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0),
             sz = rng.uniform(*box_height)
             cx, cy = rng.uniform([0.0, 0.0], [w, h])
             b = _box(float(cx), float(cy), float(sx), float(sy), float(sz))
-            if min(_rect_distance(b, start), _rect_distance(b, goal)) < clearance + inflate:
+            if min(_rect_distance(b, start), _rect_distance(b, goal)) < stance_clearance + inflate:
                 continue
             boxes.append(b)
             area += float(sx * sy)
         fm = box_floor_map(boxes, floor, inflate=inflate)
         if route_exists(fm, start, goal, clearance):
             s, g = _heading(rng, heading, start, goal)
-            return Scene("clutter", 0, s, g, tuple(boxes), floor, None, clearance,
+            return Scene("clutter", 0, s, g, tuple(boxes), floor, None, clearance, stance_clearance,
                          {"covered": round(area / (w * h), 4), "boxes": len(boxes)})
     raise ScenarioError(f"clutter: no scene with a route in {TRIES} draws; lower density ({density}) "
                         f"or clearance ({clearance})")
@@ -138,7 +142,7 @@ def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0),
 
 def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.8, doors: int = 2,
              door_widths: tuple[float, ...] = (0.45, 0.6), wall: float = 0.1, clearance: float = 0.15,
-             heading: str = "fixed", inflate: float = 0.05) -> Scene:
+             stance_clearance: float = 0.25, heading: str = "fixed", inflate: float = 0.05) -> Scene:
     """A corridor cut by partitions with doorways (module docstring)."""
     if not door_widths or min(door_widths) <= 0 or max(door_widths) > width:
         raise ScenarioError(f"corridor door_widths must be > 0 and at most the width {width} m; got {door_widths}")
@@ -158,18 +162,24 @@ def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.
             boxes.append((x0, 0.0, 0.0, x1, round(y0, 4), WALL_HEIGHT))
         if y0 + dw < width - 1e-6:
             boxes.append((x0, round(y0 + dw, 4), 0.0, x1, width, WALL_HEIGHT))
-    end = clearance + inflate + 0.1
+    end = max(clearance, stance_clearance) + inflate + 0.05
     start, goal = np.array([end, width / 2]), np.array([length - end, width / 2])
-    if not route_exists(box_floor_map(boxes, floor, inflate=inflate), start, goal, clearance):
+    fm = box_floor_map(boxes, floor, inflate=inflate)
+    if not (stance_free(fm, start, stance_clearance) and stance_free(fm, goal, stance_clearance)):
+        raise ScenarioError(f"corridor: a {width} m corridor leaves no {stance_clearance} m stance_clearance at "
+                            "its ends (beside the voxels' inflate); widen it or lower stance_clearance")
+    if not route_exists(fm, start, goal, clearance):
         raise ScenarioError(f"corridor: a doorway of {min(widths)} m has no route {clearance} m wide "
                             f"(its voxels take {inflate} m on each side); widen door_widths or lower clearance")
     s, g = _heading(rng, heading, start, goal)
-    return Scene("corridor", 0, s, g, tuple(boxes), floor, None, clearance, {"door_widths": widths})
+    return Scene("corridor", 0, s, g, tuple(boxes), floor, None, clearance, stance_clearance,
+                 {"door_widths": widths})
 
 
 def rooms(rng: np.random.Generator, *, nx: int = 2, ny: int = 2, room_size: float = 1.5,
           door_width: float = 0.5, boxes_per_room: int = 1, box_size: tuple[float, float] = (0.1, 0.3),
-          wall: float = 0.1, clearance: float = 0.15, heading: str = "fixed", inflate: float = 0.05) -> Scene:
+          wall: float = 0.1, clearance: float = 0.15, stance_clearance: float = 0.25, heading: str = "fixed",
+          inflate: float = 0.05) -> Scene:
     """A grid of rooms joined by doorways (module docstring)."""
     if nx * ny < 2 or not 0 < door_width < room_size:
         raise ScenarioError("rooms needs at least two rooms (nx × ny ≥ 2) and 0 < door_width < room_size")
@@ -191,7 +201,7 @@ def rooms(rng: np.random.Generator, *, nx: int = 2, ny: int = 2, room_size: floa
     boxes = [tuple(round(v, 4) for v in b) for b in boxes]  # type: ignore[misc]
     floor = (-wall, -wall, W + wall, H + wall)
     walls = list(boxes)
-    m = clearance + inflate + wall
+    m = max(clearance, stance_clearance) + inflate + wall
     for _ in range(TRIES):
         a, b = rng.choice(nx * ny, size=2, replace=False)
         pts = [np.array([(r % nx) * L, (r // nx) * L]) + rng.uniform(m, L - m, 2) for r in (a, b)]
@@ -201,12 +211,12 @@ def rooms(rng: np.random.Generator, *, nx: int = 2, ny: int = 2, room_size: floa
                 sx, sy = rng.uniform(*box_size, 2)
                 c = np.array([(r % nx) * L, (r // nx) * L]) + rng.uniform(m, L - m, 2)
                 bx = _box(float(c[0]), float(c[1]), float(sx), float(sy), float(rng.uniform(0.1, 0.4)))
-                if min(_rect_distance(bx, p) for p in pts) >= clearance + inflate:
+                if min(_rect_distance(bx, p) for p in pts) >= stance_clearance + inflate:
                     clutter_boxes.append(bx)
         boxes = walls + clutter_boxes
         if route_exists(box_floor_map(boxes, floor, inflate=inflate), pts[0], pts[1], clearance):
             s, g = _heading(rng, heading, pts[0], pts[1])
-            return Scene("rooms", 0, s, g, tuple(boxes), floor, None, clearance,
+            return Scene("rooms", 0, s, g, tuple(boxes), floor, None, clearance, stance_clearance,
                          {"rooms": [int(a), int(b)]})
     raise ScenarioError(f"rooms: no scene with a route in {TRIES} draws; widen door_width ({door_width}) "
                         f"or lower clearance ({clearance})")
@@ -216,7 +226,7 @@ _FLOOR_MAPS: dict[tuple[Any, ...], Any] = {}
 
 
 def world(rng: np.random.Generator, *, source: str = "room", distance: float = 1.5, clearance: float = 0.15,
-          height: float = 0.5, floor_resolution: float = 0.02, tolerance: float = 0.1,
+          stance_clearance: float = 0.25, height: float = 0.5, floor_resolution: float = 0.02, tolerance: float = 0.1,
           heading: str = "fixed") -> Scene:
     """Random start and goal on an existing world's free floor (module docstring).
 
@@ -231,12 +241,12 @@ def world(rng: np.random.Generator, *, source: str = "room", distance: float = 1
         z0 = float(w.floor_z)
         _FLOOR_MAPS[key] = w.floor_map(resolution=floor_resolution, z_band=(z0, z0 + height))
     pair = pick_pair(_FLOOR_MAPS[key], rng, distance=distance, clearance=clearance, tolerance=tolerance,
-                     tries=TRIES)
+                     tries=TRIES, stance_clearance=stance_clearance)
     if pair is None:
-        raise ScenarioError(f"world {source}: no start and goal {distance} m apart with {clearance} m "
-                            "clearance on its floor; shorten distance or lower clearance")
+        raise ScenarioError(f"world {source}: no start and goal {distance} m apart with {stance_clearance} m "
+                            "stance_clearance on its floor; shorten distance or lower stance_clearance")
     s, g = _heading(rng, heading, *pair)
-    return Scene("world", 0, s, g, None, None, source, clearance, {})
+    return Scene("world", 0, s, g, None, None, source, clearance, stance_clearance, {})
 
 
 GENERATORS: dict[str, Callable[..., Scene]] = {"clutter": clutter, "corridor": corridor, "rooms": rooms,
