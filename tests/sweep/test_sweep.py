@@ -31,7 +31,7 @@ distance = 0.3
 
 [[scenes]]
 generator = "corridor"
-length = 1.2
+length = 1.3
 doors = 1
 door_widths = [0.55]
 """
@@ -128,14 +128,14 @@ simulate = false
 [[scenes]]
 name = "slit"                 # a 0.2 m doorway: on the floor map a 2 cm disc passes, no robot does
 generator = "corridor"
-length = 1.0
+length = 1.3
 doors = 1
 door_widths = [0.2]
 clearance = 0.02
 
 [[scenes]]
 generator = "corridor"
-length = 1.0
+length = 1.3
 doors = 1
 door_widths = [0.55]
 """
@@ -186,7 +186,7 @@ simulate = true
 
 [[scenes]]
 generator = "corridor"
-length = 1.0
+length = 1.3
 doors = 1
 door_widths = [0.55]
 

@@ -142,8 +142,9 @@ def clutter(rng: np.random.Generator, *, size: tuple[float, float] = (3.0, 3.0),
 
 def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.8, doors: int = 2,
              door_widths: tuple[float, ...] = (0.45, 0.6), wall: float = 0.1, clearance: float = 0.15,
-             stance_clearance: float = 0.25, heading: str = "fixed", inflate: float = 0.05) -> Scene:
-    """A corridor cut by partitions with doorways (module docstring)."""
+             stance_clearance: float = 0.2, heading: str = "fixed", inflate: float = 0.05) -> Scene:
+    """A corridor cut by partitions with doorways (module docstring); the partitions stand
+    between the ends' stance clearances, one per equal slot, at a random place in its middle half."""
     if not door_widths or min(door_widths) <= 0 or max(door_widths) > width:
         raise ScenarioError(f"corridor door_widths must be > 0 and at most the width {width} m; got {door_widths}")
     boxes: list[Box] = [(-wall, -wall, 0.0, length + wall, 0.0, WALL_HEIGHT),
@@ -152,8 +153,14 @@ def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.
                         (length, 0.0, 0.0, length + wall, width, WALL_HEIGHT)]
     floor = (-wall, -wall, length + wall, width + wall)
     widths = []
+    end = max(clearance, stance_clearance) + inflate + 0.05
+    x_lo = end + stance_clearance + inflate + wall / 2
+    if doors and length - 2 * x_lo < -1e-9:
+        raise ScenarioError(f"corridor: {length} m is too short for partitions clear of the stances; "
+                            f"make it at least {2 * x_lo:.2f} m or lower stance_clearance")
+    slot = (length - 2 * x_lo) / max(doors, 1)
     for k in range(doors):
-        x = length * (k + 1) / (doors + 1) + rng.uniform(-0.1, 0.1) * length / (doors + 1)
+        x = x_lo + slot * (k + 0.5 + rng.uniform(-0.25, 0.25))
         dw = float(door_widths[int(rng.integers(len(door_widths)))])
         y0 = float(rng.uniform(0.0, width - dw))
         widths.append(dw)
@@ -162,7 +169,6 @@ def corridor(rng: np.random.Generator, *, length: float = 4.0, width: float = 0.
             boxes.append((x0, 0.0, 0.0, x1, round(y0, 4), WALL_HEIGHT))
         if y0 + dw < width - 1e-6:
             boxes.append((x0, round(y0 + dw, 4), 0.0, x1, width, WALL_HEIGHT))
-    end = max(clearance, stance_clearance) + inflate + 0.05
     start, goal = np.array([end, width / 2]), np.array([length - end, width / 2])
     fm = box_floor_map(boxes, floor, inflate=inflate)
     if not (stance_free(fm, start, stance_clearance) and stance_free(fm, goal, stance_clearance)):
