@@ -9,9 +9,9 @@ between those calls is what a run costs beyond bare MuJoCo. Two things here make
 * :class:`Recorder` — the measurements of each sample written into preallocated arrays (no
   per-sample list of small arrays), the planned values at the samples filled in after the run.
 
-Measured on robovie-x's demo walk (91.6 s, DCM stabilizer, 2-core machine under load), the
-whole per-tick overhead went from ~2.6x to ~1x of ``mj_step``'s own time; see
-``benchmarks/bench_simulation_vs_mujoco.py``.
+With the contact sums and the stabilizer in plain floats too, robovie-x's demo walk with the
+DCM stabilizer runs at 68 % of bare MuJoCo's speed, up from 22 %
+(``benchmarks/bench_simulation_vs_mujoco.py``, docs/simulation.md).
 """
 
 from __future__ import annotations

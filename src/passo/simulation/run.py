@@ -182,11 +182,8 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
                 com_vel = d.subtree_linvel[rb]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
             dq = stab.update(d, contact, p_des, stab_every * dt, weight)
-            d.ctrl[:] = ctrl[tick] + dq
-        elif stab is not None:
-            d.ctrl[:] = ctrl[tick] + dq
-        else:
-            d.ctrl[:] = ctrl[tick]
+        # the set-point is held for k steps (a servo updated at 1 / control_dt), taken mid-hold
+        d.ctrl[:] = ctrl[tick] + dq if stab is not None else ctrl[tick]
         if disturb is not None:
             disturb(sim, d, tau)
         if step % sample_every == 0 or step in key_times:
