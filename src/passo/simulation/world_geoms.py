@@ -16,6 +16,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import trimesh
+from scipy.spatial import QhullError
 
 from passo.simulation.params import SimulationParams
 
@@ -84,8 +85,11 @@ def convex_pieces(mesh: trimesh.Trimesh, cell: float = 0.3) -> list[np.ndarray]:
         if len(comp.faces) == 0:
             continue
         with np.errstate(invalid="ignore", divide="ignore"):  # flat parts have no volume
-            hull = comp.convex_hull
-            convex = comp.is_watertight and hull.volume > 0 and abs(comp.volume) >= 0.98 * hull.volume
+            try:
+                hull = comp.convex_hull
+                convex = comp.is_watertight and hull.volume > 0 and abs(comp.volume) >= 0.98 * hull.volume
+            except QhullError:  # a flat scrap (a face or two cut off by the walk's region): no hull
+                convex = False
         if convex:
             pieces.append(np.asarray(hull.vertices))
             continue
