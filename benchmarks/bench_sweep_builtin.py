@@ -5,8 +5,10 @@ floor, 10 % covered, start and goal 1 m apart and 0.25 m clear of boxes, a route
 radius 0.15 m guaranteed on the floor map), each job the whole pipeline and the MuJoCo simulation (``passo sweep``). Printed: the
 score per robot — the fraction of jobs that walk to the goal and stay up — with its Wilson 95 %
 interval, against the 95 % goal; the failures by cause; jobs per minute of the sweep (a process
-per core, or ``--ray``); and its ratio to a sequential loop of the same jobs in one process
-(``--sequential K`` times only the first K jobs of each robot and scales up).
+per core, or ``--ray``); and its speed against a sequential loop of the same jobs in one process
+(``--sequential K`` times only the first K jobs of each robot and scales up by their share of
+the sweep's own job times). On a machine other work also loads, both are only as good as the
+load is steady.
 
     python benchmarks/bench_sweep_builtin.py [--scenes 200] [--workers N] [--ray local] [-o DIR]
 """
@@ -19,6 +21,7 @@ import time
 from pathlib import Path
 
 from passo.sweep import jobs, run_sweep, scores, spec_from_text
+from passo.sweep.executor import default_workers
 from passo.sweep.job import run_job
 
 GOAL = 0.95
@@ -62,9 +65,15 @@ def main() -> None:
     t0 = time.perf_counter()
     for j in todo:
         run_job(j)
-    seq_per_min = 60.0 * len(todo) / (time.perf_counter() - t0)
-    print(f"sequential loop: {len(todo)} jobs, {seq_per_min:.2f} jobs/min; sweep / sequential = "
-          f"{per_min / seq_per_min:.2f}")
+    seq_s = time.perf_counter() - t0
+    # the sequential time of the whole sweep: the timed jobs scaled by their share of the
+    # sweep's own per-job times (the first K jobs need not be typical)
+    t_job = {r["job_id"]: float(r["t_total_s"]) for r in res.rows}
+    share = sum(t_job[j.job_id] for j in todo) / sum(t_job.values())
+    seq_all_s = seq_s / share
+    busy = sum(t_job.values()) / (res.wall_s * (args.workers or default_workers())) if res.ran else float("nan")
+    print(f"sequential loop: {len(todo)} jobs in {seq_s:.0f} s, the whole sweep ≈ {seq_all_s:.0f} s; "
+          f"sweep / sequential speed = {seq_all_s / res.wall_s:.2f}; workers busy {100 * busy:.0f} % of the sweep")
     print(f"worst robot score {100 * worst:.1f} % vs goal {100 * GOAL:.0f} %: "
           f"{'met' if worst >= GOAL else 'NOT met'}")
 
