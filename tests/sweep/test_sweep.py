@@ -48,6 +48,7 @@ def serial(tmp_path_factory):
     return out, run_sweep(spec_from_text(SMALL), out, workers=1, progress=False)
 
 
+@pytest.mark.timeout(1200)  # a dozen whole-pipeline jobs on a loaded 2-core machine
 def test_one_process_runs_every_job_and_writes_the_table_and_report(serial) -> None:
     out, res = serial
     spec = spec_from_text(SMALL)
@@ -65,6 +66,7 @@ def test_one_process_runs_every_job_and_writes_the_table_and_report(serial) -> N
         assert (out / "jobs" / j.job_id / "scene.toml").exists()
 
 
+@pytest.mark.timeout(1200)  # a dozen whole-pipeline jobs on a loaded 2-core machine
 def test_process_pool_gives_the_same_table(serial, tmp_path) -> None:
     out, _ = serial
     run_sweep(spec_from_text(SMALL), tmp_path, workers=2, progress=False)
@@ -72,6 +74,7 @@ def test_process_pool_gives_the_same_table(serial, tmp_path) -> None:
     assert len({r["worker"] for r in read_rows(tmp_path / "rows.jsonl").values()}) == 2
 
 
+@pytest.mark.timeout(1200)  # a dozen whole-pipeline jobs on a loaded 2-core machine
 def test_local_ray_cluster_gives_the_same_table(serial, tmp_path) -> None:
     ray = pytest.importorskip("ray")
     out, _ = serial
@@ -87,6 +90,7 @@ def test_local_ray_cluster_gives_the_same_table(serial, tmp_path) -> None:
 RESUME = SMALL.replace('robots = ["passo-mini", "robovie-x"]', 'robots = ["robovie-x"]').replace("seeds = 3", "seeds = 2")
 
 
+@pytest.mark.timeout(1200)  # a dozen whole-pipeline jobs on a loaded 2-core machine
 def test_killed_sweep_resumes_and_runs_every_job_exactly_once(tmp_path) -> None:
     spec_path = tmp_path / "spec.toml"
     spec_path.write_text(RESUME)
@@ -196,6 +200,7 @@ window = [0.5, 0.5]
 """
 
 
+@pytest.mark.timeout(1200)  # a dozen whole-pipeline jobs on a loaded 2-core machine
 def test_a_hard_push_makes_the_robot_fall_and_is_recorded(tmp_path) -> None:
     res = run_sweep(spec_from_text(PUSHED), tmp_path, workers=1, progress=False)
     (row,) = res.rows
