@@ -2,34 +2,74 @@
 
 Subcommands live in :mod:`passo.commands`, one module per command (or family), each with a
 ``register(subparsers)`` function that adds its parser and sets ``func`` to a callable taking
-the parsed ``argparse.Namespace`` and returning an exit status. This module only finds them,
-runs the chosen one and turns a :class:`~passo.errors.PassoError` into one line on stderr and
-exit status 2 (no traceback).
+the parsed ``argparse.Namespace`` and returning an exit status. This module finds them, runs
+the chosen one inside one :func:`passo._io.output_set` (its files are published together, or
+none is) and guards it: whatever reaches here becomes one line on stderr naming the command.
+
+Exit codes (README, ``passo --help``):
+
+- 0: done, every check passed;
+- 1: ran, but no acceptable result (no plan, a check failed; the files say why);
+- 2: bad input — a :class:`~passo.errors.PassoError`, a bad option, a file that cannot be
+  read or written (the path and the system's reason), not enough memory (the size); nothing
+  is written;
+- 3: internal error — a bug: the line says where the full traceback was written
+  (``--debug`` or ``PASSO_DEBUG=1`` prints it too); nothing is written;
+- 130: interrupted (Ctrl-C); nothing is written.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
+import errno
 import importlib
+import os
 import pkgutil
+import re
 import sys
+import tempfile
+import traceback
 from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
 
 from passo import __version__
 from passo.errors import PassoError
+
+EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+EXIT_CODES = """exit status: 0 done and every check passed; 1 ran but no acceptable result (no plan,
+a check failed; the files written say why); 2 bad input (one line on stderr, nothing written);
+3 internal error (one line saying where the traceback was written; --debug or PASSO_DEBUG=1
+prints it); 130 interrupted. Outputs are published together or not at all."""
+
+#: A value that looks like a negative number or a list of them: ``-0.3,0,0``, ``-1e-3``.
+_NEGATIVE = re.compile(r"^-(\d|\.\d)[\d.,eE+\-\s]*$")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error on one line (and exit 2) instead of usage + error."""
+
+    def error(self, message: str) -> NoReturn:
+        msg = " ".join(message.split())
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {msg}; see {self.prog} --help\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The whole argument parser, with every subcommand found in :mod:`passo.commands`."""
     import passo.commands as commands
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="passo",
         description="Humanoid motion planning: world octree, footsteps, walking, limb planning, "
         "physics, viewer.",
+        epilog=EXIT_CODES,
     )
     parser.add_argument("--version", action="version", version=f"passo {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.add_argument("--debug", action="store_true",
+                        help="print the full traceback of an internal error (also PASSO_DEBUG=1)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         if info.name.startswith("_"):
@@ -38,24 +78,160 @@ def build_parser() -> argparse.ArgumentParser:
         register = getattr(module, "register", None)
         if register is not None:
             register(sub)
+    for p in sub.choices.values():
+        if p.epilog is None:
+            p.epilog = EXIT_CODES
+        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="print the full traceback of an internal error (also PASSO_DEBUG=1)")
     return parser
+
+
+def _value_options(parser: argparse.ArgumentParser) -> set[str]:
+    """Every option string (of the parser and its subcommands) that takes exactly one value."""
+    out: set[str] = set()
+    stack = [parser]
+    while stack:
+        p = stack.pop()
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                stack.extend(a.choices.values())
+            elif a.option_strings and a.nargs is None:
+                out.update(a.option_strings)
+    return out
+
+
+def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -> list[str]:
+    """``--start -0.3,0,0`` → ``--start=-0.3,0,0``: an option's value that starts with a minus
+    (argparse would take it for an option)."""
+    takes = _value_options(parser)
+    out: list[str] = []
+    for tok in argv:
+        if out and _NEGATIVE.match(tok) and out[-1] in takes:
+            out[-1] = f"{out[-1]}={tok}"
+        else:
+            out.append(tok)
+    return out
+
+
+def _debug_wanted(argv: Sequence[str]) -> bool:
+    return "--debug" in argv or os.environ.get("PASSO_DEBUG", "") not in ("", "0")
+
+
+def _traceback_file(command: str, text: str) -> str:
+    """Write ``text`` to a new file in the user's cache folder (else the temporary folder)."""
+    from passo._cache import cache_dir
+
+    folder = cache_dir("crash") or Path(tempfile.gettempdir())
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    try:
+        fd, name = tempfile.mkstemp(prefix=f"passo-{command}-{stamp}-", suffix=".txt", dir=folder)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        return name
+    except OSError:
+        return "nowhere (the cache and temporary folders are not writable)"
+
+
+def describe_os_error(e: OSError) -> str:
+    """``/path: Permission denied (EACCES)`` — the path(s), the system's meaning, the code."""
+    code = errno.errorcode.get(e.errno or -1, "")
+    meaning = e.strerror or os.strerror(e.errno) if e.errno else str(e)
+    paths = [p for p in (e.filename, e.filename2) if p is not None]
+    where = " → ".join(os.fsdecode(p) if isinstance(p, (bytes, os.PathLike)) else str(p) for p in paths)
+    text = f"{where}: {meaning}" if where else str(meaning)
+    return text + (f" ({code})" if code else "")
+
+
+_OS_HINTS = {
+    errno.ENOSPC: "free some disk space or write elsewhere",
+    errno.EDQUOT: "free some disk space or write elsewhere",
+    errno.EACCES: "check the permissions or choose another path",
+    errno.EPERM: "check the permissions or choose another path",
+    errno.EROFS: "the file system is read-only; write elsewhere",
+    errno.ENOENT: "check the path",
+    errno.EISDIR: "name a file, not a folder",
+    errno.ENOTDIR: "a part of the path is a file, not a folder",
+    errno.ENAMETOOLONG: "use a shorter path",
+    errno.EMFILE: "too many open files; raise the limit (ulimit -n)",
+}
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
+    """Run the chosen command inside one output set; every exception becomes one stderr line."""
+    from passo._io import output_set
+
+    cmd = f"passo {args.command}"
+    try:
+        with output_set():
+            status = args.func(args)
+        return int(status or 0)
+    except PassoError as e:
+        print(f"{cmd}: error: {_one_line(str(e))}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print(f"{cmd}: interrupted; nothing was written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except MemoryError as e:
+        size = _one_line(str(e)) or "more than is available"
+        print(f"{cmd}: error: out of memory ({size}); use smaller sizes or resolutions, or a "
+              "machine with more memory", file=sys.stderr)
+        return EXIT_INPUT
+    except OSError as e:
+        hint = _OS_HINTS.get(e.errno or -1, "check the path and the disk")
+        print(f"{cmd}: error: {_one_line(describe_os_error(e))}; {hint}", file=sys.stderr)
+        return EXIT_INPUT
+    except UnicodeDecodeError as e:
+        print(f"{cmd}: error: a file is not UTF-8 text ({_one_line(str(e))}); give a text file "
+              "in UTF-8", file=sys.stderr)
+        return EXIT_INPUT
+    except RecursionError:
+        print(f"{cmd}: error: the input nests too deeply to be read; simplify it", file=sys.stderr)
+        return EXIT_INPUT
+    except Exception as e:  # noqa: BLE001 - the one place every other exception ends
+        text = traceback.format_exc()
+        where = _traceback_file(args.command, text)
+        if _debug_wanted(argv):
+            sys.stderr.write(text)
+        print(f"{cmd}: internal error: {type(e).__name__}: {_one_line(str(e))[:300]}; please "
+              f"report it with the traceback written to {where}", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``passo`` console script; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    raw = list(sys.argv[1:] if argv is None else argv)
+    tokens = join_negative_values(parser, raw)
     try:
-        status = args.func(args)
-    except PassoError as e:
-        msg = " ".join(str(e).split())
-        print(f"passo {args.command}: error: {msg}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"passo {args.command}: interrupted", file=sys.stderr)
-        return 130
-    return int(status or 0)
+        args = parser.parse_args(tokens)
+    except SystemExit as e:  # --help, --version (0) or a usage error (2, one line printed)
+        return int(e.code) if isinstance(e.code, int) else EXIT_INPUT
+    _quiet_foreign_output()
+    return run_guarded(args, tokens)
+
+
+def _quiet_foreign_output() -> None:
+    """numpy's floating-point warnings and Python warnings of dependencies stay off stderr
+    (the contract: one line on an error); ``PASSO_DEBUG=1`` keeps them."""
+    if os.environ.get("PASSO_DEBUG", "") not in ("", "0"):
+        return
+    import warnings
+
+    import numpy as np
+
+    np.seterr(all="ignore")
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
+    warnings.filterwarnings("ignore", category=DeprecationWarning)
+    warnings.filterwarnings("ignore", category=UserWarning, module=r"(trimesh|pycollada|collada|xacro)")
+
+
+def _run_module() -> Any:  # pragma: no cover
+    sys.exit(main())
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    _run_module()

@@ -543,7 +543,7 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
         raise UnknownName("built-in world", world, BUILTIN_WORLDS)
     start, goal = builtin_world_route(world)
     return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
-                    {"until_first_solution": True, "time_limit": 20.0, "clearance": "auto"},
+                    {"until_first_solution": True, "clearance": "auto"},
                     WalkingParams(generator=generator),
                     {"stabilizer": "dcm"} if simulate else None, OutputOptions(out_dir), 0,
                     f"demo-{world}-{robot}")

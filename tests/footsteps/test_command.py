@@ -80,6 +80,5 @@ def test_stance_heuristics_from_the_cli(kind, tmp_path, capsys, monkeypatch):
 
 def test_unknown_heuristic_is_refused(tmp_path, capsys):
     out = tmp_path / "plan.json"
-    with pytest.raises(SystemExit) as e:
-        run(capsys, *BASE, "--start", "0.4,0.4,0", "--goal", "1,0.4,0", "--heuristic", "nope", "-o", str(out))
-    assert e.value.code == 2 and "nope" in capsys.readouterr().err and not out.exists()
+    code, _, err = run(capsys, *BASE, "--start", "0.4,0.4,0", "--goal", "1,0.4,0", "--heuristic", "nope", "-o", str(out))
+    assert code == 2 and "nope" in err and err.count("\n") == 1 and not out.exists()

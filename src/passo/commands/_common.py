@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 from passo.errors import InvalidArgument
+from passo.validate import NON_NEGATIVE_INT, POSITIVE, POSITIVE_INT, Range, cli_type
+
+__all__ = ["NON_NEGATIVE_INT", "POSITIVE", "POSITIVE_INT", "Range", "cli_type"]
 
 
 def add_seed(p: argparse.ArgumentParser) -> None:
     """``--seed N``: the seed of the run's ``numpy.random.Generator``."""
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0); same seed, same result")
+    p.add_argument("--seed", type=cli_type(NON_NEGATIVE_INT, "--seed"), default=0,
+                   help="random seed, an integer ≥ 0 (default 0); same seed, same result")
 
 
 def add_package_path(p: argparse.ArgumentParser) -> None:
@@ -50,3 +55,16 @@ def parse_pose2d(text: str, what: str = "pose") -> tuple[float, float, float]:
     """Parse ``x,y,yaw`` [m, m, rad]."""
     x, y, yaw = parse_floats(text, 3, f"{what} (x,y,yaw)")
     return x, y, yaw
+
+
+def output_file(path: str | None, option: str, suffixes: tuple[str, ...] = ()) -> Path | None:
+    """``path`` checked before any work: the suffix is one of ``suffixes`` (if given), the
+    folder exists and is writable, the target is not a folder (:func:`passo._io.check_output_file`)."""
+    if path is None:
+        return None
+    from passo._io import check_output_file
+
+    if suffixes and not str(path).lower().endswith(suffixes):
+        raise InvalidArgument(f"{option} must name a {' or '.join(suffixes)} file, got {str(path)!r}")
+    return check_output_file(path, option)
+

@@ -9,12 +9,19 @@ says so), 2 on bad input.
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import replace
-from pathlib import Path
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
-from passo.errors import InvalidArgument, OutputError
+from passo.commands._common import (
+    POSITIVE,
+    Range,
+    add_package_path,
+    add_robot,
+    add_seed,
+    add_world,
+    cli_type,
+    output_file,
+    parse_pose2d,
+)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -30,11 +37,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--start", required=True, metavar="x,y,yaw", help="start robot pose [m, m, rad]")
     p.add_argument("--goal", required=True, metavar="x,y,yaw", help="goal robot pose [m, m, rad]")
     p.add_argument("-o", "--output", required=True, metavar="PLAN.json", help="footsteps.json to write")
-    p.add_argument("--resolution", type=float, default=0.02, metavar="M",
+    p.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=0.02, metavar="M",
                    help="floor map cell size [m] when W is a mesh (default 0.02)")
-    p.add_argument("--time-limit", type=float, default=7.0, metavar="S",
-                   help="search budget [s] (default 7, the anchor's)")
-    p.add_argument("--initial-epsilon", type=float, default=8.0, metavar="E",
+    p.add_argument("--time-limit", type=cli_type(POSITIVE, "--time-limit"), default=None, metavar="S",
+                   help="wall-clock limit of the search [s] (default none: the search stops on "
+                   "--max-expansions, so the plan is the same on any machine; the anchor used 7 s)")
+    p.add_argument("--max-expansions", type=cli_type(Range(lo=1, integer=True), "--max-expansions"),
+                   default=None, metavar="N",
+                   help="work budget of the anytime search: states expanded over all its ε "
+                   "iterations (default 7 000 000); the same budget gives the same plan"),
+    p.add_argument("--initial-epsilon", type=cli_type(Range(lo=1.0), "--initial-epsilon"), default=8.0, metavar="E",
                    help="ARA* initial inflation ε (default 8; 1 = optimal A*)")
     p.add_argument("--first-solution", action="store_true",
                    help="stop at the first solution (weighted A* with ε = --initial-epsilon)")
@@ -45,19 +57,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="default path_cost (see docs/footsteps.md)")
     p.add_argument("--collision-check", default="recursive",
                    choices=("recursive", "circumcircle", "incircle"), help="default recursive")
-    p.add_argument("--cell-size", type=float, default=0.01, metavar="M", help="lattice cell [m] (0.01)")
-    p.add_argument("--angle-bins", type=int, default=64, metavar="N", help="heading bins (64)")
+    p.add_argument("--cell-size", type=cli_type(Range(lo=1e-4), "--cell-size"), default=0.01, metavar="M",
+                   help="lattice cell [m] (0.01)")
+    p.add_argument("--angle-bins", type=cli_type(Range(lo=4, hi=4096, integer=True, even=True), "--angle-bins"),
+                   default=64, metavar="N", help="heading bins, even, 4 … 4096 (64)")
     p.add_argument("--footstep-set", metavar="FILE", help="footstep set (.json/.yaml, anchor layout)")
     p.add_argument("--3d", dest="three_d", action="store_true",
                    help="plan on the height map: flat soles, step up/down within the robot's limits; "
                    "the floor map then has standing surfaces (stair treads, platforms free at their "
                    "tops, obstacles within the robot's height above them occupied)")
-    p.add_argument("--flat-tolerance", type=float, default=0.01, metavar="M",
+    p.add_argument("--flat-tolerance", type=cli_type(POSITIVE, "--flat-tolerance"), default=0.01, metavar="M",
                    help="3D: largest height spread under a sole [m] (0.01)")
-    p.add_argument("--max-step-height", type=float, metavar="M",
+    p.add_argument("--max-step-height", type=cli_type(Range(lo=0.0), "--max-step-height"), metavar="M",
                    help="3D: step up/down limit [m] instead of the robot's own (e.g. a URDF's "
                    "conservative estimate)")
-    p.add_argument("--margin", type=float, default=0.0, metavar="M",
+    p.add_argument("--margin", type=cli_type(Range(lo=0.0), "--margin"), default=0.0, metavar="M",
                    help="ground added around the world's bounds [m] (a model without a floor, "
                    "e.g. a staircase: room to start in front of it); default 0")
     p.add_argument("--png", metavar="OUT.png", help="where to draw the plan (default: beside -o)")
@@ -74,26 +88,19 @@ def run(args: argparse.Namespace) -> int:
 
     start = parse_pose2d(args.start, "--start")
     goal = parse_pose2d(args.goal, "--goal")
-    out = Path(args.output)
-    png = None if args.no_png else Path(args.png) if args.png else out.with_suffix(".png")
-    if png is not None and png.suffix.lower() != ".png":
-        raise InvalidArgument(f"--png must name a .png file, got {str(png)!r}")
-    for path in (out, png):
-        if path is not None and not (path.parent if str(path.parent) else Path(".")).is_dir():
-            raise OutputError(f"output directory does not exist: {path.parent}; create it first")
+    out = output_file(args.output, "-o")
+    assert out is not None
+    png = None if args.no_png else output_file(args.png, "--png", (".png",)) if args.png else out.with_suffix(".png")
+    if png is not None:
+        output_file(str(png), "--png", (".png",))
+    budget = {} if args.max_expansions is None else {"max_expansions": args.max_expansions}
     params = FootstepPlannerParams(
         cell_size=args.cell_size, num_angle_bins=args.angle_bins, collision_check=args.collision_check,
         heuristic=args.heuristic, initial_epsilon=args.initial_epsilon, time_limit=args.time_limit,
         until_first_solution=args.first_solution, forward_search=args.forward, three_d=args.three_d,
-        flat_tolerance=args.flat_tolerance,
+        flat_tolerance=args.flat_tolerance, **budget,
     )
-    if not (args.resolution > 0):
-        raise InvalidArgument(f"--resolution must be a positive cell size in metres, got {args.resolution}")
-    if not (math.isfinite(args.margin) and args.margin >= 0):
-        raise InvalidArgument(f"--margin must be a distance ≥ 0 in metres, got {args.margin}")
     step_h = args.max_step_height
-    if step_h is not None and not (math.isfinite(step_h) and step_h >= 0):
-        raise InvalidArgument(f"--max-step-height must be a height ≥ 0 in metres, got {step_h}")
     robot = load_robot(args.robot, package_paths=args.package_path)
     spec = FootSpec.from_humanoid(robot.humanoid, name=robot.name)
     if step_h is not None:

@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from passo.errors import InvalidArgument, OutputError
+from passo.commands._common import POSITIVE, Range, cli_type
+from passo.errors import OutputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -22,7 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("-o", "--output", required=True, metavar="OUT.bt", help="OctoMap file to write")
     _add_mesh_options(p)
     p.add_argument("--png", metavar="DIR", help="also write floor_map.png and octree_slices.png into DIR")
-    p.add_argument("--floor-resolution", type=float, default=0.02, metavar="M",
+    p.add_argument("--floor-resolution", type=cli_type(POSITIVE, "--floor-resolution"), default=0.02, metavar="M",
                    help="floor map cell size for --png [m] (default 0.02)")
     p.set_defaults(func=run_map)
 
@@ -32,18 +33,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "resolution, node and leaf counts, occupied and free volume, and the floor height.",
     )
     q.add_argument("map", metavar="MAP", help=".bt file, mesh file or built-in world name")
-    q.add_argument("--resolution", type=float, default=0.05, metavar="M",
+    q.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=0.05, metavar="M",
                    help="voxel size when MAP is a mesh [m] (default 0.05)")
     q.add_argument("--json", action="store_true", help="print the summary as JSON")
     q.set_defaults(func=run_info)
 
 
 def _add_mesh_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--resolution", type=float, default=0.05, metavar="M", help="voxel size [m] (default 0.05)")
-    p.add_argument("--scale", type=float, metavar="S",
+    p.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=0.05, metavar="M",
+                   help="voxel size [m] (default 0.05)")
+    p.add_argument("--scale", type=cli_type(POSITIVE, "--scale"), metavar="S",
                    help="metres per mesh unit (default: 1, or the COLLADA <unit meter>)")
-    p.add_argument("--up", choices=("z", "y"), default="z", help="the mesh's up axis (default z)")
-    p.add_argument("--bbox", type=float, nargs=6, metavar=("XMIN", "YMIN", "ZMIN", "XMAX", "YMAX", "ZMAX"),
+    p.add_argument("--up", choices=("z", "y"), default=None, help="the mesh's up axis (default z)")
+    p.add_argument("--bbox", type=cli_type(Range(), "--bbox"), nargs=6, metavar=("XMIN", "YMIN", "ZMIN", "XMAX", "YMAX", "ZMAX"),
                    help="crop the mesh to this box [m]")
     p.add_argument("--fill", action="store_true", help="fill the interiors of closed objects")
     p.add_argument("--mark-free", action="store_true",
@@ -67,20 +69,34 @@ def run_map(args: argparse.Namespace) -> int:
     from passo.world import load_world
     from passo.world.report import write_world_pictures
 
-    out = Path(args.output)
-    if out.suffix.lower() != ".bt":
-        raise InvalidArgument(f"-o must name an OctoMap file ending in .bt, got {out.name}")
-    world = load_world(args.mesh, resolution=args.resolution, scale=args.scale, up=args.up,
+    from passo._io import check_output_dir, check_output_file
+    from passo.commands._common import output_file
+
+    out = output_file(args.output, "-o", (".bt",))
+    assert out is not None
+    png_dir = check_output_dir(args.png, "--png") if args.png else None
+    if png_dir is not None and png_dir.resolve() == out.resolve():
+        raise OutputError("--png names the same path as -o; give a folder for the pictures")
+    if png_dir is not None:
+        for name in ("floor_map.png", "octree_slices.png"):
+            if (png_dir / name).is_dir():
+                check_output_file(png_dir / name, "--png")
+    world = load_world(args.mesh, resolution=args.resolution, scale=args.scale,
+                       up=args.up,
                        bbox=args.bbox, fill=args.fill or None, mark_free=args.mark_free)
-    fm = world.floor_map(args.floor_resolution) if args.png else None
-    world.save(out)
-    if fm is not None:
-        png_dir = Path(args.png)
-        if png_dir.exists() and not png_dir.is_dir():
-            raise OutputError(f"--png {png_dir} exists and is not a directory")
-        png_dir.mkdir(parents=True, exist_ok=True)
-        for p in write_world_pictures(world, fm, png_dir):  # each file written atomically
-            print(f"wrote {p}")
+    fm = world.floor_map(args.floor_resolution) if png_dir is not None else None
+    world.save(out)  # published with the pictures, at the end of the command (passo._io.output_set)
+    written = []
+    if fm is not None and png_dir is not None:
+        if png_dir.is_dir():
+            written = write_world_pictures(world, fm, png_dir)
+        else:  # a new folder: made and published with the .bt, or not at all
+            from passo._io import atomic_dir
+
+            with atomic_dir(png_dir) as tmp:
+                written = [png_dir / p.name for p in write_world_pictures(world, fm, tmp)]
+    for p in written:
+        print(f"wrote {p}")
     st = world.octree.stats()
     print(f"wrote {out}: {st['occupied_leaves']} occupied and {st['free_leaves']} free leaves at "
           f"{world.resolution:g} m, occupied volume {st['occupied_volume_m3']:.3f} m³")

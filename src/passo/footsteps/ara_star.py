@@ -31,6 +31,12 @@ from typing import Any, Protocol
 import numpy as np
 
 from passo.errors import InvalidArgument
+from passo.validate import FINITE, POSITIVE, Range, check_fields
+
+#: The default work budget of the anytime search: states expanded over all its ε iterations.
+#: About 7 s of CPU on the built-in room with passo-mini (~1 M expansions/s: the anchor's 7 s
+#: wall-clock limit), but the same on every machine and under any load.
+DEFAULT_MAX_EXPANSIONS = 7_000_000
 
 
 class SearchGraph(Protocol):
@@ -96,6 +102,9 @@ class SearchResult:
     solutions: list[Solution] = field(default_factory=list)
     # a SearchTree, or a CompiledTree from passo.footsteps.compiled_search (the compiled search)
     tree: SearchTree | Any = None
+    #: why the search ended: "final_epsilon", "first_solution", "exhausted" (every reachable
+    #: state expanded), "max_expansions" (the work budget) or "time_limit" (the clock)
+    stopped_by: str = ""
 
 
 @dataclass(frozen=True)
@@ -106,29 +115,40 @@ class ARAStarOptions:
         initial_epsilon: ε of the first search (anchor: 8; ≥ 1).
         epsilon_decrease: ε decrement between searches (SBPL: 0.2).
         final_epsilon: Smallest ε (1 = optimal).
-        time_limit: Wall-clock budget [s] (anchor: 7 s).
+        time_limit: Wall-clock limit [s] (anchor: 7 s), or ``None``: none. A search stopped by
+            the clock depends on the machine's load; one stopped by ``max_expansions`` does not.
         until_first_solution: Stop after the first solution (weighted A*).
+        max_expansions: Work budget: states expanded over all the ε iterations (default
+            :data:`DEFAULT_MAX_EXPANSIONS`; ``None``: no limit). The search stops at the first check (every few thousand expansions) at or
+            past it, so the same budget gives the same result on any machine.
     """
 
     initial_epsilon: float = 8.0
     epsilon_decrease: float = 0.2
     final_epsilon: float = 1.0
-    time_limit: float = 7.0
+    time_limit: float | None = None
     until_first_solution: bool = False
+    max_expansions: int | None = DEFAULT_MAX_EXPANSIONS
 
     def __post_init__(self) -> None:
-        for name in ("initial_epsilon", "final_epsilon", "time_limit", "epsilon_decrease"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise InvalidArgument(f"{name} must be a finite number, got {v!r}")
+        check_fields(self, {"initial_epsilon": FINITE, "final_epsilon": FINITE,
+                            "epsilon_decrease": POSITIVE,
+                            "time_limit": Range(lo=0.0, lo_open=True, none_ok=True, unit="s"),
+                            "max_expansions": Range(lo=1, integer=True, none_ok=True)})
         if self.final_epsilon < 1.0 or self.initial_epsilon < self.final_epsilon:
             raise InvalidArgument(
                 f"need 1 ≤ final_epsilon ≤ initial_epsilon, got final {self.final_epsilon}, "
                 f"initial {self.initial_epsilon}")
-        if self.epsilon_decrease <= 0:
-            raise InvalidArgument(f"epsilon_decrease must be positive, got {self.epsilon_decrease}")
-        if self.time_limit <= 0:
-            raise InvalidArgument(f"time limit must be positive seconds, got {self.time_limit}")
+
+    @property
+    def deadline_s(self) -> float:
+        """The wall-clock limit [s] (``inf`` without one)."""
+        return math.inf if self.time_limit is None else float(self.time_limit)
+
+    @property
+    def budget(self) -> float:
+        """The expansion budget (``inf`` without one)."""
+        return math.inf if self.max_expansions is None else float(self.max_expansions)
 
 
 def ara_star(graph: SearchGraph, options: ARAStarOptions,
@@ -181,7 +201,8 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         (time ran out first) or ``"infeasible"`` (the reachable space was exhausted).
     """
     t0 = time.perf_counter()
-    deadline = t0 + options.time_limit
+    deadline = t0 + options.deadline_s
+    budget = options.budget
     root, target = graph.root, graph.target
     INF = math.inf
     eps = float(options.initial_epsilon)
@@ -209,6 +230,7 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
     solutions: list[Solution] = []
     expansions = 0
     status = "timeout"
+    stopped_by = ""
     expand = graph.expand
     heappush, heappop = heapq.heappush, heapq.heappop
     perf = time.perf_counter
@@ -233,8 +255,9 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
             closed.add(s)
             del in_open[s]
             expansions += 1
-            if not expansions & 63 and perf() > deadline:
+            if not expansions & 63 and (expansions >= budget or perf() > deadline):
                 timed_out = True
+                stopped_by = "max_expansions" if expansions >= budget else "time_limit"
                 in_open[s] = gs  # not expanded after all: it stays in OPEN for a resumption
                 closed.discard(s)
                 heappush(open_heap, (f, h[s], gs, s))
@@ -263,9 +286,13 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         if timed_out:
             break
         if exhausted and not found:
-            status = "infeasible"
+            status, stopped_by = "infeasible", "exhausted"
             break
-        if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
+        if options.until_first_solution or eps <= options.final_epsilon:
+            stopped_by = "first_solution" if options.until_first_solution else "final_epsilon"
+            break
+        if perf() > deadline:
+            stopped_by = "time_limit"
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
         for s in incons:
@@ -277,6 +304,7 @@ def _ara_star(graph: SearchGraph, options: ARAStarOptions,
         path = _path(bp, root, target)
         last = solutions[-1] if solutions else Solution(eps, g[target], perf() - t0, expansions)
         tree = SearchTree(g, h, bp, in_open, incons)
-        return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions, tree)
+        return SearchResult("exact", path, g[target], last.epsilon, expansions, perf() - t0, solutions,
+                            tree, stopped_by)
     return SearchResult(status, [], INF, eps, expansions, perf() - t0, solutions,
-                        SearchTree(g, h, bp, in_open, incons))
+                        SearchTree(g, h, bp, in_open, incons), stopped_by)

@@ -187,7 +187,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         ``"timeout"`` or ``"infeasible"``.
     """
     t0 = time.perf_counter()
-    deadline = t0 + options.time_limit
+    deadline = t0 + options.deadline_s
+    budget = options.budget  # checked between chunks: the same stop on any machine
     Gr, vmap = pack_graph(graph)
     heur = graph.heuristic
     # The slack field (passo.footsteps.slack_field), if its Dijkstra was left to the search:
@@ -239,6 +240,7 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     ctr[K.C_EXP] = 0
     solutions: list[Solution] = []
     status = "timeout"
+    stopped_by = ""
     perf = time.perf_counter
 
     def g_target() -> float:
@@ -263,8 +265,11 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
                 exhausted = True
                 break
             if code == K.BUDGET:
+                if ctr[K.C_EXP] >= budget:
+                    timed_out, stopped_by = True, "max_expansions"
+                    break
                 if perf() > deadline:
-                    timed_out = True
+                    timed_out, stopped_by = True, "time_limit"
                     break
             elif code == K.GROW_TABLE:  # dense once the search is large (if it fits), else doubled
                 dense = 2 * len(tab[0]) >= DENSE_FROM_SLOTS and uses_dense_table(N) and stamp <= _STAMP_MAX
@@ -292,17 +297,23 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
         if timed_out:
             break
         if exhausted and not found:
-            status = "infeasible"
+            status, stopped_by = "infeasible", "exhausted"
             break
-        if options.until_first_solution or eps <= options.final_epsilon or perf() > deadline:
+        if options.until_first_solution or eps <= options.final_epsilon:
+            stopped_by = "first_solution" if options.until_first_solution else "final_epsilon"
+            break
+        if perf() > deadline:
+            stopped_by = "time_limit"
             break
         eps = max(options.final_epsilon, eps - options.epsilon_decrease)
         heap = BQ.with_room(heap, int(ctr[K.C_HEAP] + ctr[K.C_INCONS]) + 1)  # for rekey's entries
         switch = worker is not None and eps <= max(SLACK_EPS, options.final_epsilon)
         if switch:
             assert worker is not None
-            worker.join(timeout=max(0.0, deadline - perf()))
+            # without a wall-clock limit, waited for: the result never depends on the thread
+            worker.join(timeout=None if math.isinf(deadline) else max(0.0, deadline - perf()))
             if worker.is_alive():  # the time limit comes first: the search ends as it is
+                stopped_by = "time_limit"
                 break
             worker = None
             H = heur.kernel_pack()
@@ -315,8 +326,8 @@ def compiled_ara_star(graph: Any, options: ARAStarOptions,
     gt = g_target()
     if gt < math.inf:
         last = solutions[-1] if solutions else Solution(eps, gt, perf() - t0, exp)
-        return SearchResult("exact", path(), gt, last.epsilon, exp, perf() - t0, solutions, tree)
-    return SearchResult(status, [], math.inf, eps, exp, perf() - t0, solutions, tree)
+        return SearchResult("exact", path(), gt, last.epsilon, exp, perf() - t0, solutions, tree, stopped_by)
+    return SearchResult(status, [], math.inf, eps, exp, perf() - t0, solutions, tree, stopped_by)
 
 
 _WARM: list[bool] = []

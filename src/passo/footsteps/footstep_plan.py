@@ -2,7 +2,8 @@
 
 ``{"status", "footsteps": [{"side", "x", "y", "z", "yaw"}], "feet": {"left": {"frame",
 "sole"}, "right": …}, "cost", "epsilon", "expansions", "planning_time_s", "solutions":
-[{"epsilon", "cost", "time_s"}]}`` — the footsteps start with the two start feet and end with
+[{"epsilon", "cost", "time_s", "expansions"}], "stopped_by", "budget": {"max_expansions",
+"time_limit_s"}}`` — the footsteps start with the two start feet and end with
 the two goal feet; poses are sole-centre poses on the floor, ``sole`` the sole polygon around
 that centre. ``cost`` is ``null`` when there is no plan.
 """
@@ -81,6 +82,12 @@ class FootstepPlan:
         planning_time_s: Search time [s].
         solutions: Every improved solution, in order.
         message: Why there is no plan, when there is none.
+        stopped_by: Why the search ended (``"final_epsilon"``, ``"first_solution"``,
+            ``"exhausted"``, ``"max_expansions"``: its work budget, ``"time_limit"``: the clock);
+            ``""`` when not known (a file from an older passo).
+        max_expansions: The search's work budget (``None``: none).
+        time_limit_s: The search's wall-clock limit [s] (``None``: none; only then can the
+            machine's load change the plan).
     """
 
     status: str
@@ -92,6 +99,9 @@ class FootstepPlan:
     planning_time_s: float
     solutions: list[SolutionRecord] = field(default_factory=list)
     message: str = ""
+    stopped_by: str = ""
+    max_expansions: int | None = None
+    time_limit_s: float | None = None
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
@@ -118,7 +128,10 @@ class FootstepPlan:
             "epsilon": self.epsilon,
             "expansions": self.expansions,
             "planning_time_s": self.planning_time_s,
-            "solutions": [{"epsilon": s.epsilon, "cost": s.cost, "time_s": s.time_s} for s in self.solutions],
+            "solutions": [{"epsilon": s.epsilon, "cost": s.cost, "time_s": s.time_s,
+                           "expansions": s.expansions} for s in self.solutions],
+            "stopped_by": self.stopped_by,
+            "budget": {"max_expansions": self.max_expansions, "time_limit_s": self.time_limit_s},
         }
 
     def to_json(self, path: str | os.PathLike[str]) -> None:
@@ -139,10 +152,14 @@ class FootstepPlan:
                 cost=math.inf if cost is None else float(cost),
                 epsilon=float(d["epsilon"]), expansions=int(d["expansions"]),
                 planning_time_s=float(d["planning_time_s"]),
-                solutions=[SolutionRecord(float(s["epsilon"]), float(s["cost"]), float(s["time_s"]))
+                solutions=[SolutionRecord(float(s["epsilon"]), float(s["cost"]), float(s["time_s"]),
+                                          int(s.get("expansions", 0)))
                            for s in d.get("solutions", [])],
+                stopped_by=str(d.get("stopped_by", "")),
+                max_expansions=(d.get("budget") or {}).get("max_expansions"),
+                time_limit_s=(d.get("budget") or {}).get("time_limit_s"),
             )
-        except (KeyError, TypeError, ValueError) as e:
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise InvalidArgument(f"not a footsteps.json plan: {e!r}") from e
 
     @classmethod

@@ -33,7 +33,7 @@ from passo.errors import (
     StartInCollision,
     Unreachable,
 )
-from passo.footsteps.ara_star import ARAStarOptions, SearchResult, ara_star
+from passo.footsteps.ara_star import DEFAULT_MAX_EXPANSIONS, ARAStarOptions, SearchResult, ara_star
 from passo.footsteps.compiled_search import CompiledTree, compiled_ara_star, warm_up
 from passo.footsteps.cut_bound import CutBound
 from passo.footsteps.environment import FootstepGraph, Pose, foot_poses
@@ -53,6 +53,16 @@ from passo.footsteps.lattice import Lattice, StepTable, wrap_angle
 from passo.footsteps.slack_field import SlackField
 from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
 from passo.poses import pose2d
+from passo.validate import NON_NEGATIVE, Range, check_fields, check_type
+
+
+#: What each numeric field of :class:`FootstepPlannerParams` must be (:mod:`passo.validate`).
+_RANGES = {
+    "cell_size": Range(lo=1e-4, unit="m"), "heuristic_cell": Range(lo=0.0, lo_open=True, none_ok=True, unit="m"),
+    "flat_tolerance": Range(lo=0.0, lo_open=True, unit="m"), "slack_cell": Range(lo=0.0, lo_open=True, unit="m"),
+    "step_cost": NON_NEGATIVE, "turn_cost": NON_NEGATIVE, "clearance": Range(lo=0.0, unit="m"),
+    "num_angle_bins": Range(lo=4, hi=4096, integer=True, even=True),
+}
 
 
 @dataclass(frozen=True)
@@ -80,7 +90,10 @@ class FootstepPlannerParams:
         step_cost: Cost added per step [m-equivalent].
         turn_cost: Cost per radian of swing-foot turn.
         initial_epsilon, epsilon_decrease, final_epsilon: ARA* inflation schedule.
-        time_limit: Search budget [s].
+        time_limit: Wall-clock limit of the search [s], or ``None`` (default): none — the
+            search stops on ``max_expansions``, so the plan does not depend on the machine.
+        max_expansions: Work budget of the anytime search (states expanded over all its ε
+            iterations; ``None``: unlimited).
         until_first_solution: Stop at the first solution (weighted A*).
         forward_search: Search from the start (default: backward, from the goal).
         three_d: Plan on the height map (flat soles, step up/down limits).
@@ -99,8 +112,9 @@ class FootstepPlannerParams:
     initial_epsilon: float = 8.0
     epsilon_decrease: float = 0.2
     final_epsilon: float = 1.0
-    time_limit: float = 7.0
+    time_limit: float | None = None
     until_first_solution: bool = False
+    max_expansions: int | None = DEFAULT_MAX_EXPANSIONS
     forward_search: bool = False
     three_d: bool = False
     flat_tolerance: float = 0.01
@@ -115,24 +129,17 @@ class FootstepPlannerParams:
                                   f"got {self.collision_check!r}")
         if self.heuristic not in HEURISTICS:
             raise InvalidArgument(f"heuristic must be one of {', '.join(HEURISTICS)}, got {self.heuristic!r}")
-        for name in ("cell_size", "heuristic_cell", "flat_tolerance", "slack_cell"):
-            v = getattr(self, name)
-            if name == "heuristic_cell" and v is None:
-                continue
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InvalidArgument(f"{name} must be a positive number, got {v!r}")
-        for name in ("step_cost", "turn_cost", "clearance"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise InvalidArgument(f"{name} must be a non-negative number, got {v!r}")
-        if not isinstance(self.num_angle_bins, int) or self.num_angle_bins < 4 or self.num_angle_bins % 2:
-            raise InvalidArgument(f"num_angle_bins must be an even integer ≥ 4, got {self.num_angle_bins!r}")
+        check_fields(self, _RANGES)
+        for name in ("until_first_solution", "forward_search", "three_d", "cuts", "slack"):
+            check_type(getattr(self, name), name, bool, "true or false")
+        if not isinstance(self.num_angle_bins, int):
+            raise InvalidArgument(f"num_angle_bins must be an even integer, got {self.num_angle_bins!r}")
         self.search_options()  # validates the ARA* fields
 
     def search_options(self) -> ARAStarOptions:
         """The ARA* options these parameters imply."""
         return ARAStarOptions(self.initial_epsilon, self.epsilon_decrease, self.final_epsilon,
-                              self.time_limit, self.until_first_solution)
+                              self.time_limit, self.until_first_solution, self.max_expansions)
 
 
 class FootstepPlanner:
@@ -311,7 +318,8 @@ class FootstepPlanner:
         self._last_poses = (start_pose, goal_pose)
         t_build = time.perf_counter() - t0
         opts = self.params.search_options()
-        opts = replace(opts, time_limit=max(1e-3, opts.time_limit - t_build))
+        if opts.time_limit is not None:
+            opts = replace(opts, time_limit=max(1e-3, opts.time_limit - t_build))
         callback = None
         if on_solution is not None:
             def callback(sol: Any) -> None:
@@ -373,15 +381,22 @@ class FootstepPlanner:
         feet = {side: {"frame": self.spec.frames[side], "sole": self.spec.sole_polygon.tolist()}
                 for side in SIDES}
         sols = [SolutionRecord(s.epsilon, s.cost, s.time_s, s.expansions) for s in result.solutions]
+        p = self.params
+        budget = {"stopped_by": result.stopped_by, "max_expansions": p.max_expansions,
+                  "time_limit_s": p.time_limit}
         if result.status != "exact":
-            msg = ("no footstep sequence exists: every reachable foothold was expanded"
-                   if result.status == "infeasible" else
-                   f"no plan within the time limit of {self.params.time_limit:g} s; raise it")
+            if result.status == "infeasible":
+                msg = "no footstep sequence exists: every reachable foothold was expanded"
+            elif result.stopped_by == "max_expansions":
+                msg = (f"no plan within the work budget of {p.max_expansions} expansions; raise "
+                       "max_expansions (--max-expansions)")
+            else:
+                msg = f"no plan within the time limit of {p.time_limit:g} s; raise it"
             return FootstepPlan(result.status, [], feet, math.inf, result.epsilon, result.expansions,
-                                result.time_s, sols, msg)
+                                result.time_s, sols, msg, **budget)
         steps = self._footsteps(graph, result.path)
         return FootstepPlan("exact", steps, feet, graph.path_cost(graph.footholds(result.path)),
-                            result.epsilon, result.expansions, result.time_s, sols)
+                            result.epsilon, result.expansions, result.time_s, sols, **budget)
 
     def _footsteps(self, graph: FootstepGraph, path: list[int]) -> list[Footstep]:
         """The footsteps along a search path (start feet first), standing on the floor map."""

@@ -397,8 +397,13 @@ class LimbSetup:
         overlap were settled by coal), so only the flagged states go through the whole exact
         check. States the planning check has already found free (:attr:`known_free`: free
         with the margin, by spheres, certificates or coal — exact answers) are not asked again.
-        Same answer as :meth:`valid_exact_no_margin` for every state."""
+        Same answer as :meth:`valid_exact_no_margin` for every state. When the pair
+        certificates were read from the disk cache, nothing the planning check found is
+        reused: every state goes through the exact check (the final answer never rests on a
+        file)."""
         x = np.atleast_2d(np.asarray(states, dtype=float))
+        if self.pair_grid.from_cache:
+            return self.valid_exact_no_margin(x)
         free = np.fromiter((r.tobytes() in self.known_free for r in x), dtype=bool, count=len(x))
         ask = np.flatnonzero(~free)
         if len(ask):
@@ -421,7 +426,9 @@ class LimbSetup:
         # the fast question: the pairs no group joint moves were free at set-up, and the
         # planning check (the others, with the margin: stricter than both checks below) finds
         # start and goal free; only otherwise the checks that name what is wrong
-        if not (self.static_free and bool(np.all(self.valid_spheres(np.stack([s, g]))))):
+        # (not when the certificates came from the disk cache: the ends' answer rests on coal)
+        if self.pair_grid.from_cache or not (
+                self.static_free and bool(np.all(self.valid_spheres(np.stack([s, g]))))):
             self._check_ends(s, g)
         return MotionProblem(self.space, self.validity(mode), s, g, cost_threshold=np.inf,
                              name=f"{self.robot.name}:{self.group}")

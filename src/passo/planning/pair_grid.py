@@ -218,7 +218,7 @@ class PairDistanceGrid:
             key = certificate_key(model, geom_model, spheres, pairs, {
                 "margin": self.margin, "max_joints": max_joints, "slack": slack,
                 "max_points": max_points})
-            loaded = load_tables(cache_dir, key)
+            loaded = load_tables(cache_dir, key, nq=model.nq, links=names)
             #: the tables came from :mod:`passo.planning.pair_grid_cache` (no coal at set-up)
             self.from_cache = loaded is not None
             if loaded is not None:

@@ -24,6 +24,7 @@ import numpy as np
 
 from passo.errors import FileMissing, URDFError
 from passo.robot.packages import package_search_roots, resolve_uri
+from passo.robot.urdf_values import check_joint_origin, check_link_values
 from passo.robot.xacro_expand import expand_xacro, expanded_file
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -301,7 +302,10 @@ def read_urdf(
     root = _find_root(name, link_els, joints)
     links: dict[str, URDFLink] = {}
     meshes: list[Path] = []
+    for jel in root_el.findall("joint"):
+        check_joint_origin(jel.get("name", "?"), jel)
     for lname, el in link_els.items():
+        check_link_values(lname, el)  # finite origins, positive sizes (passo.robot.urdf_values)
         mass = 0.0
         inertial = el.find("inertial")
         if inertial is not None:

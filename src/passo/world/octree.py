@@ -22,7 +22,7 @@ import numpy as np
 import octomap
 from numpy.typing import ArrayLike, NDArray
 
-from passo._io import atomic_path
+from passo._io import write_bytes
 from passo.errors import FileMissing, InvalidArgument, OctreeError, UnsupportedFormat
 from passo.world.octree_stream import TREE_DEPTH, TreeLevels, tree_from_levels
 from passo.world.voxelize import KEY_LIMIT, check_resolution
@@ -102,9 +102,10 @@ class OccupancyOctree:
         p = Path(path)
         if p.suffix.lower() != ".bt":
             raise InvalidArgument(f"OctoMap files end in .bt, got {p.name}")
-        with atomic_path(p) as tmp:
-            if not self.tree.writeBinary(str(tmp).encode()):
-                raise OctreeError(f"octomap could not write {p}")
+        data = self.to_bytes()  # written by passo, flushed and its size checked (a full disk)
+        if not data.startswith(_BT_MAGIC):
+            raise OctreeError(f"octomap could not serialize the tree for {p}")
+        write_bytes(p, data)
 
     def to_bytes(self) -> bytes:
         """The whole ``.bt`` file as bytes (for coal's ``OcTree`` or a network)."""

@@ -213,8 +213,19 @@ def _world_from_mesh(name: str, mesh: trimesh.Trimesh, resolution: float, *, fil
     return World(name, octree, mesh, bounds, floor_z, has_floor, source)
 
 
+def _reject_mesh_options(name: str, *, scale: float | None, up: str | None, fill: bool | None) -> None:
+    """A built-in world is generated in metres, z up, its boxes solid: ``scale``, ``up`` and
+    ``fill`` only shape a mesh import, so giving them for one is refused, not ignored."""
+    given = [f"{k}={v!r}" for k, v in (("scale", scale), ("up", up if up != "z" else None),
+                                         ("fill", fill)) if v is not None]
+    if given:
+        raise InvalidArgument(f"{', '.join(given)}: not for the built-in world {name!r} (it is "
+                              "generated in metres, z up, with solid boxes); drop "
+                              f"{'them' if len(given) > 1 else 'it'} or give a mesh file")
+
+
 def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scale: float | None = None,
-               up: str = "z", bbox: Any = None, fill: bool | None = None, mark_free: bool = False,
+               up: str | None = None, bbox: Any = None, fill: bool | None = None, mark_free: bool = False,
                max_bytes: int | None = None) -> World:
     """A world from a mesh file, an OctoMap ``.bt`` file or a built-in world name.
 
@@ -222,7 +233,7 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
         source: Path (``.obj .stl .ply .off .dae .bt``) or a name in ``BUILTIN_WORLDS``.
         resolution: Voxel size [m] for meshes (a ``.bt`` keeps its own).
         scale: Metres per mesh unit (default: 1, or the COLLADA ``<unit meter>``).
-        up: ``"z"`` or ``"y"``: the mesh's up axis.
+        up: ``"z"`` or ``"y"``: the mesh's up axis (default ``"z"``).
         bbox: Crop ``(xmin, ymin, zmin, xmax, ymax, zmax)`` [m].
         fill: Fill closed interiors (default: yes for built-in worlds, whose boxes are solid).
         mark_free: Mark the unknown space inside the bounds free.
@@ -236,6 +247,7 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
     box = check_bbox(bbox)
     check_resolution(resolution)
     if text in BUILTIN_WORLDS and not Path(text).exists():
+        _reject_mesh_options(text, scale=scale, up=up, fill=fill)
         mesh = builtin_world_mesh(text)
         if box is not None:
             mesh = crop_mesh(mesh, box)
@@ -255,6 +267,6 @@ def load_world(source: str | os.PathLike[str], *, resolution: float = 0.05, scal
         return World(p.name, octree, None, bounds, floor_z, has_floor, str(p.resolve()))
     if ext not in MESH_FORMATS:
         raise UnsupportedFormat(p, (*MESH_FORMATS, ".bt"), "world")
-    mesh = load_mesh(p, scale=scale, up=up, bbox=box)
+    mesh = load_mesh(p, scale=scale, up=up or "z", bbox=box)
     return _world_from_mesh(p.name, mesh, resolution, fill=bool(fill), mark_free=mark_free,
                             box=box, max_bytes=max_bytes, source=str(p.resolve()))
