@@ -24,7 +24,7 @@ demo: install
 	$(BIN)/passo demo -o $(DEMO_DIR)
 
 test: install-test
-	MPLBACKEND=Agg MUJOCO_GL=osmesa $(BIN)/python -m pytest -q
+	MPLBACKEND=Agg MUJOCO_GL=osmesa PASSO_FUZZ=full $(BIN)/python -m pytest -q
 
 lint: install-test
 	$(BIN)/ruff check src tests benchmarks examples

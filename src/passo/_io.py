@@ -46,6 +46,28 @@ def _parent(path: Path) -> Path:
     return path.parent if str(path.parent) else Path(".")
 
 
+@contextlib.contextmanager
+def native_stderr_silenced() -> Iterator[None]:
+    """File descriptor 2 sent to /dev/null while a C++ library call runs (octomap prints
+    ``Tree size mismatch`` there before passo reports the same fact on its own line)."""
+    try:
+        import sys
+
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError):  # no usable fd 2: nothing to silence
+        yield
+        return
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
+
+
 def check_output_file(path: str | os.PathLike[str], option: str = "output") -> Path:
     """``path`` as a :class:`Path` if a file can be written there: its folder exists and is
     writable, and it is not itself a folder. Raises :class:`OutputError` naming ``option``."""

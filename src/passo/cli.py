@@ -165,6 +165,8 @@ def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
     from passo._io import output_set
 
     cmd = f"passo {args.command}"
+    if args.command in SIMULATING:
+        _route_mujoco_warnings()
     try:
         with output_set():
             status = args.func(args)
@@ -201,6 +203,28 @@ def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
         return EXIT_INTERNAL
 
 
+#: Commands that may run MuJoCo (whose warnings would otherwise go to MUJOCO_LOG.TXT in the cwd).
+SIMULATING = ("walk", "demo", "simulate", "sweep")
+
+
+def _route_mujoco_warnings() -> None:
+    """MuJoCo's warnings as passo's own line on stderr, each once, instead of its
+    ``MUJOCO_LOG.TXT`` written into the current directory."""
+    try:
+        import mujoco
+    except ImportError:  # pragma: no cover - MuJoCo is a dependency
+        return
+    seen: set[str] = set()
+
+    def warn(text: str) -> None:
+        msg = _one_line(text)
+        if msg not in seen:
+            seen.add(msg)
+            print(f"passo: warning: MuJoCo: {msg}", file=sys.stderr)
+
+    mujoco.set_mju_user_warning(warn)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``passo`` console script; returns the exit status."""
     parser = build_parser()
@@ -215,8 +239,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _quiet_foreign_output() -> None:
-    """numpy's floating-point warnings and Python warnings of dependencies stay off stderr
-    (the contract: one line on an error); ``PASSO_DEBUG=1`` keeps them."""
+    """numpy's floating-point warnings and Python warnings stay off stderr (the contract: one
+    line on an error); ``PASSO_DEBUG=1`` keeps them."""
     if os.environ.get("PASSO_DEBUG", "") not in ("", "0"):
         return
     import warnings
@@ -224,9 +248,7 @@ def _quiet_foreign_output() -> None:
     import numpy as np
 
     np.seterr(all="ignore")
-    warnings.filterwarnings("ignore", category=RuntimeWarning)
-    warnings.filterwarnings("ignore", category=DeprecationWarning)
-    warnings.filterwarnings("ignore", category=UserWarning, module=r"(trimesh|pycollada|collada|xacro)")
+    warnings.simplefilter("ignore")  # passo says what matters on its own lines
 
 
 def _run_module() -> Any:  # pragma: no cover

@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from passo.errors import FileMissing, InvalidArgument, PassoError, ScenarioError
+from passo.validate import FINITE, NON_NEGATIVE_INT, Range, check_type, check_value
 from passo.walking.params import WalkingParams
 
 if sys.version_info >= (3, 11):
@@ -145,6 +146,32 @@ def _table(doc: Mapping[str, Any], key: str, origin: str) -> dict[str, Any] | No
     return dict(value)
 
 
+#: What each ``[world]`` value must be (the same checks as ``load_world``'s, made on load).
+WORLD_RANGES = {"resolution": Range(lo=0.0, lo_open=True, unit="m"),
+                "scale": Range(lo=0.0, lo_open=True, none_ok=True),
+                "floor_resolution": Range(lo=0.0, lo_open=True, unit="m")}
+
+
+def _check_world_values(world: Mapping[str, Any], origin: str) -> None:
+    """Type, range and finiteness of the ``[world]`` table's values (ScenarioError)."""
+    where = f"{origin}: [world] "
+    for key, rng in WORLD_RANGES.items():
+        if key in world:
+            check_value(world[key], where + key, rng, ScenarioError)
+    for key in ("fill", "mark_free"):
+        if key in world:
+            check_type(world[key], where + key, bool, "true or false", ScenarioError)
+    if "up" in world and world["up"] not in ("z", "y"):
+        raise ScenarioError(f"{where}up must be \"z\" or \"y\", got {world['up']!r}")
+    if world.get("bbox") is not None:
+        box = world["bbox"]
+        if not isinstance(box, list) or len(box) != 6:
+            raise ScenarioError(f"{where}bbox must be [xmin, ymin, zmin, xmax, ymax, zmax] (six numbers "
+                                f"[m]), got {box!r}")
+        for i, v in enumerate(box):
+            check_value(v, f"{where}bbox[{i}]", FINITE, ScenarioError)
+
+
 def _resolve_source(source: Any, base: Path, what: str, origin: str) -> str:
     if not isinstance(source, str) or not source:
         raise ScenarioError(f"{origin}: [{what}] source must be a file path or a built-in name, got {source!r}")
@@ -188,7 +215,10 @@ def scenario_from_dict(doc: Mapping[str, Any], *, base_dir: str | os.PathLike[st
     for t in (world, robot):
         if "package_path" in t:
             t["package_path"] = _paths(t["package_path"], base, "package_path", origin)
-    if "overrides" in robot and isinstance(robot["overrides"], str):
+    _check_world_values(world, origin)
+    if "overrides" in robot:
+        check_type(robot["overrides"], f"{origin}: [robot] overrides", str,
+                   "the path of an overrides TOML file", ScenarioError)
         robot["overrides"] = str((base / robot["overrides"]).resolve())
 
     footsteps = _table(doc, "footsteps", origin) or {}
@@ -235,10 +265,11 @@ def scenario_from_dict(doc: Mapping[str, Any], *, base_dir: str | os.PathLike[st
     if not Path(output.dir).is_absolute():
         output = OutputOptions(str(base / output.dir), output.report, output.plots)
 
-    seed = doc.get("seed", 0)
-    if not isinstance(seed, int) or isinstance(seed, bool):
-        raise ScenarioError(f"{origin}: seed must be an integer, got {seed!r}")
-    name = doc.get("name", source_path.stem if source_path else "walk")
+    seed = check_value(doc.get("seed", 0), f"{origin}: seed", NON_NEGATIVE_INT, ScenarioError)
+    if not isinstance(doc.get("seed", 0), int):
+        raise ScenarioError(f"{origin}: seed must be an integer ≥ 0, got {doc.get('seed')!r}")
+    name = check_type(doc.get("name", source_path.stem if source_path else "walk"), f"{origin}: name",
+                      str, "a string", ScenarioError)
     return Scenario(start, goal, world, robot, footsteps, walking, sim, output, seed, str(name), base,
                     source_path)
 

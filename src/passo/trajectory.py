@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import io
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -101,21 +102,41 @@ class JointTrajectory:
         write_text(path, buf.getvalue())
 
     @classmethod
-    def from_csv(cls, path: str | os.PathLike[str]) -> JointTrajectory:
-        """Read ``trajectory.csv``; raises :class:`TrajectoryError` on a malformed file."""
+    def from_csv(cls, path: str | os.PathLike[str], *, expected_rows: int | None = None,
+                 expected_duration: float | None = None) -> JointTrajectory:
+        """Read ``trajectory.csv``; raises :class:`TrajectoryError` on a malformed file, or one
+        whose row count or last time is not what its walk directory's ``summary.json`` says
+        (``expected_rows``: its ``ticks``; ``expected_duration``: its ``duration_s`` [s]) — a
+        file cut short is refused, not played."""
         p = os.fspath(path)
         if not os.path.exists(p):
             raise FileMissing(p, "trajectory")
-        with open(p) as f:
-            header = f.readline().strip().split(",")
+        try:
+            with open(p, encoding="utf-8") as f:
+                header = f.readline().strip().split(",")
+                f.read()
+        except UnicodeDecodeError as e:
+            raise TrajectoryError(f"{p}: not a UTF-8 text CSV ({e.reason} at byte {e.start}); "
+                                  "give the trajectory.csv passo wrote") from e
         if tuple(header[:8]) != ("time", *BASE_COLUMNS):
             raise TrajectoryError(
                 f"{p}: header must start with time,{','.join(BASE_COLUMNS)}; got {','.join(header[:8])}"
             )
         try:
-            data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # an empty file: said below
+                data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+            if data.size == 0:
+                raise TrajectoryError(f"{p}: no rows after the header; write it again with passo walk")
         except ValueError as e:
             raise TrajectoryError(f"{p}: not a numeric CSV ({e})") from e
         if data.shape[1] != len(header):
             raise TrajectoryError(f"{p}: rows have {data.shape[1]} columns, header has {len(header)}")
+        if expected_rows is not None and data.shape[0] != int(expected_rows):
+            raise TrajectoryError(f"{p}: {data.shape[0]} rows, but the walk's summary.json says "
+                                  f"{int(expected_rows)} ticks; the file is cut or edited — write it "
+                                  "again with passo walk")
+        if expected_duration is not None and len(data) and abs(data[-1, 0] - float(expected_duration)) > 1e-4:
+            raise TrajectoryError(f"{p}: ends at t = {data[-1, 0]:g} s, but the walk's summary.json "
+                                  f"says {float(expected_duration):g} s; write it again with passo walk")
         return cls(time=data[:, 0], base=data[:, 1:8], joint_names=header[8:], positions=data[:, 8:])

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from passo.commands._common import NON_NEGATIVE_INT, POSITIVE, POSITIVE_INT, cli_type, output_file
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
@@ -19,16 +21,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="built-in problem or JSON problem file (repeatable; default all built-in)")
     p.add_argument("--planners", default="RRTConnect,RRT,PRM,KPIECE1",
                    help="comma-separated OMPL names (default RRTConnect,RRT,PRM,KPIECE1; 'all')")
-    p.add_argument("--runs", type=int, default=10, metavar="N", help="runs per planner (default 10)")
-    p.add_argument("--time-limit", type=float, default=1.0, metavar="S", help="per run [s] (default 1)")
+    p.add_argument("--runs", type=cli_type(POSITIVE_INT, "--runs"), default=10, metavar="N", help="runs per planner (default 10)")
+    p.add_argument("--time-limit", type=cli_type(POSITIVE, "--time-limit"), default=1.0, metavar="S", help="per run [s] (default 1)")
     p.add_argument("--ompl", action="store_true", help="also run OMPL's planners (those it has)")
     p.add_argument("--default", action="store_true",
                    help="also run passo's default limb set-up (sphere checks + exact re-check)")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
+    p.add_argument("--workers", type=cli_type(POSITIVE_INT, "--workers"), default=None, metavar="N",
                    help="worker processes (default: one per core)")
     p.add_argument("--ray", metavar="ADDRESS|auto", default=None,
                    help="run on a Ray cluster (optional extra: pip install 'passo[ray]')")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=cli_type(NON_NEGATIVE_INT, "--seed"), default=0, help="random seed (default 0)")
     p.add_argument("-o", "--output", metavar="OUT.log", help="the benchmark log to write")
     p.set_defaults(func=run)
 
@@ -45,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if not args.output:
         raise InvalidArgument("passo bench needs -o OUT.log (or --list)")
+    output_file(args.output, "-o")
     if args.ray is not None:
         try:
             import ray  # noqa: F401

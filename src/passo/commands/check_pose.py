@@ -9,8 +9,17 @@ from __future__ import annotations
 import argparse
 import json
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world, parse_pose2d
-from passo.errors import InvalidArgument
+from passo.commands._common import (
+    POSITIVE,
+    add_package_path,
+    add_robot,
+    add_seed,
+    add_world,
+    cli_type,
+    output_file,
+    parse_pose2d,
+)
+from passo.errors import OutOfBounds
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -26,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--pose", required=True, metavar="x,y,yaw",
                    help="robot pose on the floor: x [m], y [m], yaw [rad]")
     p.add_argument("--png", metavar="OUT", help="write a PNG with top and side views")
-    p.add_argument("--resolution", type=float, default=None, metavar="M",
+    p.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=None, metavar="M",
                    help="voxel size [m] when W is a mesh (default: load_world's)")
     p.add_argument("--json", action="store_true", help="print the answer as JSON")
     add_package_path(p)
@@ -40,11 +49,14 @@ def run(args: argparse.Namespace) -> int:
     from passo.world import load_world
 
     pose = parse_pose2d(args.pose, "--pose")
-    if args.png is not None and not str(args.png).lower().endswith(".png"):
-        raise InvalidArgument(f"--png must name a .png file, got {args.png!r}")
+    output_file(args.png, "--png", (".png",))
     kw = {} if args.resolution is None else {"resolution": args.resolution}
     robot = load_robot(args.robot, package_paths=args.package_path)  # cheap checks first
     world = load_world(args.world, **kw)
+    (x0, y0, _), (x1, y1, _) = world.bounds
+    if not (x0 <= pose[0] <= x1 and y0 <= pose[1] <= y1):
+        raise OutOfBounds(f"--pose {pose[0]:g},{pose[1]:g} is off the map (x ∈ [{x0:.2f}, {x1:.2f}], "
+                          f"y ∈ [{y0:.2f}, {y1:.2f}]); choose a pose on the map")
     result = check_pose(robot, world, pose)
     if args.png is not None:
         from passo.collision.pose_plot import render_pose_check

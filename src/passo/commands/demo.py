@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from passo.commands._common import add_seed
+from passo.commands._common import POSITIVE, add_seed, cli_type
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--world", default="room", metavar="W", help="built-in world (default room)")
     p.add_argument("--robot", default="passo-mini", metavar="R", help="built-in robot or URDF (default passo-mini)")
     p.add_argument("--generator", choices=("lipm", "preview"), default="lipm", help="walking pattern generator")
-    p.add_argument("--resolution", type=float, default=0.02, metavar="M",
+    p.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=0.02, metavar="M",
                    help="octree voxel and floor cell size of the world pictures [m] (default 0.02)")
     p.add_argument("--no-simulate", action="store_true", help="skip the MuJoCo simulation")
     p.add_argument("--world-only", action="store_true", help="only the world stages (octree, floor map, pictures)")
@@ -35,6 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
+    from passo._io import check_output_dir
+
+    check_output_dir(args.output, "-o")
     if args.world_only:
         from passo._io import atomic_dir
         from passo.world.report import build_world_demo

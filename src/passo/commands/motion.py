@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
 
 from passo.commands._common import (
+    POSITIVE,
     add_package_path,
     add_robot,
     add_seed,
     add_world,
+    cli_type,
+    output_file,
     parse_floats,
     parse_pose2d,
 )
@@ -33,10 +35,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--start", required=True, metavar="q,…", help="start joint values of the group [rad]")
     p.add_argument("--goal", required=True, metavar="q,…", help="goal joint values of the group [rad] (write --goal=-1,0,… when it starts with a minus)")
     p.add_argument("--planner", default="RRTConnect", help="planner (default RRTConnect)")
-    p.add_argument("--time-limit", type=float, default=5.0, metavar="S", help="planning time [s] (default 5)")
+    p.add_argument("--time-limit", type=cli_type(POSITIVE, "--time-limit"), default=5.0, metavar="S", help="planning time [s] (default 5)")
     p.add_argument("--validity", default="spheres", choices=("spheres", "exact"),
                    help="planning check: batched spheres with exact fallback (default) or exact only")
-    p.add_argument("--resolution", type=float, default=0.02, metavar="M",
+    p.add_argument("--resolution", type=cli_type(POSITIVE, "--resolution"), default=0.02, metavar="M",
                    help="voxel size of the world when W is a mesh or built-in [m] (default 0.02)")
     p.add_argument("--trajectory", metavar="CSV", help="also write the timed trajectory.csv")
     p.add_argument("--joint-limits", metavar="YAML",
@@ -50,7 +52,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     from passo._io import write_json
-    from passo.errors import OutputError
     from passo.planning.limb import (
         LimbOptions,
         LimbSetup,
@@ -63,9 +64,11 @@ def run(args: argparse.Namespace) -> int:
     from passo.planning.limb_world import resolve_world
     from passo.robot import load_robot
 
-    out = Path(args.output)
-    if not out.parent.exists() and str(out.parent) not in ("", "."):
-        raise OutputError(f"output directory does not exist: {out.parent}; create it first")
+    out = output_file(args.output, "-o", (".json",))
+    assert out is not None
+    if not args.no_png:
+        output_file(str(out.with_suffix(".png")), "the PNG beside -o", (".png",))
+    output_file(args.trajectory, "--trajectory", (".csv",))
     options = LimbOptions(planner=args.planner, time_limit=args.time_limit, validity=args.validity,
                           joint_limits=args.joint_limits)
     if args.joint_limits:

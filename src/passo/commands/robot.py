@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from passo.commands._common import add_package_path, add_seed
+from passo.commands._common import POSITIVE_INT, add_package_path, add_seed, cli_type, output_file
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--srdf", metavar="OUT", help="write the SRDF (groups, standing state, virtual joint, "
                    "self-collision matrix) to OUT")
     p.add_argument("--json", action="store_true", help="print the description as JSON")
-    p.add_argument("--samples", type=int, default=10_000,
+    p.add_argument("--samples", type=cli_type(POSITIVE_INT, "--samples"), default=10_000,
                    help="random configurations for the self-collision matrix (default 10000)")
     p.add_argument("--frames", metavar="OUT", help="write the frame tree (.dot, .png, .svg or .pdf)")
     p.add_argument("--overrides", metavar="FILE", help="TOML file with what the humanoid description "
@@ -101,15 +101,19 @@ def _table(robot: Any) -> str:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from passo.errors import InvalidArgument
     from passo.robot import load_robot
+    from passo.validate import check_memory
 
-    if args.samples < 0:
-        raise InvalidArgument(f"--samples must be ≥ 0, got {args.samples}")
+    output_file(args.srdf, "--srdf")
+    output_file(args.frames, "--frames", (".dot", ".gv", ".png", ".svg", ".pdf"))
     robot = load_robot(args.robot, package_paths=args.package_path, overrides=args.overrides,
                        xacro_args=parse_xacro_args(args.xacro_arg))
     if args.srdf:
         from passo.robot.srdf import planning_description, write_srdf
+
+        # the random configurations are drawn at once: samples × nq doubles
+        check_memory(8.0 * args.samples * robot.model.nq, f"--samples {args.samples}",
+                     "lower --samples (MoveIt's default is 10000)")
 
         pd = planning_description(robot, samples=args.samples, rng=np.random.default_rng(args.seed))
         write_srdf(args.srdf, pd)

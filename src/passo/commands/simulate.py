@@ -11,7 +11,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from passo.commands._common import add_package_path, add_seed
+from passo.commands._common import POSITIVE, Range, add_package_path, add_seed, cli_type
 from passo.errors import FileMissing, ScenarioError
 
 
@@ -26,9 +26,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="a TOML file whose [simulation] table (or top level) sets the options")
     p.add_argument("--stabilizer", choices=("off", "zmp", "dcm"), help="balance feedback at the ankles")
     p.add_argument("--feedforward", choices=("none", "velocity", "torque"), help="servo feed-forward")
-    p.add_argument("--timestep", type=float, help="physics step [s] (default 0.001)")
-    p.add_argument("--kp", type=float, help="pgain of every joint [N m/rad]")
-    p.add_argument("--kd", type=float, help="dgain of every joint [N m s/rad]")
+    p.add_argument("--timestep", type=cli_type(POSITIVE, "--timestep"), help="physics step [s] (default 0.001)")
+    p.add_argument("--kp", type=cli_type(Range(lo=0.0), "--kp"), help="pgain of every joint [N m/rad]")
+    p.add_argument("--kd", type=cli_type(Range(lo=0.0), "--kd"), help="dgain of every joint [N m s/rad]")
     p.add_argument("--obstacles", choices=("auto", "boxes", "mesh", "none"),
                    help="world obstacles: octree boxes, mesh pieces, auto (mesh if any) or none")
     p.add_argument("--no-render", action="store_true", help="skip the keyframe pictures")
@@ -40,6 +40,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from passo.simulation import SimulationParams, simulate_walk_dir
 
+    from pathlib import Path
+
+    d = Path(args.dir)
+    if not d.is_dir():
+        raise FileMissing(d, "walk directory (from passo walk or passo demo)")
+    from passo._io import check_output_file
+
+    check_output_file(d / "sim.json", "DIR")
     table: dict = {}
     if args.config:
         try:
@@ -47,9 +55,12 @@ def run(args: argparse.Namespace) -> int:
                 data = tomllib.load(f)
         except FileNotFoundError as e:
             raise FileMissing(args.config, "simulation config") from e
-        except tomllib.TOMLDecodeError as e:
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
             raise ScenarioError(f"{args.config} is not valid TOML ({e})") from e
-        table = dict(data.get("simulation", data))
+        section = data.get("simulation", data)
+        if not isinstance(section, dict):
+            raise ScenarioError(f"{args.config}: [simulation] must be a table, got {section!r}")
+        table = dict(section)
     for key in ("stabilizer", "feedforward", "timestep", "kp", "kd", "obstacles"):
         if getattr(args, key) is not None:
             table[key] = getattr(args, key)

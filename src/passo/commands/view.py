@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from passo.commands._common import add_package_path, add_robot, add_seed, add_world
+from passo.commands._common import Range, add_package_path, add_robot, add_seed, add_world, cli_type
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -19,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_robot(p, required=False)
     add_package_path(p)
     add_seed(p)
-    p.add_argument("--port", type=int, default=8080, help="port to listen on (default 8080)")
+    p.add_argument("--port", type=cli_type(Range(lo=1, hi=65535, integer=True), "--port"), default=8080,
+                   help="port to listen on, 1 … 65535 (default 8080)")
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only)")
     p.add_argument("--config", help="display configuration JSON saved from the viewer")
     p.add_argument("--start", help="start pose x,y,yaw")
@@ -28,8 +29,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
+    from passo.errors import InvalidArgument
     from passo.viewer.launch import viewer_from_args
 
+    if not str(args.host).strip():
+        raise InvalidArgument("--host must name an address (127.0.0.1 for this machine only, "
+                              "0.0.0.0 for every interface), got an empty one")
     viewer = viewer_from_args(args)
     url = viewer.start()
     print(f"passo viewer: {url}  (Ctrl-C to stop)", flush=True)

@@ -71,6 +71,9 @@ def run(args: argparse.Namespace) -> int:
             args.world, args.robot, parse_pose2d(args.start, "--start"), parse_pose2d(args.goal, "--goal"),
             package_paths=args.package_path, simulate=args.simulate, seed=args.seed,
             out_dir=args.output or "passo-walk", walking=WalkingParams(generator=args.generator or "lipm"))
+    from passo._io import check_output_dir
+
+    check_output_dir(args.output or scenario.output.dir, "-o" if args.output else "[output] dir")
     outcome = run_scenario(scenario, args.output, simulate=True if args.simulate else None)
     return report_outcome(outcome)
 

@@ -183,6 +183,13 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
         if j not in in_legs:
             q[robot.joint_q_index(j)] = q_default[robot.joint_q_index(j)]
     for j, v in standing_over.items():
+        if j not in robot.joint_names:
+            raise FrameNotFound(j, robot.joint_names, "joint (in the overrides' standing)")
+        i = robot.joint_names.index(j)
+        lo, hi = float(robot.lower[i]), float(robot.upper[i])
+        if not lo - 1e-9 <= float(v) <= hi + 1e-9:
+            raise InvalidArgument(f"standing.{j} = {float(v):g} in the overrides is outside the joint's "
+                                  f"limits [{lo:g}, {hi:g}]; give a value within them")
         q[robot.joint_q_index(j)] = float(v)
     q[7:][np.abs(q[7:]) < 1e-12] = 0.0  # round-off of the solve, not a pose
     # place the root: soles' midpoint at the origin on z = 0, the robot facing +x

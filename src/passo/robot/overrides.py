@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from passo.errors import FileMissing, InvalidArgument
+from passo.validate import FINITE, Range, check_type, check_value
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -66,22 +67,42 @@ def load_overrides(source: Mapping[str, Any] | str | os.PathLike[str] | None) ->
         if not path.is_file():
             raise FileMissing(path, what="robot override file")
         try:
-            data = tomllib.loads(path.read_text())
-        except tomllib.TOMLDecodeError as e:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
             raise InvalidArgument(f"robot override file {path} is not valid TOML: {e}") from e
         where = str(path)
     _check_keys(data, TOP_KEYS, where)
+    for key in ("legs", "arms", "standing", "step_limits"):
+        if key in data and not isinstance(data[key], Mapping):
+            raise InvalidArgument(f"{key} in {where} must be a table ([{key}] or {key} = {{ … }}), "
+                                  f"got {data[key]!r}")
+    for key in ("pelvis",):
+        if key in data:
+            check_type(data[key], f"{key} in {where}", str, "a frame name")
+    if "head" in data and not (isinstance(data["head"], list) and all(isinstance(v, str) for v in data["head"])):
+        raise InvalidArgument(f"head in {where} must be a list of joint names, got {data['head']!r}")
     for side, leg in dict(data.get("legs", {})).items():
         if side not in ("left", "right"):
             raise InvalidArgument(f"legs.{side} in {where}: a leg is 'left' or 'right'")
+        if not isinstance(leg, Mapping):
+            raise InvalidArgument(f"legs.{side} in {where} must be a table ([legs.{side}]), got {leg!r}")
         _check_keys(leg, LEG_KEYS, f"{where} [legs.{side}]")
-        if "sole" in leg and (len(leg["sole"]) != 2 or min(float(v) for v in leg["sole"]) <= 0):
-            raise InvalidArgument(f"legs.{side}.sole in {where} must be [length, width] > 0 [m]")
-        if "sole_center" in leg and len(leg["sole_center"]) != 3:
-            raise InvalidArgument(f"legs.{side}.sole_center in {where} must be [x, y, z] [m]")
+        for key, n, rng in (("sole", 2, Range(lo=0.0, lo_open=True)), ("sole_center", 3, FINITE)):
+            if key in leg:
+                v = leg[key]
+                if not isinstance(v, list) or len(v) != n:
+                    raise InvalidArgument(f"legs.{side}.{key} in {where} must be {n} numbers [m], got {v!r}")
+                for i, x in enumerate(v):
+                    check_value(x, f"legs.{side}.{key}[{i}] in {where}", rng)
+        if "joints" in leg and not (isinstance(leg["joints"], list) and all(isinstance(j, str) for j in leg["joints"])):
+            raise InvalidArgument(f"legs.{side}.joints in {where} must be a list of joint names")
     _check_keys(dict(data.get("arms", {})), {"left", "right"}, f"{where} [arms]")
     _check_keys(dict(data.get("step_limits", {})), STEP_KEYS, f"{where} [step_limits]")
+    for k, v in dict(data.get("step_limits", {})).items():
+        if k == "has_yaw":
+            check_type(v, f"step_limits.has_yaw in {where}", bool, "true or false")
+        else:
+            check_value(v, f"step_limits.{k} in {where}", Range(lo=0.0))
     for j, v in dict(data.get("standing", {})).items():
-        if not isinstance(v, (int, float)):
-            raise InvalidArgument(f"standing.{j} in {where} must be a number, got {v!r}")
+        check_value(v, f"standing.{j} in {where}", FINITE)
     return data

@@ -189,7 +189,10 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
         robot = _load_robot_from(summary, d, package_paths)
     if world is None and params.obstacles != "none":
         world = _load_world_from(summary)
-    traj = JointTrajectory.from_csv(traj_path)
+    ticks, duration = summary.get("ticks"), summary.get("duration_s")
+    traj = JointTrajectory.from_csv(  # checked against the summary: a cut file is refused
+        traj_path, expected_rows=ticks if isinstance(ticks, int) and not isinstance(ticks, bool) else None,
+        expected_duration=duration if isinstance(duration, (int, float)) and not isinstance(duration, bool) else None)
     traj.check_joints(robot.joint_names)
     com_zmp = read_com_zmp(d / "com_zmp.csv") if (d / "com_zmp.csv").exists() else None
     footsteps = _read_json(d / "footsteps.json") if (d / "footsteps.json").exists() else {}

@@ -9,13 +9,27 @@ its leg length).
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
 from passo.errors import InvalidArgument, UnknownName
+from passo.validate import NON_NEGATIVE, Range, check_fields, check_type, check_value
 
 GENERATOR_NAMES = ("lipm", "preview")
+
+
+_POS, _NONNEG = Range(lo=0.0, lo_open=True), NON_NEGATIVE
+#: What each numeric field of :class:`WalkingParams` must be (:mod:`passo.validate`).
+_RANGES = {
+    **dict.fromkeys(("single_support", "start_duration", "stop_duration", "control_rate",
+                     "preview_horizon", "preview_qe", "preview_r"), _POS),
+    **dict.fromkeys(("double_support", "com_drop", "swing_clearance", "zmp_margin", "swing_tolerance"), _NONNEG),
+    "zmp_inward": Range(lo=0.0, none_ok=True, unit="m"),
+    "com_height": Range(lo=0.0, lo_open=True, none_ok=True, unit="m"),
+    "step_height": Range(lo=0.0, lo_open=True, none_ok=True, unit="m"),
+    "check_margin": Range(unit="m"),
+    "collision_stride": Range(lo=1, integer=True), "com_iterations": Range(lo=1, integer=True),
+}
 
 
 @dataclass(frozen=True)
@@ -79,23 +93,13 @@ class WalkingParams:
     def __post_init__(self) -> None:
         if self.generator not in GENERATOR_NAMES:
             raise UnknownName("walking generator", self.generator, GENERATOR_NAMES)
-        positive = ("single_support", "start_duration", "stop_duration", "control_rate",
-                    "preview_horizon", "preview_qe", "preview_r")
-        for name in positive:
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InvalidArgument(f"walking.{name} must be a positive number, got {value!r}")
-        nonneg = ("double_support", "com_drop", "swing_clearance", "zmp_margin", "swing_tolerance")
-        for name in nonneg:
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-                raise InvalidArgument(f"walking.{name} must be a number ≥ 0, got {value!r}")
-        if self.zmp_inward is not None and not (math.isfinite(self.zmp_inward) and self.zmp_inward >= 0):
-            raise InvalidArgument(f"walking.zmp_inward must be a number ≥ 0 [m], got {self.zmp_inward!r}")
-        for name in ("com_height", "step_height"):
-            value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0):
-                raise InvalidArgument(f"walking.{name} must be a positive number [m], got {value!r}")
+        check_fields(self, _RANGES, "walking.")
+        check_type(self.zmp_correction, "walking.zmp_correction", bool, "true or false")
+        pw = self.placement_weights
+        if not (isinstance(pw, tuple) and len(pw) == 2):
+            raise InvalidArgument(f"walking.placement_weights must be two numbers (a, b), got {pw!r}")
+        for i, v in enumerate(pw):
+            check_value(v, f"walking.placement_weights[{i}]", NON_NEGATIVE)
         if self.generator == "preview" and self.double_support <= 0:
             raise InvalidArgument("walking.double_support must be > 0 for the preview generator "
                                   "(its ZMP reference moves between the feet during double support)")
@@ -106,12 +110,6 @@ class WalkingParams:
         a, b = self.placement_weights
         if not (a >= 0 and b >= 0 and a + b > 0):
             raise InvalidArgument(f"walking.placement_weights must be two numbers ≥ 0, not both 0; got {self.placement_weights!r}")
-        if not (isinstance(self.check_margin, (int, float)) and math.isfinite(self.check_margin)):
-            raise InvalidArgument(f"walking.check_margin must be a number [m], got {self.check_margin!r}")
-        if not isinstance(self.collision_stride, int) or self.collision_stride < 1:
-            raise InvalidArgument(f"walking.collision_stride must be an integer ≥ 1, got {self.collision_stride!r}")
-        if int(self.com_iterations) < 1:
-            raise InvalidArgument(f"walking.com_iterations must be ≥ 1, got {self.com_iterations!r}")
 
     @property
     def dt(self) -> float:

@@ -91,6 +91,9 @@ def load_mesh(path: str | os.PathLike[str], *, scale: float | None = None, up: s
         raise MeshError(f"mesh {p} has {n_bad} vertices with NaN or infinite coordinates; fix the file")
     mesh = trimesh.Trimesh(v * (unit if scale is None else float(scale)), np.asarray(loaded.faces),
                            process=False)
+    if not np.any(mesh.area_faces > 0.0):
+        raise MeshError(f"mesh {p}: all {len(mesh.faces)} triangles have zero area (their corners "
+                        "are on a line or a point); export the surfaces as real triangles")
     if up == "y":
         mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
     if box is not None:

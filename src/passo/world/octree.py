@@ -22,7 +22,7 @@ import numpy as np
 import octomap
 from numpy.typing import ArrayLike, NDArray
 
-from passo._io import write_bytes
+from passo._io import native_stderr_silenced, write_bytes
 from passo.errors import FileMissing, InvalidArgument, OctreeError, UnsupportedFormat
 from passo.world.octree_stream import TREE_DEPTH, TreeLevels, tree_from_levels
 from passo.world.voxelize import KEY_LIMIT, check_resolution
@@ -92,7 +92,9 @@ class OccupancyOctree:
                               "write it with octomap's writeBinary or passo map")
         size, res = _parse_header(p)
         tree = octomap.OcTree(res)
-        if not tree.readBinary(str(p).encode()) or tree.size() != size:
+        with native_stderr_silenced():  # octomap's own complaint; passo's is below
+            ok = tree.readBinary(str(p).encode())
+        if not ok or tree.size() != size:
             raise OctreeError(f"{p} is truncated or corrupt: expected {size} nodes, read "
                               f"{tree.size()}; rebuild it with passo map")
         return cls(tree)

@@ -157,14 +157,26 @@ def load_problem(name_or_file: str) -> BenchProblem:
         raise UnknownName("benchmark problem", name_or_file, BUILTIN_PROBLEMS)
     if not path.exists():
         raise FileMissing(path, "problem file")
+    keys = ("world", "robot", "pose", "group", "start", "goal")
     try:
-        d = json.loads(path.read_text())
-        keys = ("world", "robot", "pose", "group", "start", "goal")
-        missing = [k for k in keys if k not in d]
-    except (json.JSONDecodeError, TypeError) as e:
+        d = json.loads(path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise InvalidArgument(f"{path}: not a JSON problem file ({e})") from e
+    if not isinstance(d, dict):
+        raise InvalidArgument(f"{path}: a problem file is a JSON object with {', '.join(keys)}")
+    missing = [k for k in keys if k not in d]
     if missing:
         raise InvalidArgument(f"{path}: missing {', '.join(missing)}; a problem file has {', '.join(keys)}")
+    from passo.validate import FINITE, check_type, check_value
+
+    for k in ("world", "robot", "group"):
+        check_type(d[k], f"{path}: {k}", str, "a name or a path (a string)")
+    for k, n in (("pose", 3), ("start", None), ("goal", None)):
+        v = check_type(d[k], f"{path}: {k}", list, "a list of numbers")
+        if n is not None and len(v) != n:
+            raise InvalidArgument(f"{path}: {k} must hold {n} numbers (x, y, yaw), got {len(v)}")
+        for i, x in enumerate(v):
+            check_value(x, f"{path}: {k}[{i}]", FINITE)
     from passo.planning.limb_world import resolve_world
     from passo.robot import load_robot
 
