@@ -41,6 +41,9 @@ class Case:
     subprocess: bool = False
     quick: bool = False
     env: dict[str, str] = field(default_factory=dict)
+    #: the case exhausted the machine's memory before the fixes (``run_corpus.py --skip-hazards``
+    #: counts it failed without running it on such a tree)
+    hazard: bool = False
 
 
 @dataclass
@@ -198,7 +201,7 @@ def option_cases() -> Iterator[Case]:
         for opt in opts:
             for v in (*BAD_NUMBERS, *extra):
                 yield Case(f"{cmd} {opt}={v!r}", "option", _with(argv, opt, v), setup, outputs=outs,
-                           quick=v in ("nan", "0"))
+                           quick=v in ("nan", "0"), hazard=v == "1000000000")
     for cmd, argv, outs in (("footsteps", FOOT, ("plan.json",)), ("check-pose", CHECK, ()),
                             ("motion", MOTION, ("path.json",)), ("robot", ["robot", "passo-mini", "--json"], ()),
                             ("bench", ["bench", "--problem", "narrow_passage", "-o", "b.log"], ("b.log",))):
@@ -334,7 +337,7 @@ def toml_cases() -> Iterator[Case]:
         ("robot", "source", 5), ("robot", "overrides", 5), ("robot", "package_path", [1, 2]),
         ("robot", "overrides", "missing.toml"),
         ("footsteps", "num_angle_bins", 3.5), ("footsteps", "num_angle_bins", 7),
-        ("footsteps", "num_angle_bins", 1000000000), ("footsteps", "time_limit", True),
+        ("footsteps", "num_angle_bins", 4096 * 1024), ("footsteps", "time_limit", True),
         ("footsteps", "time_limit", -1.0), ("footsteps", "max_expansions", 0),
         ("footsteps", "max_expansions", 2.5), ("footsteps", "cell_size", "fine"),
         ("footsteps", "initial_epsilon", 0.5), ("footsteps", "heuristic", 5),
@@ -351,7 +354,8 @@ def toml_cases() -> Iterator[Case]:
         where = f"[{table}] " if table else ""
         yield Case(f"walk: {where}{key} = {_toml_value(value)}", "toml", ["walk", "s.toml", "-o", "w"],
                    _writer("s.toml", scenario_with(table, key, value)), outputs=("w",),
-                   quick=(table, key) in (("world", "bbox"), (None, "seed"), ("robot", "overrides")))
+                   quick=(table, key) in (("world", "bbox"), (None, "seed"), ("robot", "overrides")),
+                   hazard=key == "num_angle_bins" and value == 4096 * 1024)
     # a table given as a value, a value given as a table
     for table in ("world", "robot", "footsteps", "walking", "output"):
         yield Case(f"walk: {table} = 5", "toml", ["walk", "s.toml", "-o", "w"],

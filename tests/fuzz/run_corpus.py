@@ -23,6 +23,8 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="only the quick subset")
     ap.add_argument("--kind", action="append", help="only these kinds (repeatable)")
     ap.add_argument("--subprocess", action="store_true", help="every case in a subprocess")
+    ap.add_argument("--skip-hazards", action="store_true",
+                    help="count the cases that exhausted memory before the fixes as failed, unrun")
     ap.add_argument("-v", "--verbose", action="store_true")
     a = ap.parse_args()
     import passo
@@ -35,8 +37,11 @@ def main() -> int:
     root = Path(tempfile.mkdtemp(prefix="passo-corpus-"))
     for i, c in enumerate(todo):
         d = root / f"c{i}"
-        out = run_case(c, d, in_process=False if a.subprocess else None)
-        bad = problems(c, out, d)
+        if a.skip_hazards and c.hazard:
+            bad = ["not run: exhausts the machine's memory on this tree"]
+        else:
+            out = run_case(c, d, in_process=False if a.subprocess else None)
+            bad = problems(c, out, d)
         k = by_kind.setdefault(c.kind, [0, 0])
         k[0] += 1
         if bad:
