@@ -23,7 +23,8 @@ is printed too and the targets are compared on it (the search is single-threaded
 field of the stance bounds runs in a second thread while the first iterations run, and its CPU
 time is counted too); the median of ``RUNS`` runs, each with a new planner in the same process,
 is printed (the first run of a process also pays the page faults of fresh search buffers,
-which the later runs reuse). The time limit itself is wall-clock.
+which the later runs reuse). The time limit itself is wall-clock (the work budget, passo's
+default stop, is lifted here so that the figures measure the same 7 s as the anchor).
 
 Run: ``.venv/bin/python benchmarks/bench_footsteps_builtin.py``
 """
@@ -78,17 +79,17 @@ def bench_robot(fm, spec, name, start, goal) -> None:
     rows = {}
     for label, params in (
         ("passo (anchor config defaults: heuristic path_cost)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="path_cost")),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="path_cost")),
         ("passo, heading lattice bound (heuristic heading_lattice, admissible)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="heading_lattice")),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="heading_lattice")),
         ("passo, stance-centre bound (heuristic stance_path)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_path")),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="stance_path")),
         ("passo, stance + heading bound (heuristic stance_heading)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance_heading")),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="stance_heading")),
         ("passo, stance-centre bound, Euclidean (heuristic stance, admissible)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="stance")),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="stance")),
         ("anchor code defaults (euclidean, ε₀=3)",
-         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, heuristic="euclidean", initial_epsilon=3.0)),
+         FootstepPlannerParams(time_limit=ANCHOR_BUDGET_S, max_expansions=None, heuristic="euclidean", initial_epsilon=3.0)),
     ):
         res = [run(fm, spec, start, goal, params) for _ in range(RUNS)]
         first = statistics.median(r[0][0] for r in res)

@@ -2,6 +2,10 @@
 
 import sys
 
-from passo.cli import main
+try:
+    from passo.cli import main
+except KeyboardInterrupt:  # Ctrl-C while Python was still importing: nothing was done
+    print("passo: interrupted; nothing was written", file=sys.stderr)
+    sys.exit(130)
 
 sys.exit(main())

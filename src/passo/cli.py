@@ -227,6 +227,14 @@ def _route_mujoco_warnings() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``passo`` console script; returns the exit status."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # while the commands were being imported or parsed
+        print("passo: interrupted; nothing was written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     raw = list(sys.argv[1:] if argv is None else argv)
     tokens = join_negative_values(parser, raw)

@@ -159,7 +159,9 @@ def test_a_tampered_xacro_expansion_is_replaced(tmp_path):
     assert first.code == 0, first.stderr
     (entry,) = (cache / "xacro").glob("*.urdf")
     assert ((cache / "xacro").stat().st_mode & 0o777) == 0o700
-    entry.write_text(entry.read_text().replace('<mass value="0.18" />', '<mass value="18" />'))
+    text = entry.read_text()
+    assert 'value="0.18"' in text
+    entry.write_text(text.replace('value="0.18"', 'value="18"'))
     second = run_case(case, d)
     assert second.code == 0
     assert json.loads(second.stdout) == json.loads(first.stdout)
