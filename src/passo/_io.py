@@ -188,9 +188,10 @@ def output_set() -> Iterator[OutputSet]:
         yield outer
         return
     s = OutputSet()
-    token = _SET.set(s)
+    token: contextvars.Token[OutputSet | None] | None = _SET.set(s)
     try:
         yield s
+        assert token is not None
         _SET.reset(token)
         token = None
         s.commit()
@@ -293,9 +294,10 @@ def atomic_dir(path: str | os.PathLike[str], *, overwrite: bool = True) -> Itera
     final.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".part", dir=final.parent))
     group = _SET.get()
-    token = _SET.set(None)  # inside the private directory, files are renamed at once
+    token: contextvars.Token[OutputSet | None] | None = _SET.set(None)  # files inside: renamed at once
     try:
         yield tmp
+        assert token is not None
         _SET.reset(token)
         token = None
         if group is not None:

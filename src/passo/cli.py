@@ -193,7 +193,7 @@ def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
     except RecursionError:
         print(f"{cmd}: error: the input nests too deeply to be read; simplify it", file=sys.stderr)
         return EXIT_INPUT
-    except Exception as e:  # noqa: BLE001 - the one place every other exception ends
+    except Exception as e:
         text = traceback.format_exc()
         where = _traceback_file(args.command, text)
         if _debug_wanted(argv):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-WALK = ["walk", "--world", "corridor", "--robot", "passo-mini", "--start", "0.4,0.4,0", "--goal", "3.6,0.4,0"]
+WALK = ["walk", "--world", "corridor", "--robot", "passo-mini", "--start", "1.4,0.4,0", "--goal", "2.9,0.4,0"]
 TIMING_KEYS = {"planning_time_s", "time_s", "timings", "wall_s", "cpu_s", "realtime_factor", "created", "duration_wall_s"}
 
 

@@ -623,7 +623,7 @@ def run_case(case: Case, d: Path, *, in_process: bool | None = None, timeout: fl
                 code = main(argv)
             except SystemExit as e:
                 code = e.code if isinstance(e.code, int) else 2
-            except BaseException as e:  # noqa: BLE001 - what the contract says must not happen
+            except BaseException as e:
                 code = f"exception {type(e).__name__}: {e}"[:200]
     finally:
         os.chdir(cwd)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from tests.fuzz.corpus import cases, problems, run_case  # noqa: E402
+from tests.fuzz.corpus import cases, problems, run_case
 
 
 def main() -> int:

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from tests.fuzz.corpus import Case, run_case
 
 from passo._cache import seal, unseal
-from tests.fuzz.corpus import Case, run_case
 
 MOTION = ["motion", "--world", "empty", "--robot", "passo-mini", "--pose", "0,0,0", "--group", "left_arm",
           "--start", "0,0,0", "--goal", "0.5,0.5,-0.5", "-o", "path.json", "--no-png"]

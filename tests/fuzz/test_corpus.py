@@ -8,7 +8,6 @@ level) and a sample of it in subprocesses (``python -m passo``); the whole corpu
 from __future__ import annotations
 
 import pytest
-
 from tests.fuzz.corpus import cases, problems, run_case
 
 CORPUS = cases()

@@ -31,7 +31,7 @@ def test_motion_writes_path_json_and_png(tmp_path: Path) -> None:
     [
         (["--start", "0,0.25,-0.2", "--goal", "0,0.25,9", "--planner", "RRT"], "joint limits"),
         (["--start", "0,0.25,-0.2", "--goal", "0,0.25,-0.6", "--planner", "RRTfoo"], "PRMstar"),
-        (["--start", "0,0.25,-0.2", "--goal", "0,0.25,-0.6", "--time-limit", "0"], "time limit"),
+        (["--start", "0,0.25,-0.2", "--goal", "0,0.25,-0.6", "--time-limit", "0"], "--time-limit"),
         (["--start", "0,0.25", "--goal", "0,0.25,-0.6"], "3 joint values"),
     ],
 )

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 from typing import Any
 
 from passo.commands._common import POSITIVE, Range, cli_type
@@ -66,11 +65,10 @@ def world_summary(world: Any) -> dict[str, Any]:
 
 
 def run_map(args: argparse.Namespace) -> int:
-    from passo.world import load_world
-    from passo.world.report import write_world_pictures
-
     from passo._io import check_output_dir, check_output_file
     from passo.commands._common import output_file
+    from passo.world import load_world
+    from passo.world.report import write_world_pictures
 
     out = output_file(args.output, "-o", (".bt",))
     assert out is not None

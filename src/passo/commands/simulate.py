@@ -38,9 +38,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from passo.simulation import SimulationParams, simulate_walk_dir
-
     from pathlib import Path
+
+    from passo.simulation import SimulationParams, simulate_walk_dir
 
     d = Path(args.dir)
     if not d.is_dir():

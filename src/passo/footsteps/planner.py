@@ -55,7 +55,6 @@ from passo.footsteps.sole_check import COLLISION_MODES, SoleChecker
 from passo.poses import pose2d
 from passo.validate import NON_NEGATIVE, Range, check_fields, check_type
 
-
 #: What each numeric field of :class:`FootstepPlannerParams` must be (:mod:`passo.validate`).
 _RANGES = {
     "cell_size": Range(lo=1e-4, unit="m"), "heuristic_cell": Range(lo=0.0, lo_open=True, none_ok=True, unit="m"),

@@ -132,7 +132,7 @@ def load_tables(directory: str | os.PathLike[str], key: str, *, nq: int | None =
             tables = [{f: z[f"{i}_{f}"] for f in _FIELDS} for i in range(T)]
         for t in tables:
             t["pair"] = (int(t["pair"][0]), int(t["pair"][1]))
-    except Exception as e:  # noqa: BLE001 - any unreadable entry is rebuilt, never trusted
+    except Exception as e:
         discarded(path, f"unreadable: {type(e).__name__}")
         return None
     if nq is not None and links is not None:
