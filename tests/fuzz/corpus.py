@@ -361,8 +361,8 @@ def toml_cases() -> Iterator[Case]:
         yield Case(f"walk: {table} = 5", "toml", ["walk", "s.toml", "-o", "w"],
                    _writer("s.toml", SCENARIO.replace(f"[{table}]", f"[{table}_x]") + f"\n{table} = 5\n"
                            if table in ("world", "robot") else f"{table} = 5\n" + SCENARIO), outputs=("w",))
-    overrides = [("legs", 5), ("legs", "left"), ("standing", 5), ("standing", {"l_knee": "bent"}),
-                 ("standing", {"l_knee": 100.0}), ("standing", {"no_such_joint": 0.1}),
+    overrides = [("legs", 5), ("legs", "left"), ("standing", 5), ("standing", {"l_knee_pitch": "bent"}),
+                 ("standing", {"l_knee_pitch": 100.0}), ("standing", {"no_such_joint": 0.1}),
                  ("feet", [1, 2]), ("soles", "big")]
     for key, value in overrides:
         yield Case(f"robot --overrides {key} = {_toml_value(value)}", "toml",
