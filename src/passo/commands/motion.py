@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--pose", required=True, metavar="x,y,yaw", help="the robot's stance [m, m, rad]")
     p.add_argument("--group", required=True, help="planning group, e.g. left_arm (several: left_arm+head)")
     p.add_argument("--start", required=True, metavar="q,…", help="start joint values of the group [rad]")
-    p.add_argument("--goal", required=True, metavar="q,…", help="goal joint values of the group [rad] (write --goal=-1,0,… when it starts with a minus)")
+    p.add_argument("--goal", required=True, metavar="q,…", help="goal joint values of the group [rad] (negative values as they are: --goal -1,0,…)")
     p.add_argument("--planner", default="RRTConnect", help="planner (default RRTConnect)")
     p.add_argument("--time-limit", type=cli_type(POSITIVE, "--time-limit"), default=5.0, metavar="S", help="planning time [s] (default 5)")
     p.add_argument("--validity", default="spheres", choices=("spheres", "exact"),

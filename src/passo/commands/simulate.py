@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     d = Path(args.dir)
     if not d.is_dir():
-        raise FileMissing(d, "walk directory (from passo walk or passo demo)")
+        raise FileMissing(d, "walk directory")
     from passo._io import check_output_file
 
     check_output_file(d / "sim.json", "DIR")
