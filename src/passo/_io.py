@@ -236,13 +236,26 @@ def atomic_path(path: str | os.PathLike[str], *, alone: bool = False) -> Iterato
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes, *, alone: bool = False) -> None:
-    """Write ``data`` to ``path`` atomically; the size on disk is checked afterwards."""
+    """Write ``data`` to ``path`` atomically: the free space is checked first (the size is
+    known), the size on disk afterwards."""
+    check_free_space(_parent(Path(path)), len(data), path)
     with atomic_path(path, alone=alone) as tmp:
         with open(tmp, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         check_size(tmp, len(data), path)
+
+
+def check_free_space(folder: str | os.PathLike[str], nbytes: int, what: object) -> None:
+    """Raise :class:`OutputError` when ``folder``'s file system has less than ``nbytes`` free."""
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        return  # not knowable here: the write itself will say
+    if nbytes > free:
+        raise OutputError(f"{what} needs {nbytes} bytes but only {free} are free on its disk (disk full); free "
+                          "some space or write elsewhere")
 
 
 def check_size(tmp: str | os.PathLike[str], expected: int, final: object) -> None:

@@ -305,3 +305,13 @@ def test_check_tables_refuses_what_could_read_outside_the_arrays():
                        ("iq", np.array([0.0, 1.0])), ("n", np.array([0, 4]))):
         assert check_tables([{**t, key: value}], names, nq=2, links=["a", "b"]) is not None, key
     assert check_tables([t], [("b", "a")], nq=2, links=["a", "b"]) is not None
+
+
+def test_free_space_is_checked_before_a_write_of_known_size(tmp_path, monkeypatch):
+    import collections
+
+    usage = collections.namedtuple("usage", "total used free")
+    monkeypatch.setattr(pio.shutil, "disk_usage", lambda p: usage(100, 90, 10))
+    with pytest.raises(OutputError, match="needs 11 bytes but only 10 are free"):
+        pio.write_bytes(tmp_path / "x.bin", b"0123456789a")
+    assert list(tmp_path.iterdir()) == []
