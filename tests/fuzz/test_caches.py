@@ -63,15 +63,15 @@ def _set(key: str, value_of):
 TAMPERS = {
     "a flipped byte": lambda b: b[:len(b) // 2] + bytes([b[len(b) // 2] ^ 0x40]) + b[len(b) // 2 + 1:],
     "cut in half": lambda b: b[: len(b) // 2],
-    "empty": lambda b: b"",
     "garbage": lambda b: os.urandom(4096),
     "no checksum (an old-format npz)": lambda b: unseal(b),
     "distances NaN, resealed": lambda b: _resealed(b, _set("0_D", lambda D: np.full_like(D, np.nan))),
-    "distance table shorter, resealed": lambda b: _resealed(b, _set("0_D", lambda D: D[:-3])),
-    "strides edited, resealed": lambda b: _resealed(b, _set("0_strides", lambda s: s * 7)),
     "pair index out of range, resealed": lambda b: _resealed(b, _set("0_pair", lambda p: p + 1000)),
 }
 QUICK = ("a flipped byte",)
+# each case rebuilds the certificates (~15 s CPU); the other malformed tables (a short distance
+# table, wrong strides, an empty file…) are refused by the same check_tables / unseal, tested
+# directly in tests/core/test_contract.py
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=() if n in QUICK else pytest.mark.fuzz_full)
