@@ -21,6 +21,7 @@ Exit codes (README, ``passo --help``):
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import errno
 import importlib
@@ -30,7 +31,7 @@ import re
 import sys
 import tempfile
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -242,21 +243,25 @@ def _main(argv: Sequence[str] | None) -> int:
         args = parser.parse_args(tokens)
     except SystemExit as e:  # --help, --version (0) or a usage error (2, one line printed)
         return int(e.code) if isinstance(e.code, int) else EXIT_INPUT
-    _quiet_foreign_output()
-    return run_guarded(args, tokens)
+    with _quiet_foreign_output():
+        return run_guarded(args, tokens)
 
 
-def _quiet_foreign_output() -> None:
-    """numpy's floating-point warnings and Python warnings stay off stderr (the contract: one
-    line on an error); ``PASSO_DEBUG=1`` keeps them."""
+@contextlib.contextmanager
+def _quiet_foreign_output() -> Iterator[None]:
+    """numpy's floating-point warnings and Python warnings stay off stderr while the command
+    runs (the contract: one line on an error); ``PASSO_DEBUG=1`` keeps them. The settings are
+    restored afterwards (``main`` may run inside a longer process)."""
     if os.environ.get("PASSO_DEBUG", "") not in ("", "0"):
+        yield
         return
     import warnings
 
     import numpy as np
 
-    np.seterr(all="ignore")
-    warnings.simplefilter("ignore")  # passo says what matters on its own lines
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # passo says what matters on its own lines
+        yield
 
 
 def _run_module() -> Any:  # pragma: no cover
