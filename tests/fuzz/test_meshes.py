@@ -9,7 +9,6 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from tests.fuzz.corpus import Case, problems, run_case, write_obj
 
 coord = st.one_of(st.floats(-5, 5, allow_nan=False), st.sampled_from([0.0, 1e-12, -1e-12, 1e9, float("nan"),
