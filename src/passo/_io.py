@@ -132,6 +132,8 @@ class OutputSet:
     def __init__(self) -> None:
         self._files: list[tuple[Path, Path]] = []  # (temporary, final)
         self._dirs: list[tuple[Path, Path]] = []
+        #: an interrupt arrived while the set was being published (it was completed first)
+        self.interrupted = False
 
     def add_file(self, tmp: Path, final: Path) -> None:
         self._files.append((tmp, final))
@@ -154,13 +156,16 @@ class OutputSet:
             _fsync_file(tmp)
         for tmp, _ in self._dirs:
             _fsync_tree(tmp)
-        with _signals_held():
-            for tmp, final in self._dirs:
-                _replace_dir(tmp, final)
-            for tmp, final in self._files:
-                os.replace(tmp, final)
-            for parent in {_parent(f) for _, f in self._files} | {_parent(f) for _, f in self._dirs}:
-                _fsync_dir(parent)
+        try:
+            with _signals_held():
+                for tmp, final in self._dirs:
+                    _replace_dir(tmp, final)
+                for tmp, final in self._files:
+                    os.replace(tmp, final)
+                for parent in {_parent(f) for _, f in self._files} | {_parent(f) for _, f in self._dirs}:
+                    _fsync_dir(parent)
+        except KeyboardInterrupt:  # held off while publishing, delivered at the end: the set is whole
+            self.interrupted = True
         self._files.clear()
         self._dirs.clear()
 

@@ -28,6 +28,7 @@ import importlib
 import os
 import pkgutil
 import re
+import signal
 import sys
 import tempfile
 import traceback
@@ -229,10 +230,13 @@ def _route_mujoco_warnings() -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``passo`` console script; returns the exit status."""
     try:
-        return _main(argv)
+        status = _main(argv)
     except KeyboardInterrupt:  # while the commands were being imported or parsed
         print("passo: interrupted; nothing was written", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        status = EXIT_INTERRUPTED
+    if argv is None and hasattr(signal, "SIGINT"):  # the program's own run: the outcome is final
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    return status
 
 
 def _main(argv: Sequence[str] | None) -> int:

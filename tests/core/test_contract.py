@@ -315,3 +315,20 @@ def test_free_space_is_checked_before_a_write_of_known_size(tmp_path, monkeypatc
     with pytest.raises(OutputError, match="needs 11 bytes but only 10 are free"):
         pio.write_bytes(tmp_path / "x.bin", b"0123456789a")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_an_interrupt_while_publishing_completes_the_set(tmp_path, monkeypatch):
+    """SIGINT held off during the renames is delivered at their end: the set is whole."""
+    real = pio._replace_dir
+
+    def replace_then_interrupt(tmp, final):
+        real(tmp, final)
+        os.kill(os.getpid(), signal.SIGINT)  # pending until the mask is restored
+
+    monkeypatch.setattr(pio, "_replace_dir", replace_then_interrupt)
+    with pio.output_set() as s:
+        with pio.atomic_dir(tmp_path / "d") as d:
+            pio.write_text(d / "a.txt", "a")
+        pio.write_text(tmp_path / "b.txt", "b")
+    assert s.interrupted
+    assert (tmp_path / "d" / "a.txt").exists() and (tmp_path / "b.txt").exists()
