@@ -264,10 +264,10 @@ def test_an_interrupt_at_any_point_leaves_all_or_nothing(tmp_path, argv, outputs
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=600)
         left = sorted(p.name for p in d.iterdir())
-        if proc.returncode == 130:
-            assert left == [] and "interrupted" in err, (left, err)
-        else:  # finished before the signal: the whole set
+        if left:  # finished before the signal (or while publishing): the whole set
             assert proc.returncode in (0, 1) and left == sorted(outputs), (proc.returncode, left, err)
+        else:  # 130 from passo; a signal while the interpreter itself starts kills it before passo runs
+            assert proc.returncode == 130 and "interrupted" in err or "passo" not in err, (proc.returncode, err)
 
 
 # --- caches -----------------------------------------------------------------------------------
