@@ -266,8 +266,10 @@ def test_an_interrupt_at_any_point_leaves_all_or_nothing(tmp_path, argv, outputs
         left = sorted(p.name for p in d.iterdir())
         if left:  # finished before the signal (or while publishing): the whole set
             assert proc.returncode in (0, 1) and left == sorted(outputs), (proc.returncode, left, err)
-        else:  # 130 from passo; a signal while the interpreter itself starts kills it before passo runs
-            assert proc.returncode == 130 and "interrupted" in err or "passo" not in err, (proc.returncode, err)
+        else:  # 130 from passo (a signal while the interpreter itself still starts stops it earlier)
+            assert proc.returncode != 0, err
+            if "Traceback" not in err:
+                assert proc.returncode == 130 and "interrupted" in err, (proc.returncode, err)
 
 
 # --- caches -----------------------------------------------------------------------------------
