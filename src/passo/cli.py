@@ -162,8 +162,11 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
-def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
-    """Run the chosen command inside one output set; every exception becomes one stderr line."""
+def run_guarded(args: argparse.Namespace, argv: Sequence[str], *, program: bool = False) -> int:
+    """Run the chosen command inside one output set; every exception becomes one stderr line.
+
+    ``program``: this is the process's own run (``passo …``): once the command's work is done,
+    Ctrl-C no longer cancels it — its complete set of outputs is being published."""
     from passo._io import output_set
 
     cmd = f"passo {args.command}"
@@ -172,6 +175,8 @@ def run_guarded(args: argparse.Namespace, argv: Sequence[str]) -> int:
     try:
         with output_set():
             status = args.func(args)
+            if program:  # the work is done; the outputs are whole and about to be published
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
         return int(status or 0)
     except PassoError as e:
         print(f"{cmd}: error: {_one_line(str(e))}", file=sys.stderr)
@@ -248,7 +253,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except SystemExit as e:  # --help, --version (0) or a usage error (2, one line printed)
         return int(e.code) if isinstance(e.code, int) else EXIT_INPUT
     with _quiet_foreign_output():
-        return run_guarded(args, tokens)
+        return run_guarded(args, tokens, program=argv is None)
 
 
 @contextlib.contextmanager

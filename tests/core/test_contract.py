@@ -269,7 +269,7 @@ def test_an_interrupt_at_any_point_leaves_all_or_nothing(tmp_path, argv, outputs
         else:  # 130 from passo (a signal while the interpreter itself still starts stops it earlier)
             assert proc.returncode != 0, err
             if "Traceback" not in err:
-                assert proc.returncode == 130 and "interrupted" in err, (proc.returncode, err)
+                assert proc.returncode in (130, -signal.SIGINT) and "interrupted" in err, (proc.returncode, err)
 
 
 # --- caches -----------------------------------------------------------------------------------
@@ -327,7 +327,11 @@ def test_an_interrupt_while_publishing_completes_the_set(tmp_path, monkeypatch):
         real(tmp, final)
         os.kill(os.getpid(), signal.SIGINT)  # pending until the mask is restored
 
+    import threading
+
     monkeypatch.setattr(pio, "_replace_dir", replace_then_interrupt)
+    other = threading.Thread(target=time.sleep, args=(1.0,))  # a thread that could take the signal
+    other.start()
     with pio.output_set() as s:
         with pio.atomic_dir(tmp_path / "d") as d:
             pio.write_text(d / "a.txt", "a")
