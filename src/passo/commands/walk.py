@@ -89,6 +89,9 @@ def run(args: argparse.Namespace) -> int:
         from dataclasses import replace as _replace
 
         scenario = _replace(scenario, world={**scenario.world, **sdf_options(args)})
+    from passo._io import check_output_dir
+
+    check_output_dir(args.output or scenario.output.dir, "-o" if args.output else "[output] dir")
     outcome = run_scenario(scenario, args.output, simulate=True if args.simulate else None)
     status = report_outcome(outcome)
     if args.mcap:

@@ -27,6 +27,7 @@ from passo.errors import FileMissing, URDFError
 from passo.progress import note
 from passo.robot.packages import package_search_roots
 from passo.robot.urdf_normalize import MESH_FORMATS, normalize_urdf
+from passo.robot.urdf_values import check_joint_origin, check_link_values
 from passo.robot.xacro_expand import expand_xacro, expanded_file
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -303,8 +304,11 @@ def read_urdf(
             raise URDFError(f"{src}: two joints are named {j.name!r}")
         joints[j.name] = j
     root = _find_root(name, link_els, joints)
+    for jel in root_el.findall("joint"):
+        check_joint_origin(jel.get("name", "?"), jel)
     links: dict[str, URDFLink] = {}
     for lname, el in link_els.items():
+        check_link_values(lname, el)  # finite origins, positive sizes (passo.robot.urdf_values)
         inertial = el.find("inertial")
         mass = _check_inertial(lname, inertial, warnings) if inertial is not None else 0.0
         links[lname] = URDFLink(lname, 0, 0, mass)
