@@ -22,7 +22,15 @@ from passo.robot.humanoid import (
     sole_from_points,
     step_limits_for,
 )
-from passo.robot.leg_analysis import find_knee, forward_sign, joint_axis_world, knee_bend
+from passo.robot.leg_analysis import (
+    FORWARD_KEYS,
+    find_knee,
+    forward_direction,
+    heading_rotation,
+    joint_axis_world,
+    knee_bend,
+    lateral_axis,
+)
 from passo.robot.self_collision import default_configuration
 from passo.robot.standing import LegChain, solve_standing
 
@@ -40,6 +48,21 @@ def link_tree(robot: Robot) -> Tree:
         children[j.parent].append(j.child)
     actuated = {j.name for j in desc.joints.values() if j.type != "fixed"}
     return Tree(desc.root, parent, pj, children, actuated)
+
+
+def forward_of(value: Any) -> np.ndarray:
+    """The override's ``forward`` (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"`` or ``[x, y]`` in the root
+    frame) as a horizontal unit vector."""
+    if isinstance(value, str) and value in FORWARD_KEYS:
+        return np.asarray(FORWARD_KEYS[value], float)
+    try:
+        v = np.asarray(value, dtype=float).reshape(2)
+    except (TypeError, ValueError):
+        v = np.zeros(2)
+    if not np.all(np.isfinite(v)) or np.linalg.norm(v) < 1e-9:
+        raise InvalidArgument(f"forward = {value!r} in the robot overrides: give one of "
+                              f"{', '.join(FORWARD_KEYS)} or [x, y] in the root frame")
+    return v / np.linalg.norm(v)
 
 
 def _check_frame(robot: Robot, name: str) -> None:
@@ -77,9 +100,10 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     legs hang down (−z) at the neutral configuration: a model drawn y-up (OpenSim-style
     biomechanics models) is read turned by ``R_x(90°)``.
 
-    The robot's heading (the root's +x or −x, :func:`passo.robot.leg_analysis.forward_sign`)
-    decides which leg is left (+y of the heading) and the soles' x axes; ``q_standing`` turns
-    the root so that the robot faces the world's +x.
+    The robot's heading (any horizontal direction of the root frame, from the knees' bend and
+    the toes, :func:`passo.robot.leg_analysis.forward_direction`, or the override's
+    ``forward``) decides which leg is left (+y of the heading) and the soles' x axes;
+    ``q_standing`` turns the root so that the robot faces the world's +x.
 
     Raises:
         NotAHumanoid: no two legs with feet (the message says what was looked for).
@@ -121,22 +145,29 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
         return joints
 
     # which way the robot faces: from the knees (and the soles' offsets), see leg_analysis
+    lateral = lateral_axis(pts[feet["left"]], pts[feet["right"]]) if all(f in pts for f in feet.values()) \
+        else lateral_axis(*(data.oMf[robot.frame_id(feet[s])].translation[None] for s in SIDES))
     knees: dict[str, str | None] = {}
     offsets = []
     for side in SIDES:
         joints = leg_joints_of(side, feet[side])
         fid = robot.frame_id(feet[side])
-        knees[side] = find_knee(robot, data, joints, fid)
+        knees[side] = find_knee(robot, data, joints, fid, lateral)
         if feet[side] in pts:
             p = pts[feet[side]]
-            sole_x = 0.5 * (p[:, 0].min() + p[:, 0].max())
-            offsets.append(float(sole_x - data.oMi[model.getJointId(joints[-1])].translation[0]))
+            centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
+            offsets.append(centre - data.oMi[model.getJointId(joints[-1])].translation)
     knee_list = [(robot.joint_q_index(k), robot.frame_id(feet[s])) for s, k in knees.items() if k]
-    forward = forward_sign(model, q0, knee_list, offsets)
-    if forward < 0 and not any(given.values()):
+    if "forward" in overrides:
+        f = np.asarray(R_up @ np.r_[forward_of(overrides["forward"]), 0.0], float)
+        forward, cue = np.r_[f[:2] / np.linalg.norm(f[:2]), 0.0], "override"
+    else:
+        forward, cue = forward_direction(model, q0, lateral, knee_list, offsets)
+    R_heading = heading_rotation(forward)  # world ← heading at q0: x forward, y to the left
+    if (data.oMf[robot.frame_id(feet["left"])].translation
+            - data.oMf[robot.frame_id(feet["right"])].translation) @ R_heading[:, 1] < 0 and not any(given.values()):
         feet = {"left": feet["right"], "right": feet["left"]}
         knees = {"left": knees["right"], "right": knees["left"]}
-    R_heading = pin.utils.rpyToMatrix(0.0, 0.0, 0.0 if forward > 0 else np.pi)  # root → heading
 
     legs: dict[str, LegSpec] = {}
     chains: list[LegChain] = []
@@ -205,8 +236,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     for lk in tree.children:
         if model.existFrame(lk):
             p = data.oMf[model.getFrameId(lk)].translation
-            link_y[lk], link_z[lk] = float((R_heading @ p)[1]), float(p[2])
-    half = 0.25 * abs((R_heading @ (T_sole0["left"].translation - T_sole0["right"].translation))[1])
+            link_y[lk], link_z[lk] = float((R_heading.T @ p)[1]), float(p[2])
+    half = 0.25 * abs((R_heading.T @ (T_sole0["left"].translation - T_sole0["right"].translation))[1])
     arms, head, limb_chains = find_limbs(tree, leg_joints, pelvis, link_y, half, link_z)
     arm_over = dict(overrides.get("arms", {}))
     arms = {s: tuple(arm_over.get(s, arms[s])) for s in SIDES}

@@ -4,10 +4,11 @@ Nothing here knows a robot by its names. The legs are found from the geometry at
 configuration (every joint at 0, clipped into its limits): the **feet** are the links whose
 collision geometry reaches the lowest point of the robot (within 3 % of its height), reached
 from the root through at least three actuated joints; exactly two such kinematic chains must
-exist, one on the +y side (left) and one on the −y side (right). The **pelvis** is the
+exist, side by side (which is left follows from the robot's heading,
+:mod:`passo.robot.leg_analysis`: whatever way the root frame's axes point). The **pelvis** is the
 deepest link common to both legs. A **sole** is the bottom face of the foot's collision
-geometry: the points within 1 mm of its lowest point give the rectangle (length along x,
-width along y of the world at the neutral configuration) and its centre the sole frame
+geometry: the points within 1 mm of its lowest point give the rectangle (length along the
+robot's heading, width across it, at the neutral configuration) and its centre the sole frame
 ``T_foot_sole``; that face must span at least half the foot's footprint each way (a sphere
 or a rounded foot has no sole: give it in the override file). The **arms** and **head** are the actuated joints that drive only the rigid
 end links of one side (left, right, or the middle, for the head) — see :func:`find_limbs`.
@@ -91,7 +92,7 @@ class HumanoidSpec:
 LOOKED_FOR = (
     "passo looks for two legs: kinematic chains from the root link with at least 3 actuated "
     "joints, ending in links whose collision geometry reaches the lowest point of the robot at "
-    "q = 0, one on the +y side (left) and one on the -y side (right); give them in an override "
+    "q = 0, side by side; give them in an override "
     "file ([legs.left] joints/foot_frame) if the URDF cannot show them"
 )
 
@@ -157,12 +158,12 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
         found = ", ".join(sorted(feet)) or "none"
         raise NotAHumanoid(f"found {len(feet)} foot-like chain end(s) ({found}) instead of 2; "
                            + LOOKED_FOR)
-    y = {lk: float(link_points[lk][:, 1].mean()) for lk in feet}
-    left, right = sorted(feet, key=lambda lk: -y[lk])
-    if y[left] - y[right] < 1e-3:
-        raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side in y; "
+    xy = {lk: link_points[lk][:, :2].mean(axis=0) for lk in feet}
+    left, right = sorted(feet, key=lambda lk: -xy[lk][1])
+    if float(np.linalg.norm(xy[left] - xy[right])) < 1e-3:
+        raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side; "
                            + LOOKED_FOR)
-    return {"left": left, "right": right}
+    return {"left": left, "right": right}  # by root y: the heading decides the sides
 
 
 def common_ancestor(tree: Tree, a: str, b: str) -> str:

@@ -3,6 +3,7 @@
 A TOML file (or the same structure as a dict), every key optional::
 
     pelvis = "base_link"                    # frame of the pelvis
+    forward = "+y"                          # the robot's forward in its root frame: +x, -x, +y, -y or [x, y]
     head = ["neck_yaw", "neck_pitch"]
     standing = { l_knee = 0.4, r_knee = 0.4 }   # joint values of the standing pose [rad, m]
 
@@ -37,7 +38,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-TOP_KEYS = {"pelvis", "legs", "arms", "head", "standing", "step_limits"}
+TOP_KEYS = {"pelvis", "forward", "legs", "arms", "head", "standing", "step_limits"}
 LEG_KEYS = {"joints", "foot_frame", "hip_frame", "sole", "sole_center"}
 STEP_KEYS = {"max_forward", "max_backward", "max_inward", "max_outward", "max_turn_in", "max_turn_out",
              "max_step_up", "max_step_down", "has_yaw"}
