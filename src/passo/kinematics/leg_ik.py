@@ -6,6 +6,9 @@ its structure from the URDF's geometry (:mod:`passo.kinematics.leg_structure`) a
 * ``"analytic6"`` — Kajita's closed form for 6-DoF legs with intersecting hip axes,
 * ``"analytic5"`` — the reduced closed form for 5-DoF legs without hip yaw (the foot's yaw
   follows the pelvis: position of the ankle centre and the sole normal are matched),
+* ``"analytic5_yaw"`` — the closed form for 5-DoF legs with hip yaw and no ankle roll (the
+  ankle point, the foot's yaw and pitch are matched; the foot's roll follows the leg and
+  :attr:`LegIKSolution.roll` says how far it is from the target's),
 * ``"numerical"`` — Kajita's damped Newton–Raphson on the leg's screw axes, compiled and
   warm-started along the batch (:mod:`passo.kinematics.leg_ik_numba`), when the structure does
   not match; :attr:`LegIK.reason` says why.
@@ -24,9 +27,9 @@ import pinocchio as pin
 
 from passo.errors import InvalidArgument, UnknownName
 from passo.kinematics._model import model_of
-from passo.kinematics.leg_ik_analytic import fk_batch, solve_analytic
+from passo.kinematics.leg_ik_analytic import fk_batch, foot_roll, solve_analytic
 from passo.kinematics.leg_ik_numba import refine_weighted_batch, solve_numerical_batch
-from passo.kinematics.leg_structure import LegGeometry, leg_geometry
+from passo.kinematics.leg_structure import HOLDS, LegGeometry, leg_geometry
 
 
 @dataclass(frozen=True)
@@ -40,6 +43,9 @@ class LegIKSolution:
         rotation_error: ``(N,)`` Frobenius norm of the rotation error (sole normal error for
             ``analytic5``).
         kind: the solver used.
+        roll: ``(N,)`` for ``analytic5_yaw``: the foot's roll still to turn to reach the target
+            [rad] (about the hip roll axis after the hip yaw), which that leg cannot hold;
+            ``None`` for the other solvers.
     """
 
     q: np.ndarray
@@ -47,6 +53,7 @@ class LegIKSolution:
     position_error: np.ndarray
     rotation_error: np.ndarray
     kind: str
+    roll: np.ndarray | None = None
 
 
 def as_transforms(T: Any) -> np.ndarray:
@@ -150,8 +157,13 @@ class LegIK:
 
     @property
     def kind(self) -> str:
-        """``"analytic6"``, ``"analytic5"`` or ``"numerical"``."""
+        """``"analytic6"``, ``"analytic5"``, ``"analytic5_yaw"`` or ``"numerical"``."""
         return self.geometry.kind
+
+    @property
+    def holds(self) -> str:
+        """What the solver matches of a target (:data:`passo.kinematics.leg_structure.HOLDS`)."""
+        return HOLDS[self.kind]
 
     @property
     def reason(self) -> str:
@@ -195,7 +207,11 @@ class LegIK:
             q[sl], ok[sl], ep[sl], er[sl] = solve_analytic(
                 self.geometry, T[sl], self.q_reference, self.tol
             )
-        return LegIKSolution(q, ok, ep, er, self.kind)
+        roll = None
+        if self.kind == "analytic5_yaw":
+            R = np.transpose(self.fk(q)[:, :3, :3], (1, 2, 0))
+            roll = foot_roll(self.geometry, q.T, np.transpose(T[:, :3, :3], (1, 2, 0)), R)[0]
+        return LegIKSolution(q, ok, ep, er, self.kind, roll)
 
     def _solve_numerical(self, T: np.ndarray) -> LegIKSolution:
         """Compiled damped Newton on the leg's screw axes (:mod:`passo.kinematics.leg_ik_numba`),

@@ -13,7 +13,9 @@ whose two ankle axes meet in the ankle centre ``A``, the target foot pose fixes
 Written with the product-of-exponentials axes from :mod:`passo.kinematics.leg_structure`, the
 same steps hold for any axis directions, link offsets and zero positions. For the 5-DoF leg
 (no hip yaw, Robovie-X) the ankle centre fixes knee, hip roll and hip pitch, and the sole
-normal fixes the two ankle angles; the foot's yaw then follows the pelvis.
+normal fixes the two ankle angles; the foot's yaw then follows the pelvis. For the 5-DoF leg
+without ankle roll (:func:`_solve5y`) the target's yaw and pitch and the ankle point are held
+and the foot's roll follows the leg (:func:`foot_roll` says how much is left).
 
 Each step has two roots; the one inside the joint limits and nearest the reference posture is
 kept. Targets whose greedy pick fails are retried over all 2³ root combinations. Every answer
@@ -184,6 +186,62 @@ def _solve5(geom, GR, Gt, ref, force=(None, None, None)):
     return np.stack([a[0] for a in angles]), valid, [(a[1], a[2]) for a in angles]
 
 
+def _solve5y(geom, GR, Gt, ref, force=(None, None, None)):
+    """Hip yaw, roll, pitch through ``H``, knee, ankle pitch (axes 3–5 parallel): the target's
+    yaw and pitch and the ankle point are held, the roll follows the leg.
+
+    The rotation of the leg is ``Rot(ω₁, θ₁) Rot(ω₂, θ₂) Rot(ω₃, θ₃ + θ₄ + θ₅)``: the target's
+    own split ``Rot(ω₁, a) Rot(ω₂, b) Rot(ω₃, c)`` (SP2 on ``ω₃``, SP1 for ``c``) gives the hip
+    yaw ``θ₁ = a`` and the pitch sum ``c`` (axes 4 and 5 may point against axis 3: their
+    angles count with that sign); the ankle point, turned back by ``θ₁``, gives the
+    knee (SP3: its distance to ``H``) and the hip roll and pitch (SP2), and ``θ₅ = c − θ₃ − θ₄``.
+    """
+    H, A0, w, r = geom.H, geom.A, geom.omega, geom.point
+    a, b, _ = sp2(w[0], w[1], w[2], _matvec(GR, w[2]))
+    plus, minus = _roots(a, b)
+    qa, qb = _pick(geom, ref, (0, 1), plus, minus, force[2])
+    e = np.cross(w[2], [1.0, 0.0, 0.0])
+    if np.linalg.norm(e) < 0.5:
+        e = np.cross(w[2], [0.0, 1.0, 0.0])
+    e = e / np.linalg.norm(e)
+    back = rotate(w[1], *_neg(qb), rotate(w[0], *_neg(qa), _matvec(GR, e)))
+    c = sp1(w[2], e, back)
+    d, q4, valid = _knee(geom, GR, Gt, ref, 3, force[0])
+    x = r[3][:, None] + rotate(w[3], q4[1], q4[2], A0 - r[3])
+    u, v = x - H[:, None], rotate(w[0], *_neg(qa), d)
+    a2, a3, g2 = sp2(w[1], w[2], u, v)
+    valid &= g2 >= -1e-12 * np.maximum(1.0, dot(u, u))
+    plus, minus = _roots(a2, a3)
+    q2, q3 = _pick(geom, ref, (1, 2), plus, minus, force[1])
+    s4, s5 = float(np.sign(w[3] @ w[2])), float(np.sign(w[4] @ w[2]))  # parallel or mirrored axes
+    t5 = s5 * (c[0] - q3[0] - s4 * q4[0])
+    (q5,) = _score(geom, ref, (4,), [(t5, np.cos(t5), np.sin(t5))], True)[0]
+    angles = [(qa[0], np.cos(qa[0]), np.sin(qa[0])), q2, q3, q4, q5]
+    return np.stack([x[0] for x in angles]), valid, [(x[1], x[2]) for x in angles]
+
+
+def _rotation_vector(D: np.ndarray) -> np.ndarray:
+    """``log₃`` of rotations ``(3, 3, N)`` as ``(3, N)`` rotation vectors (angles below π)."""
+    v = 0.5 * np.stack((D[2, 1] - D[1, 2], D[0, 2] - D[2, 0], D[1, 0] - D[0, 1]))
+    s = np.sqrt(dot(v, v))
+    ang = np.arctan2(s, 0.5 * (D[0, 0] + D[1, 1] + D[2, 2] - 1.0))
+    return v * np.where(s > 1e-12, ang / np.maximum(s, 1e-300), 1.0)
+
+
+def foot_roll(geom: LegGeometry, q: np.ndarray, TR: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For ``analytic5_yaw``: the roll still to turn (target ∘ reached⁻¹ about the hip roll axis
+    after the yaw) [rad] and the rest of the rotation error (what should be held) [rad].
+
+    ``q (n, N)``; ``TR``, ``R``: target and reached rotations ``(3, 3, N)``.
+    """
+    D = np.einsum("ikn,jkn->ijn", TR, R, optimize=False)
+    rv = _rotation_vector(D)
+    axis = rotate(geom.omega[0], np.cos(q[0]), np.sin(q[0]), np.repeat(geom.omega[1][:, None], q.shape[1], axis=1))
+    roll = dot(rv, axis)
+    rest = rv - axis * roll
+    return roll, np.sqrt(dot(rest, rest))
+
+
 def _errors(geom, q, TR, Tt, cs=None):
     """Residuals of a candidate: position [m], orientation (sole normal for 5-DoF) and full
     orientation error (Frobenius norm of the first two columns; the third follows)."""
@@ -194,6 +252,10 @@ def _errors(geom, q, TR, Tt, cs=None):
         dp = p - Tt
         return np.sqrt(dot(dp, dp)), full, full
     a_f = np.linalg.solve(geom.M, np.append(geom.A, 1.0))[:3]
+    if geom.kind == "analytic5_yaw":  # the ankle point, yaw and pitch held; the roll as it comes
+        dp = _matvec(R, a_f) + p - (_matvec(TR, a_f) + Tt)
+        roll, rest = foot_roll(geom, q, TR, R)
+        return np.sqrt(dot(dp, dp)), rest, rest + np.abs(roll)
     n_f = geom.sole_normal
     dp = _matvec(R, a_f) + p - (_matvec(TR, a_f) + Tt)
     dn = _matvec(R, n_f) - _matvec(TR, n_f)
@@ -211,7 +273,7 @@ def solve_analytic(
     Returns:
         ``q (N, n)``, ``ok (N,)``, position error ``(N,)`` [m], rotation error ``(N,)``.
     """
-    solver = _solve6 if geom.kind == "analytic6" else _solve5
+    solver = {"analytic6": _solve6, "analytic5": _solve5, "analytic5_yaw": _solve5y}[geom.kind]
     Minv = np.linalg.inv(geom.M)
     TR = np.ascontiguousarray(np.transpose(T[:, :3, :3], (1, 2, 0)))
     Tt = np.ascontiguousarray(T[:, :3, 3].T)

@@ -14,7 +14,14 @@ joint placements and motion subspaces, never from joint names. The structure is:
   offsets, axis directions or zero positions.
 * ``"analytic5"`` — 5 revolute joints, axes 1–2 meet in ``H`` and axes 4–5 in ``A`` (Robovie-X:
   no hip yaw, the foot's yaw follows the pelvis).
-* ``"numerical"`` — anything else (e.g. a hip yaw axis that misses the hip roll/pitch axes).
+* ``"analytic5_yaw"`` — 5 revolute joints, axes 1–3 meet in ``H`` and axes 3–5 are parallel
+  (hip yaw, roll and pitch, knee, ankle pitch: no ankle roll, the foot's roll follows the leg);
+  ``A`` is the point of the ankle axis nearest the foot frame's origin.
+* ``"numerical"`` — anything else (e.g. a hip yaw axis that misses the hip roll/pitch axes, or a
+  redundant 7-joint leg).
+
+The patterns are tried in turn for the leg's joint count; what each solver holds is
+:data:`HOLDS`.
 """
 
 from __future__ import annotations
@@ -30,8 +37,19 @@ from passo.kinematics._model import frame_id, joint_id
 
 GEOMETRY_TOL = 1e-7  # [m] and [rad]: how close axes must come to count as meeting
 
-# joints per leg -> (kind, hip axes that meet, knee, ankle axes that meet)
-PATTERNS = {6: ("analytic6", [0, 1, 2], 3, [4, 5]), 5: ("analytic5", [0, 1], 2, [3, 4])}
+# joints per leg -> [(kind, hip axes that meet, knee, ankle axes that meet)]; an ankle of one
+# axis needs that axis, the knee and the hip's last axis parallel
+PATTERNS = {
+    6: [("analytic6", [0, 1, 2], 3, [4, 5])],
+    5: [("analytic5", [0, 1], 2, [3, 4]), ("analytic5_yaw", [0, 1, 2], 3, [4])],
+}
+HOLDS = {
+    "analytic6": "the foot's position and orientation",
+    "analytic5": "the ankle centre and the sole normal; the foot's yaw follows the pelvis",
+    "analytic5_yaw": "the ankle point, the foot's yaw and pitch; the foot's roll follows the leg",
+    "numerical": "the foot's position and orientation where the joints can reach it",
+}
+"""What each solver matches of a target ``T_pelvis_foot``."""
 
 
 @dataclass(frozen=True)
@@ -39,7 +57,7 @@ class LegGeometry:
     """A leg's screw axes at the reference configuration, in the root (pelvis) frame.
 
     Attributes:
-        kind: ``"analytic6"``, ``"analytic5"`` or ``"numerical"``.
+        kind: ``"analytic6"``, ``"analytic5"``, ``"analytic5_yaw"`` or ``"numerical"``.
         reason: why ``kind`` is numerical (empty otherwise).
         joints: the leg's joint names, hip to ankle.
         q_index: each joint's index in the model's ``q``.
@@ -47,7 +65,7 @@ class LegGeometry:
         point: ``(n, 3)`` a point ``rᵢ`` on each axis.
         M: ``(4, 4)`` ``T_root_foot`` at the reference configuration.
         H: ``(3,)`` hip centre (axes meet) or NaN.
-        A: ``(3,)`` ankle centre (axes meet) or NaN.
+        A: ``(3,)`` ankle centre (axes meet; a point of the ankle axis for ``analytic5_yaw``) or NaN.
         lower, upper: ``(n,)`` joint limits [rad] (±inf when the URDF gives none).
         sole_normal: ``(3,)`` the sole's normal in the foot frame (used by the 5-DoF solver).
     """
@@ -101,6 +119,31 @@ def _meet(
 def _on_axis(x: np.ndarray, r: np.ndarray, w: np.ndarray, scale: float) -> bool:
     d = x - r
     return float(np.linalg.norm(d - w * (w @ d))) < 1e3 * GEOMETRY_TOL * max(1.0, scale)
+
+
+def _parallel(omega: np.ndarray, idx: Sequence[int]) -> bool:
+    return all(float(np.linalg.norm(np.cross(omega[idx[0]], omega[k]))) < 1e3 * GEOMETRY_TOL for k in idx[1:])
+
+
+def _match(point: np.ndarray, omega: np.ndarray, M: np.ndarray, hip: list[int], knee: int, ankle: list[int],
+           scale: float) -> tuple[np.ndarray | None, np.ndarray | None, str]:
+    """Hip and ankle centres of one pattern, or ``(None, None, why not)``."""
+    h = _meet(point, omega, hip, scale)
+    if h is None:
+        return None, None, f"the {len(hip)} hip joint axes do not meet in one point"
+    if len(ankle) == 1:
+        k = ankle[0]
+        if not _parallel(omega, [hip[-1], knee, k]):
+            return None, None, "the hip's last axis, the knee and the ankle axis are not parallel"
+        d = M[:3, 3] - point[k]
+        a = point[k] + omega[k] * float(omega[k] @ d)  # the ankle axis' point nearest the foot
+    else:
+        a = _meet(point, omega, ankle, scale)
+        if a is None:
+            return None, None, "the two ankle joint axes do not meet in one point"
+    if _on_axis(h, point[knee], omega[knee], scale) or _on_axis(a, point[knee], omega[knee], scale):
+        return None, None, "the hip or ankle centre lies on the knee axis"
+    return h, a, ""
 
 
 def leg_geometry(
@@ -193,18 +236,15 @@ def leg_geometry(
     if not revolute:
         reason = "not every leg joint is a 1-DoF revolute joint"
     elif n in PATTERNS:
-        name, hip, knee, ankle = PATTERNS[n]
-        h, a = _meet(point, omega, hip, scale), _meet(point, omega, ankle, scale)
-        if h is None:
-            reason = f"the {len(hip)} hip joint axes do not meet in one point"
-        elif a is None:
-            reason = "the two ankle joint axes do not meet in one point"
-        elif _on_axis(h, point[knee], omega[knee], scale) or _on_axis(
-            a, point[knee], omega[knee], scale
-        ):
-            reason = "the hip or ankle centre lies on the knee axis"
-        else:
-            kind, H, A = name, h, a
+        reasons = []
+        for name, hip, knee, ankle in PATTERNS[n]:
+            h, a, why = _match(point, omega, M, hip, knee, ankle, scale)
+            if h is not None and a is not None:
+                kind, H, A = name, h, a
+                break
+            reasons.append(f"{name}: {why}")
+        if kind == "numerical":
+            reason = "; ".join(reasons)
     else:
         reason = f"the leg has {n} joints; the analytic solvers need 5 or 6"
     return LegGeometry(
