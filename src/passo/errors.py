@@ -190,8 +190,10 @@ class ViewerError(PassoError):
 class StepUnreachable(WalkingError):
     """A footstep the legs cannot reach while walking; names the step, the legs and the time."""
 
-    def __init__(self, message: str, *, step: int, sides: Sequence[str] = (), time: float = float("nan")) -> None:
+    def __init__(self, message: str, *, step: int, sides: Sequence[str] = (), time: float = float("nan"),
+                 cause: str = "reach") -> None:
         self.step = int(step)
         self.sides = list(sides)
         self.time = float(time)
+        self.cause = cause  # "reach" (out of reach or limits) or "foot_roll" (a leg without ankle roll)
         super().__init__(message)

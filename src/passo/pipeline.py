@@ -191,7 +191,12 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     slower: dict[int, float] = {}
     best: tuple[Any, ...] | None = None
     for _round in range(ZMP_ROUNDS + 1):
-        plan, body, limits, p = _fit_walk(robot, footsteps, params, floor_map, tm, slower)
+        try:
+            plan, body, limits, p = _fit_walk(robot, footsteps, params, floor_map, tm, slower)
+        except StepUnreachable:
+            if best is None:
+                raise
+            break  # slower swings sway the CoM further: keep the best walk of the rounds before
         if p.zmp_correction:
             with tm("multibody ZMP correction"):
                 wb = WholeBodyIK(robot, p)
@@ -332,6 +337,8 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
             first_error = first_error or e
             log.append({"com_drop": p.com_drop, "stretched_steps": len(scale), "lowered_steps": len(lower),
                         "error": str(e)})
+            if e.cause == "foot_roll":  # a sole its leg cannot keep flat: no height or timing helps
+                break
             if e.step < 0:
                 if p.com_height or p.com_drop >= params.com_drop + 0.1:
                     break

@@ -197,3 +197,21 @@ def write_humanoid(folder: Path, leg: str = "6", **kw: object) -> Path:
     path = Path(folder) / f"gen_{leg}{'_' + tag if tag else ''}.urdf"
     path.write_text(humanoid_urdf(leg, **kw))  # type: ignore[arg-type]
     return path
+
+
+BOX_ROUTE = ((0.0, 0.0, 0.0), (4.0, 0.0, 0.0))
+"""The box route's start and goal stances (x [m], y [m], yaw [rad]): 4 m round one box."""
+
+
+def write_box_route(folder: Path) -> Path:
+    """An OBJ of a 6 m × 3 m floor slab (top at z = 0) with a 0.4 × 0.6 × 0.5 m box at (2, 0):
+    the walk from :data:`BOX_ROUTE`'s start to its goal must go round it."""
+    import trimesh
+
+    floor = trimesh.creation.box((6.0, 3.0, 0.05))
+    floor.apply_translation((2.0, 0.0, -0.025))
+    box = trimesh.creation.box((0.4, 0.6, 0.5))
+    box.apply_translation((2.0, 0.0, 0.25))
+    path = Path(folder) / "box_route.obj"
+    trimesh.util.concatenate([floor, box]).export(path)
+    return path

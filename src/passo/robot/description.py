@@ -18,6 +18,7 @@ from passo.robot.humanoid import (
     common_ancestor,
     find_feet,
     find_limbs,
+    lateral_tilt_of,
     lowest_point_sole,
     sole_from_points,
     step_limits_for,
@@ -258,7 +259,15 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
             sign = np.sign(joint_axis_world(robot, data, yaw_j[0])[2])
             lo, hi = robot.lower[i] * sign, robot.upper[i] * sign
             yaw_range = (float(min(lo, hi)), float(max(lo, hi)))
-    limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range)
+    tilts = []
+    for side, sign in zip(SIDES, (1.0, -1.0), strict=True):
+        js = [j for j in legs[side].joints if robot.description.joints[j].type in ("revolute", "continuous")]
+        iq = [robot.joint_q_index(j) for j in js]
+        tilts.append(lateral_tilt_of([joint_axis_world(robot, data, j) for j in js], list(model.lowerPositionLimit[iq]),
+                                     list(model.upperPositionLimit[iq]), list(q[iq]), R_heading[:, 0], sign))
+    tilt = (min(t[0] for t in tilts), min(t[1] for t in tilts))
+    limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range,
+                             lateral_tilt=tilt)
     step_over = dict(overrides.get("step_limits", {}))
     if step_over:
         try:

@@ -276,21 +276,61 @@ def find_limbs(
     return arms, head, chains
 
 
+NO_LEAN_ROLL = 0.35
+"""[rad] the pelvis roll that the narrowest step of a leg without ankle roll leaves room for."""
+
+
 def step_limits_for(leg_length: float, foot_separation: float, sole_width: float,
-                    yaw_range: tuple[float, float] | None) -> StepLimits:
+                    yaw_range: tuple[float, float] | None, *,
+                    lateral_tilt: tuple[float, float] | None = None) -> StepLimits:
     """Step limits scaled from the leg geometry (see module docstring).
 
     ``yaw_range`` is the (inward, outward) range [rad] of the left leg's vertical joint, or
-    ``None`` when the legs cannot turn.
+    ``None`` when the legs cannot turn. ``lateral_tilt`` is how far a leg can lean (inward,
+    outward) [rad] with its sole flat (hip roll and ankle roll together,
+    :func:`lateral_tilt_of`), ``None`` when unknown: when the CoM comes over one foot the other
+    leg leans out by ``asin((w − s/2) / L)`` for a step width ``w`` and a standing separation
+    ``s``, so the width stays below ``s/2 + L sin(¾ tilt)``; a leg that cannot lean with a flat
+    sole (no ankle roll) keeps every step at the standing separation.
     """
     L = leg_length
     inward = min(foot_separation, max(sole_width + 0.01, 0.75 * foot_separation))
+    outward = foot_separation + 0.3 * L
+    if lateral_tilt is not None:
+        t_in, t_out = lateral_tilt
+        outward = max(foot_separation, min(outward, 0.5 * foot_separation + L * np.sin(0.75 * t_out)))
+        if t_in < 1e-6 or t_out < 1e-6:  # the pelvis rolls and yaws instead: a little narrower only
+            inward, outward = foot_separation * np.cos(NO_LEAN_ROLL), foot_separation
     turn_in, turn_out = (0.0, 0.0)
     if yaw_range is not None:
         turn_in = float(min(0.3, abs(yaw_range[0])))
         turn_out = float(min(0.5, abs(yaw_range[1])))
     return StepLimits(
-        max_forward=0.35 * L, max_backward=0.18 * L, max_inward=inward,
-        max_outward=foot_separation + 0.3 * L, max_turn_in=turn_in, max_turn_out=turn_out,
+        max_forward=0.35 * L, max_backward=0.18 * L, max_inward=float(inward),
+        max_outward=float(outward), max_turn_in=turn_in, max_turn_out=turn_out,
         max_step_up=0.2 * L, max_step_down=0.2 * L, has_yaw=yaw_range is not None,
     )
+
+
+def lateral_tilt_of(axes: list[np.ndarray], lower: list[float], upper: list[float], values: list[float],
+                    forward: np.ndarray, side_sign: float) -> tuple[float, float]:
+    """How far a leg can lean inward and outward [rad] with its sole flat.
+
+    ``axes`` are the world axes of the leg's joints (hip first) at the neutral configuration,
+    ``forward`` the heading, ``side_sign`` +1 for the left leg, −1 for the right. The roll
+    joints (axes along the heading) nearest the hip and nearest the foot lean the leg and turn
+    the sole back: the lean is the smaller of their ranges in the two senses; a leg with fewer
+    than two roll joints cannot lean with a flat sole (0, 0).
+    """
+    roll = [k for k, a in enumerate(axes) if abs(float(np.asarray(a) @ forward)) > 0.9]
+    if len(roll) < 2:
+        return 0.0, 0.0
+
+    def room(k: int, sense: float) -> float:  # range of joint k turning the leg by sense about forward
+        d = sense * float(np.sign(np.asarray(axes[k]) @ forward))
+        return float(upper[k] - values[k]) if d > 0 else float(values[k] - lower[k])
+
+    hip, ankle = roll[0], roll[-1]
+    out = min(room(hip, side_sign), room(ankle, -side_sign))  # left leg out: + about forward
+    inn = min(room(hip, -side_sign), room(ankle, side_sign))
+    return max(0.0, inn), max(0.0, out)

@@ -29,6 +29,7 @@ from passo.robot.standing import clear_arms
 from passo.trajectory import JointTrajectory
 from passo.walking.centroidal_plan import CentroidalPlan
 from passo.walking.params import WalkingParams
+from passo.walking.pelvis_trade import ROLL_MAX
 from passo.walking.timeline import SIDES
 
 ARM_CLEARANCE = 0.04
@@ -37,6 +38,10 @@ arms, rolled outward by :func:`passo.robot.standing.clear_arms` where closer: th
 hips bring the thighs nearer to hanging hands)."""
 
 _NOMINAL: dict[int, tuple[Any, np.ndarray]] = {}  # id(robot) → (weak reference, q): robots are unhashable
+
+ROLL_TOL = 1e-5
+"""[rad]: how close to flat a sole in contact must come when its leg cannot hold the foot's roll
+(``analytic5_yaw`` legs, :mod:`passo.walking.pelvis_trade`): a 0.1 m half sole's edge 1 µm up."""
 
 SWING_TILT_MAX = 0.5
 """How far a swinging sole may tilt from its planned (flat) orientation [rad], see
@@ -48,6 +53,14 @@ def _rz(yaw: np.ndarray) -> np.ndarray:
     c, s = np.cos(yaw), np.sin(yaw)
     R = np.zeros((len(yaw), 3, 3))
     R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+    return R
+
+
+def _rx(roll: np.ndarray) -> np.ndarray:
+    """``(N, 3, 3)`` rotations about x."""
+    c, s = np.cos(roll), np.sin(roll)
+    R = np.zeros((len(roll), 3, 3))
+    R[:, 0, 0], R[:, 1, 1], R[:, 1, 2], R[:, 2, 1], R[:, 2, 2] = 1.0, c, -s, s, c
     return R
 
 
@@ -124,6 +137,7 @@ class WholeBodyIK:
         self.sole_z = min(float((data.oMf[self.model.getFrameId(self.spec.legs[s].foot_frame)]
                                  * self.spec.legs[s].T_foot_sole).translation[2]) for s in SIDES)
         self._J_inv: np.ndarray | None = None
+        self._last_pelvis_roll: np.ndarray | None = None
 
     @staticmethod
     def nominal_configuration(robot: Any) -> np.ndarray:
@@ -154,24 +168,29 @@ class WholeBodyIK:
         model, data = self.model, self._data
         return np.array([pin.centerOfMass(model, data, q, False) for q in Q])
 
-    def configurations(self, p_pelvis: np.ndarray, yaw: np.ndarray,
-                       T_world_foot: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    def configurations(self, p_pelvis: np.ndarray, yaw: np.ndarray, T_world_foot: dict[str, np.ndarray],
+                       roll: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
         """``q (N, nq)``, ``ok (N,)`` and foot errors for pelvis positions and yaws and foot targets.
 
-        The pelvis orientation is ``R_z(yaw) · R_pelvis0`` (its standing roll and pitch).
+        The pelvis orientation is ``R_z(yaw) · R_x(roll) · R_pelvis0`` (its standing roll and
+        pitch, rolled about the heading by ``roll``, default 0). A leg that cannot hold its
+        foot's roll (``analytic5_yaw``) counts as solved only where that roll comes out 0
+        (:data:`ROLL_TOL`); ``self._last_roll`` keeps the roll it misses per tick.
         """
         n = len(p_pelvis)
-        T_wp = np.zeros((n, 4, 4))
-        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
-        T_wp[:, :3, 3] = p_pelvis
-        T_wp[:, 3, 3] = 1.0
+        T_wp = self.pelvis_poses(p_pelvis, yaw, roll)
         T_pw = _rigid_inverse(T_wp)
         q = np.tile(self.q_nominal, (n, 1))
         q[:, :3] = T_wp[:, :3, 3] + np.einsum("nij,j->ni", T_wp[:, :3, :3], self.T_pelvis_base[:3, 3])
-        q[:, 3:7] = _yaw_then(yaw, self.q_base0)
+        if roll is None or not np.any(roll):
+            q[:, 3:7] = _yaw_then(yaw, self.q_base0)
+        else:
+            from scipy.spatial.transform import Rotation
+
+            q[:, 3:7] = Rotation.from_matrix(T_wp[:, :3, :3] @ self.T_pelvis_base[:3, :3]).as_quat()  # x, y, z, w
         ok = np.ones(n, dtype=bool)
         err: dict[str, np.ndarray] = {}
-        self._last_ok, self._last_rot = {}, {}
+        self._last_ok, self._last_rot, self._last_roll = {}, {}, {}
         for s in SIDES:
             target = T_pw @ T_world_foot[s]
             sol = self.legs[s].solve_detailed(target)
@@ -179,16 +198,32 @@ class WholeBodyIK:
             q_leg = np.clip(sol.q, self.model.lowerPositionLimit[iq], self.model.upperPositionLimit[iq])
             q[:, iq] = q_leg
             pos, rot = sol.position_error.copy(), np.zeros(n)
-            bad = np.flatnonzero(~sol.ok)
+            sol_ok = sol.ok
+            if sol.roll is not None:  # a leg without ankle roll: its sole is flat only when the roll is 0
+                self._last_roll[s] = np.where(sol.ok, sol.roll, 0.0)
+                sol_ok = sol.ok & (np.abs(sol.roll) < ROLL_TOL)
+            bad = np.flatnonzero(~sol_ok)
             if len(bad):  # what the best attempt, inside the limits, really reaches
                 T = self.legs[s].fk(q_leg[bad])
                 pos[bad] = np.linalg.norm(T[:, :3, 3] - target[bad, :3, 3], axis=1)
                 rel = np.einsum("nji,njk->nik", T[:, :3, :3], target[bad, :3, :3])
                 rot[bad] = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
-            ok &= sol.ok
+            ok &= sol_ok
             err[s] = pos
-            self._last_ok[s], self._last_rot[s] = sol.ok, rot
+            self._last_ok[s], self._last_rot[s] = sol_ok, rot
         return q, ok, err
+
+    def pelvis_poses(self, p_pelvis: np.ndarray, yaw: np.ndarray, roll: np.ndarray | None = None) -> np.ndarray:
+        """``(N, 4, 4)`` pelvis poses ``R_z(yaw) R_x(roll) R_pelvis0`` at ``p_pelvis``."""
+        n = len(p_pelvis)
+        T_wp = np.zeros((n, 4, 4))
+        R = _rz(yaw)
+        if roll is not None and np.any(roll):
+            R = R @ _rx(roll)
+        T_wp[:, :3, :3] = R @ self.R_pelvis0
+        T_wp[:, :3, 3] = p_pelvis
+        T_wp[:, 3, 3] = 1.0
+        return T_wp
 
     def _com_jacobian_inv(self, T_world_foot0: dict[str, np.ndarray]) -> np.ndarray:
         """``J⁻¹``, ``J = ∂c/∂p_pelvis`` with the feet held, at the standing pose (finite differences)."""
@@ -235,9 +270,14 @@ class WholeBodyIK:
             q, ok, err = self.configurations(p, yaw, feet)
             c = self.com_of(q)
             p = p + (plan.com - c) @ J_inv.T
-        q, ok, err = self.configurations(p, yaw, feet)
+        roll = None
+        if self.trades_pelvis():
+            from passo.walking.pelvis_trade import trade_pelvis
+
+            p, yaw, roll = trade_pelvis(self, plan, feet, p, yaw.copy(), J_inv)
+        q, ok, err = self.configurations(p, yaw, feet, roll)
         c = self.com_of(q)
-        self._last_p = p
+        self._last_p, self._last_yaw, self._last_pelvis_roll = p, yaw, roll
         if not np.all(ok):
             ok = self._clamp_swing(plan, q, ok, err, p, yaw)
         if not np.all(ok):
@@ -248,6 +288,10 @@ class WholeBodyIK:
         traj = JointTrajectory(time=plan.time, base=q[:, :7], joint_names=list(self.robot.joint_names),
                                positions=joints)
         return WholeBodyResult(traj, q, c, np.linalg.norm(c - plan.com, axis=1), err, ok, iterations)
+
+    def trades_pelvis(self) -> bool:
+        """Whether a leg cannot hold its foot's roll, so that the pelvis rolls and yaws for it."""
+        return any(self.legs[s].kind == "analytic5_yaw" for s in SIDES)
 
     def _standing_foot(self, side: str) -> np.ndarray:
         data = self.model.createData()
@@ -272,10 +316,7 @@ class WholeBodyIK:
         tol = self.params.swing_tolerance
         n = len(plan)
         idx = np.arange(n)
-        T_wp = np.zeros((n, 4, 4))
-        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
-        T_wp[:, :3, 3] = p
-        T_wp[:, 3, 3] = 1.0
+        T_wp = self.pelvis_poses(p, yaw, self._last_pelvis_roll)
         ok_sides = {}
         for s, bit in zip(SIDES, (LEFT, RIGHT), strict=True):
             good = self._last_ok[s].copy()
@@ -350,11 +391,7 @@ class WholeBodyIK:
 
         ok = np.ones(len(plan), dtype=bool)
         tol = self.params.swing_tolerance
-        T_wp = np.zeros((len(p), 4, 4))
-        T_wp[:, :3, :3] = _rz(yaw) @ self.R_pelvis0
-        T_wp[:, :3, 3] = p
-        T_wp[:, 3, 3] = 1.0
-        T_pw = _rigid_inverse(T_wp)
+        T_pw = _rigid_inverse(self.pelvis_poses(p, yaw, self._last_pelvis_roll))
         for s, bit in zip(SIDES, (LEFT, RIGHT), strict=True):
             good = self._last_ok[s]
             if good.all():
@@ -407,6 +444,19 @@ class WholeBodyIK:
             side = plan.sides[step]
             x, y, z, yaw = plan.footsteps[step]
             where += f" ({side} foot to x={x:.3f}, y={y:.3f}, z={z:.3f}, yaw={yaw:.3f})"
+        rolls = {s: float(abs(self._last_roll[s][i])) for s in bad_sides if s in self._last_roll}
+        if rolls and all(r >= ROLL_TOL for r in rolls.values()):
+            sep = float(np.linalg.norm(plan.feet["left"][i, :2] - plan.feet["right"][i, :2]))
+            raise StepUnreachable(
+                f"{where} cannot be held flat by the {' and '.join(rolls)} leg at t={plan.time[i]:.3f} s: "
+                f"the leg has no ankle roll, so its sole stays flat only while its hip stays in the plane "
+                f"above the sole, and with the soles {sep:.3f} m apart the pelvis cannot roll or turn "
+                f"(within ±{ROLL_MAX:.2f} rad) to bring the CoM where the plan has it (the sole would roll "
+                f"{max(rolls.values()):.2g} rad); a lower CoM cannot help: plan the soles closer together "
+                "than the hips (the robot's step limits do, except at the start and goal stances) or "
+                "give the legs an ankle roll",
+                step=step, sides=list(rolls), time=float(plan.time[i]), cause="foot_roll",
+            )
         raise StepUnreachable(
             f"{where} cannot be reached by the {' and '.join(bad_sides)} leg at t={plan.time[i]:.3f} s "
             f"(inverse kinematics out of reach or out of joint limits); shorten the step, lower "
