@@ -120,6 +120,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     pts = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     if not pts:  # a URDF with visuals only: find the feet and soles from what it shows
         pts = link_points_world(model, data, robot.visual_model, robot.geometry_link(robot.visual_model))
+    tree.origin = {lk: data.oMf[model.getFrameId(lk)].translation.copy() for lk in tree.children
+                   if model.existFrame(lk)}
     leg_over = dict(overrides.get("legs", {}))
     given = {s: leg_over.get(s, {}).get("foot_frame") for s in SIDES}
     feet = dict(given)

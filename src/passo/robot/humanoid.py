@@ -106,6 +106,7 @@ class Tree:
     parent_joint: dict[str, str]  # link → joint name
     children: dict[str, list[str]]
     actuated: set[str]  # joint names that move (not fixed)
+    origin: dict[str, np.ndarray] = field(default_factory=dict)  # link → its frame's position at q = 0 (world)
 
     def ancestors(self, link: str) -> list[str]:
         """The links from ``link`` up to the root (``link`` first)."""
@@ -141,8 +142,14 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
     zmin = min(float(p[:, 2].min()) for p in link_points.values())
     zmax = max(float(p[:, 2].max()) for p in link_points.values())
     tol = max(0.003, 0.03 * (zmax - zmin))
-    low = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
-    low = [lk for lk in low if len(tree.joints_between(tree.root, lk)) >= 3]
+    lowest = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
+    low = [lk for lk in lowest if len(tree.joints_between(tree.root, lk)) >= 3]
+    if lowest and not low:
+        counts = sorted({len(tree.joints_between(tree.root, lk)) for lk in lowest})
+        raise NotAHumanoid(f"the lowest links ({', '.join(sorted(lowest))}) hang from the root link through "
+                           f"{' or '.join(map(str, counts))} actuated joint(s); a leg needs at least 3 (hip, knee, "
+                           "ankle); give the legs in an override file ([legs.left] joints/foot_frame) if they "
+                           "are there")
     # one foot per chain: the lowest candidate, or, within 2 mm of it, the one nearest the
     # root (a toe below a foot belongs to that foot; a shin above an ankle does not)
     bottom = {lk: float(link_points[lk][:, 2].min()) for lk in low}
@@ -154,6 +161,8 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
         best = min(near, key=lambda o: len(tree.ancestors(o)))
         if best not in feet:
             feet.append(best)
+    if len(feet) == 1:
+        _raise_if_out_of_reach(tree, link_points, feet[0], zmin)
     if len(feet) != 2:
         found = ", ".join(sorted(feet)) or "none"
         raise NotAHumanoid(f"found {len(feet)} foot-like chain end(s) ({found}) instead of 2; "
@@ -164,6 +173,31 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
         raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side; "
                            + LOOKED_FOR)
     return {"left": left, "right": right}  # by root y: the heading decides the sides
+
+
+def _raise_if_out_of_reach(tree: Tree, link_points: dict[str, np.ndarray], foot: str, zmin: float) -> None:
+    """Raise when the chain end nearest the ground besides ``foot``'s chain cannot reach the
+    ground at any configuration (its links, stretched out, are shorter than its first joint's
+    height above the ground ``zmin``)."""
+    chain = set(tree.ancestors(foot)) | set(tree.subtree(foot))
+    others = [lk for lk in link_points if lk not in chain and len(tree.joints_between(tree.root, lk)) >= 3]
+    if not others:
+        return
+    other = min(others, key=lambda lk: float(link_points[lk][:, 2].min()))
+    top = common_ancestor(tree, foot, other)
+    path = tree.ancestors(other)[: tree.ancestors(other).index(top) + 1][::-1]  # top … other
+    origins = [tree.origin[lk] for lk in path[1:] if lk in tree.origin]
+    if len(origins) < 2:
+        return
+    pts = np.asarray(origins)
+    reach = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+    reach += float(np.max(np.linalg.norm(link_points[other] - pts[-1], axis=1)))
+    height = float(pts[0][2] - zmin)
+    if reach < height - 1e-3:
+        raise NotAHumanoid(
+            f"only {foot!r} reaches the ground: the chain to {other!r} reaches at most {reach:.3f} m from its "
+            f"first joint, which is {height:.3f} m above the ground, so the two feet cannot both touch the "
+            "ground at any configuration; check the URDF's leg lengths")
 
 
 def common_ancestor(tree: Tree, a: str, b: str) -> str:
