@@ -97,11 +97,13 @@ class _Writer:
 
 
 def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
-                  shank: float = SHANK, right_shank: float | None = None, leg_joints: int | None = None) -> str:
+                  shank: float = SHANK, right_shank: float | None = None, leg_joints: int | None = None,
+                  hip_y: float = HIP_Y, foot_width: float = FOOT[1]) -> str:
     """URDF text of a generated humanoid (see the module docstring).
 
     ``right_shank`` makes the right shank another length (a robot whose feet cannot both touch
-    the ground); ``leg_joints`` keeps only the first joints of each leg (a leg of two joints).
+    the ground); ``leg_joints`` keeps only the first joints of each leg (a leg of two joints);
+    ``hip_y`` is each hip's lateral offset and ``foot_width`` the foot box's width [m].
     """
     kinds = LEGS[leg][: leg_joints or None]
     w = _Writer(facing)
@@ -148,7 +150,7 @@ def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
             k += 1
             xyz: tuple[float, ...] = (0, 0, 0)
             if i == 0:
-                xyz = (0, HIP_Y * sy, HIP_Z)
+                xyz = (0, hip_y * sy, HIP_Z)
             elif kind == "knee":
                 xyz = (0, 0, -THIGH)
             elif kind == "twist":
@@ -179,12 +181,12 @@ def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
             w.joint(parent, child, xyz, axis, lim, from_root=i == 0)
             parent = child
         if len(kinds) < 3:  # a stub leg: its last link carries the foot box
-            shape, I = _box(0.6, FOOT)
+            shape, I = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
             w.links.append(_link(f"body{k}", 0.6, shape, (0, 0, -0.3), I))
             w.joint(parent, f"body{k}", (0, 0, 0), None)
             k += 1
             continue
-        shape, I = _box(0.6, FOOT)
+        shape, I = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
         w.links.append(_link(f"body{k}", 0.6, shape, (0.03, 0, -ANKLE_H + FOOT[2] / 2), I))
         w.joint(parent, f"body{k}", (0, 0, 0), None)
         k += 1

@@ -195,7 +195,7 @@ def _raise_if_out_of_reach(tree: Tree, link_points: dict[str, np.ndarray], foot:
     height = float(pts[0][2] - zmin)
     if reach < height - 1e-3:
         raise NotAHumanoid(
-            f"only {foot!r} reaches the ground: the chain to {other!r} reaches at most {reach:.3f} m from its "
+            f"found 1 foot-like chain end ({foot}) instead of 2: the chain to {other!r} reaches at most {reach:.3f} m from its "
             f"first joint, which is {height:.3f} m above the ground, so the two feet cannot both touch the "
             "ground at any configuration; check the URDF's leg lengths")
 

@@ -446,11 +446,13 @@ class WholeBodyIK:
             where += f" ({side} foot to x={x:.3f}, y={y:.3f}, z={z:.3f}, yaw={yaw:.3f})"
         rolls = {s: float(abs(self._last_roll[s][i])) for s in bad_sides if s in self._last_roll}
         if rolls and all(r >= ROLL_TOL for r in rolls.values()):
-            sep = float(np.linalg.norm(plan.feet["left"][i, :2] - plan.feet["right"][i, :2]))
+            d = plan.feet["left"][i, :2] - plan.feet["right"][i, :2]
+            heading = 0.5 * (plan.feet["left"][i, 3] + plan.feet["right"][i, 3])
+            sep = float(abs(-np.sin(heading) * d[0] + np.cos(heading) * d[1]))
             raise StepUnreachable(
                 f"{where} cannot be held flat by the {' and '.join(rolls)} leg at t={plan.time[i]:.3f} s: "
                 f"the leg has no ankle roll, so its sole stays flat only while its hip stays in the plane "
-                f"above the sole, and with the soles {sep:.3f} m apart the pelvis cannot roll or turn "
+                f"above the sole, and with the soles {sep:.3f} m apart sideways the pelvis cannot roll or turn "
                 f"(within ±{ROLL_MAX:.2f} rad) to bring the CoM where the plan has it (the sole would roll "
                 f"{max(rolls.values()):.2g} rad); a lower CoM cannot help: plan the soles closer together "
                 "than the hips (the robot's step limits do, except at the start and goal stances) or "
