@@ -38,6 +38,10 @@ LIMITS = {"yaw": (-0.6, 0.6), "roll": (-0.35, 0.6), "pitch": (-1.6, 0.8), "knee"
 THIGH, SHANK, ANKLE_H = 0.3, 0.3, 0.06  # [m]
 HIP_Y, HIP_Z = 0.07, -0.06  # hip centres in the pelvis [m]
 FOOT = (0.2, 0.1, 0.04)  # foot box length, width, height [m]
+NARROW = {"5_no_ankle_roll": (0.055, 0.09)}
+"""Hip offset and foot width [m] of the legs without ankle roll: their CoM sways only as far as
+the pelvis roll carries the torso, so the soles' inner edges lie near the middle (as on real
+robots of that class: wide feet under close hips)."""
 
 
 def _box_inertia(m: float, size: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -98,13 +102,16 @@ class _Writer:
 
 def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
                   shank: float = SHANK, right_shank: float | None = None, leg_joints: int | None = None,
-                  hip_y: float = HIP_Y, foot_width: float = FOOT[1]) -> str:
+                  hip_y: float | None = None, foot_width: float | None = None) -> str:
     """URDF text of a generated humanoid (see the module docstring).
 
     ``right_shank`` makes the right shank another length (a robot whose feet cannot both touch
     the ground); ``leg_joints`` keeps only the first joints of each leg (a leg of two joints);
-    ``hip_y`` is each hip's lateral offset and ``foot_width`` the foot box's width [m].
+    ``hip_y`` is each hip's lateral offset and ``foot_width`` the foot box's width [m] (defaults:
+    :data:`NARROW` for legs without ankle roll, else :data:`HIP_Y` and the :data:`FOOT` box's).
     """
+    hip_y, foot_width = NARROW.get(leg, (HIP_Y, FOOT[1])) if hip_y is None else (hip_y, foot_width or FOOT[1])
+    foot_width = foot_width or FOOT[1]
     kinds = LEGS[leg][: leg_joints or None]
     w = _Writer(facing)
     root = "body0"

@@ -21,7 +21,7 @@ from passo.errors import InvalidArgument, NotAHumanoid
 from passo.kinematics import LegIK
 from passo.progress import set_quiet
 from passo.robot import load_robot
-from tests.robot.generated_bipeds import humanoid_urdf, write_humanoid
+from tests.robot.generated_bipeds import FOOT, NARROW, humanoid_urdf, write_humanoid
 
 # class → (leg structure, generator options, the leg IK kind)
 CLASSES: dict[str, tuple[str, dict[str, Any], str]] = {
@@ -60,7 +60,8 @@ def test_humanoid_description_is_plausible(robots: dict[str, Any], name: str) ->
     for leg in (left, right):
         length, width = leg.sole_size
         assert length > width > 0.03, f"{leg.side} sole {leg.sole_size}: the sole's x must be its length"
-        assert length == pytest.approx(0.2, abs=1e-6) and width == pytest.approx(0.1, abs=1e-6)
+        box = (FOOT[0], NARROW.get(CLASSES[name][0], (0.0, FOOT[1]))[1])  # the foot boxes' own size
+        assert (length, width) == pytest.approx(box, abs=1e-6)
         assert 0.1 * h.leg_length < length < 0.5 * h.leg_length
         corners = np.asarray(leg.sole)
         assert np.ptp(corners, axis=0) == pytest.approx([length, width], abs=1e-9)
@@ -165,8 +166,14 @@ def test_step_limits_know_what_the_legs_can_lean(robots: dict[str, Any]) -> None
     six = _robot(robots, "mirrored").humanoid
     no_roll = _robot(robots, "no_ankle_roll").humanoid
     # a leg without ankle roll cannot lean with a flat sole: the soles stay about a hip width apart
-    assert no_roll.foot_separation * 0.9 < no_roll.step_limits.max_inward < no_roll.foot_separation
-    assert no_roll.step_limits.max_outward == pytest.approx(no_roll.foot_separation)
+    lim = no_roll.step_limits
+    assert lim.max_outward * 0.9 < lim.max_inward < no_roll.foot_separation < lim.max_outward < 0.115
+    # and it stands and walks a little narrower than its hips (the pelvis turns for it)
+    data = _robot(robots, "no_ankle_roll").new_data()
+    r = _robot(robots, "no_ankle_roll")
+    pin.framesForwardKinematics(r.model, data, r.q_standing)
+    y = [data.oMf[r.frame_id(no_roll.legs[s].foot_frame)].translation[1] for s in ("left", "right")]
+    assert no_roll.foot_separation == pytest.approx((y[0] - y[1]) * np.cos(0.2), abs=1e-9)
     # a leg with hip and ankle roll ±0.5 rad leans: wider steps, below the stretched-leg guess
     lim = six.step_limits
     assert six.foot_separation + 0.1 < lim.max_outward < six.foot_separation + 0.3 * six.leg_length

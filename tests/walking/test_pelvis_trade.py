@@ -65,7 +65,11 @@ def test_single_support_rolls_the_pelvis_to_keep_the_stance_sole_flat(no_roll: A
 def test_a_double_support_a_hip_width_apart_fails_once_with_the_reason(no_roll: Any) -> None:
     from passo.pipeline import walk_footsteps
 
-    sep = no_roll.humanoid.foot_separation
+    data = no_roll.new_data()  # the standing pose's soles lie under the hips
+    pin.framesForwardKinematics(no_roll.model, data, no_roll.q_standing)
+    y = [data.oMf[no_roll.frame_id(no_roll.humanoid.legs[s].foot_frame)].translation[1] for s in ("left", "right")]
+    sep = y[0] - y[1]
+    assert sep > no_roll.humanoid.foot_separation + 1e-3  # which is why it walks narrower
     steps = [{"side": "right", "x": 0.0, "y": -sep / 2, "yaw": 0.0}, {"side": "left", "x": 0.0, "y": sep / 2, "yaw": 0.0},
              {"side": "right", "x": 0.1, "y": -sep / 2, "yaw": 0.0}, {"side": "left", "x": 0.1, "y": sep / 2, "yaw": 0.0}]
     with pytest.raises(StepUnreachable) as e:

@@ -19,6 +19,7 @@ from passo.robot.humanoid import (
     find_feet,
     find_limbs,
     lateral_tilt_of,
+    walking_separation,
     lowest_point_sole,
     sole_from_points,
     step_limits_for,
@@ -270,6 +271,7 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     tilt = (min(t[0] for t in tilts), min(t[1] for t in tilts))
     limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range,
                              lateral_tilt=tilt)
+    foot_sep = walking_separation(foot_sep, tilt)
     step_over = dict(overrides.get("step_limits", {}))
     if step_over:
         try:

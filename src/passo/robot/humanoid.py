@@ -312,6 +312,19 @@ def find_limbs(
 
 NO_LEAN_ROLL = 0.35
 """[rad] the pelvis roll that the narrowest step of a leg without ankle roll leaves room for."""
+NO_LEAN_STANCE = 0.2
+"""[rad] the pelvis turn that the stances of legs without ankle roll leave room for: they stand
+and walk with the soles ``cos(0.2)`` of the hips' separation apart (:func:`walking_separation`)."""
+
+
+def walking_separation(standing_separation: float, lateral_tilt: tuple[float, float] | None) -> float:
+    """The lateral sole distance a robot stands and walks at [m]: the standing pose's, or, for
+    legs that cannot lean with a flat sole, :data:`NO_LEAN_STANCE`'s narrower one (with the
+    soles a hip width apart the pelvis could neither roll nor shift sideways in double support,
+    :mod:`passo.walking.pelvis_trade`)."""
+    if lateral_tilt is not None and min(lateral_tilt) < 1e-6:
+        return float(standing_separation * np.cos(NO_LEAN_STANCE))
+    return float(standing_separation)
 
 
 def step_limits_for(leg_length: float, foot_separation: float, sole_width: float,
