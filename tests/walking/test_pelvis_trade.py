@@ -77,3 +77,35 @@ def test_a_double_support_a_hip_width_apart_fails_once_with_the_reason(no_roll: 
     text = str(e.value)
     assert e.value.cause == "foot_roll" and "\n" not in text
     assert "no ankle roll" in text and "a lower CoM cannot help" in text and "lower walking.com_height" not in text
+
+
+@pytest.mark.slow
+def test_a_straight_walk_at_its_own_separation_keeps_the_multibody_zmp_in(no_roll: Any) -> None:
+    """Soles ``foot_separation`` apart (narrower than the hips): the pelvis turns and rolls in
+    double support, rolls about the stance hip in single support, and the walk passes the
+    multibody ZMP check within the joint limits with every contact sole flat."""
+    from passo.pipeline import walk_footsteps
+    from passo.walking.timeline import RIGHT
+
+    half = no_roll.humanoid.foot_separation / 2
+    y = {"left": half, "right": -half}
+    steps = [{"side": "right", "x": 0.0, "y": -half, "yaw": 0.0}, {"side": "left", "x": 0.0, "y": half, "yaw": 0.0}]
+    for k in range(6):
+        side = ("right", "left")[k % 2]
+        steps.append({"side": side, "x": 0.12 * (k + 1), "y": y[side], "yaw": 0.0})
+    steps.append({"side": "right", "x": 0.72, "y": -half, "yaw": 0.0})
+    out = walk_footsteps(no_roll, steps, WalkingParams())
+    assert out.zmp.ok and out.zmp.min_margin >= out.params.check_margin, out.zmp.to_json()
+    assert out.limits.ok, out.limits.to_json()
+    plan, q = out.plan, out.body.q
+    data = no_roll.new_data()
+    rolled = 0.0
+    for side, bit in (("left", LEFT), ("right", RIGHT)):
+        leg = no_roll.humanoid.legs[side]
+        for i in np.flatnonzero(plan.support & bit)[::10]:
+            pin.framesForwardKinematics(no_roll.model, data, q[i])
+            T = data.oMf[no_roll.frame_id(leg.foot_frame)] * leg.T_foot_sole
+            assert np.linalg.norm(pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, plan.feet[side][i, 3]).T @ T.rotation)) < 1e-4
+            assert np.linalg.norm(T.translation - plan.feet[side][i, :3]) < 1e-4
+            rolled = max(rolled, abs(pin.rpy.matrixToRpy(data.oMf[no_roll.frame_id(no_roll.humanoid.pelvis)].rotation)[0]))
+    assert rolled > 0.05  # the pelvis did roll for the legs

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid
+from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid, PassoError
 from passo.robot.geometry import link_points_world
 from passo.robot.humanoid import (
     SIDES,
@@ -50,6 +50,17 @@ def link_tree(robot: Robot) -> Tree:
         children[j.parent].append(j.child)
     actuated = {j.name for j in desc.joints.values() if j.type != "fixed"}
     return Tree(desc.root, parent, pj, children, actuated)
+
+
+def _rolls_with_the_pelvis(robot: Robot, leg: LegSpec, pelvis: str) -> bool:
+    """Whether the walk rolls the pelvis for this leg (the hip yaw, roll, pitch, knee, ankle
+    pitch leg without ankle roll: ``analytic5_yaw``, :mod:`passo.walking.pelvis_trade`)."""
+    from passo.kinematics.leg_structure import leg_geometry
+
+    try:
+        return leg_geometry(robot.model, leg.joints, pelvis, leg.foot_frame).kind == "analytic5_yaw"
+    except PassoError:
+        return False
 
 
 def forward_of(value: Any) -> np.ndarray:
@@ -121,8 +132,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     pts = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     if not pts:  # a URDF with visuals only: find the feet and soles from what it shows
         pts = link_points_world(model, data, robot.visual_model, robot.geometry_link(robot.visual_model))
-    tree.origin = {lk: data.oMf[model.getFrameId(lk)].translation.copy() for lk in tree.children
-                   if model.existFrame(lk)}
+    tree.origin = {lk: data.oMf[model.getFrameId(lk, pin.FrameType.BODY)].translation.copy()
+                   for lk in tree.children if model.existFrame(lk, pin.FrameType.BODY)}
     leg_over = dict(overrides.get("legs", {}))
     given = {s: leg_over.get(s, {}).get("foot_frame") for s in SIDES}
     feet = dict(given)
@@ -268,7 +279,9 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
         iq = [robot.joint_q_index(j) for j in js]
         tilts.append(lateral_tilt_of([joint_axis_world(robot, data, j) for j in js], list(model.lowerPositionLimit[iq]),
                                      list(model.upperPositionLimit[iq]), list(q[iq]), R_heading[:, 0], sign))
-    tilt = (min(t[0] for t in tilts), min(t[1] for t in tilts))
+    tilt: tuple[float, float] | None = (min(t[0] for t in tilts), min(t[1] for t in tilts))
+    if min(tilt) < 1e-6 and not all(_rolls_with_the_pelvis(robot, legs[s], pelvis) for s in SIDES):
+        tilt = None  # a leg the walk does not trade the pelvis for: the limits from its length only
     limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range,
                              lateral_tilt=tilt)
     foot_sep = walking_separation(foot_sep, tilt)

@@ -124,8 +124,9 @@ def trade_pelvis(wb: Any, plan: Any, feet: dict[str, np.ndarray], p: np.ndarray,
     forward differences): rolling the pelvis moves the CoM, and a hip held in the plane above
     its sole moves the pelvis with the roll. The double supports are solved first, from the
     pelvis turned by the :func:`cone_angle` in yaw (one branch of the cone for the whole walk:
-    no jumps between ticks), then the single supports from the pelvis interpolated between the
-    double supports around them.
+    no jumps between ticks), then the
+    single supports, whose pelvis turns freely about the stance hip, from the pelvis
+    interpolated between the double supports around them.
 
     Args:
         wb: the :class:`~passo.walking.WholeBodyIK` (its :meth:`configurations` and ``com_of``).
@@ -143,7 +144,8 @@ def trade_pelvis(wb: Any, plan: Any, feet: dict[str, np.ndarray], p: np.ndarray,
     p, yaw, roll = p.copy(), yaw.copy(), np.zeros(n)
     double = contact["left"] & contact["right"]
     ds = np.flatnonzero(double)
-    yaw[ds] += np.minimum(cone_angle(wb, {s: feet[s][ds] for s in SIDES}), YAW_MAX)
+    cone = np.minimum(cone_angle(wb, {s: feet[s][ds] for s in SIDES}), YAW_MAX)
+    yaw[ds] += cone
     _solve(wb, plan.com, contact, feet, ds, p, yaw, roll, yaw_plan, iterations, h, tol)
     ss = np.flatnonzero(~double)
     if len(ds) and len(ss):  # single supports from their double supports' pelvis, interpolated
