@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from tests.robot.generated_bipeds import BOX_ROUTE, write_box_route, write_humanoid
 
 from passo.progress import set_quiet
-from tests.robot.generated_bipeds import BOX_ROUTE, write_box_route, write_humanoid
 
 pytestmark = pytest.mark.slow
 

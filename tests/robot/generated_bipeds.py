@@ -115,23 +115,23 @@ def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
     kinds = LEGS[leg][: leg_joints or None]
     w = _Writer(facing)
     root = "body0"
-    shape, I = _box(4.0, (0.14, 0.22, 0.1))
-    pelvis_link = _link(root, 4.0, shape, inertia=I)
+    shape, inertia = _box(4.0, (0.14, 0.22, 0.1))
+    pelvis_link = _link(root, 4.0, shape, inertia=inertia)
     if facing != "+x":  # the pelvis box turned with the robot
         size = (0.22, 0.14, 0.1) if facing in ("+y", "-y") else (0.14, 0.22, 0.1)
-        shape, I = _box(4.0, size)
-        pelvis_link = _link(root, 4.0, shape, inertia=I)
+        shape, inertia = _box(4.0, size)
+        pelvis_link = _link(root, 4.0, shape, inertia=inertia)
     w.links.append(pelvis_link)
     # waist, torso, neck, head
     w.links.append(_link("body1", 0.5))
     w.joint(root, "body1", (0, 0, 0.05), (0, 0, 1), (-0.8, 0.8), from_root=True)
-    shape, I = _box(8.0, (0.14, 0.24, 0.3))
-    w.links.append(_link("body2", 8.0, shape, (0, 0, 0.17), I))
+    shape, inertia = _box(8.0, (0.14, 0.24, 0.3))
+    w.links.append(_link("body2", 8.0, shape, (0, 0, 0.17), inertia))
     w.joint("body1", "body2", (0, 0, 0.0), None)
     w.links.append(_link("body3", 0.3))
     w.joint("body2", "body3", (0, 0, 0.34), (0, 0, 1), (-1.0, 1.0))
-    shape, I = _box(1.5, (0.12, 0.12, 0.12))
-    w.links.append(_link("body4", 1.5, shape, (0, 0, 0.08), I))
+    shape, inertia = _box(1.5, (0.12, 0.12, 0.12))
+    w.links.append(_link("body4", 1.5, shape, (0, 0, 0.08), inertia))
     w.joint("body3", "body4", (0, 0, 0.0), (0, 1, 0), (-0.5, 0.5))
     # arms
     k = 5
@@ -141,11 +141,11 @@ def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
         w.links.append(_link(f"body{k + 1}", 0.3))
         lim = (-0.2, 1.5) if sy > 0 else (-1.5, 0.2)
         w.joint(f"body{k}", f"body{k + 1}", (0, 0, 0), (1, 0, 0), lim)
-        shape, I = _cyl(1.2, 0.03, 0.2)
-        w.links.append(_link(f"body{k + 2}", 1.2, shape, (0, 0.0, -0.12), I))
+        shape, inertia = _cyl(1.2, 0.03, 0.2)
+        w.links.append(_link(f"body{k + 2}", 1.2, shape, (0, 0.0, -0.12), inertia))
         w.joint(f"body{k + 1}", f"body{k + 2}", (0, 0.02 * sy, 0), None)
-        shape, I = _cyl(0.8, 0.025, 0.2)
-        w.links.append(_link(f"body{k + 3}", 0.8, shape, (0, 0, -0.11), I))
+        shape, inertia = _cyl(0.8, 0.025, 0.2)
+        w.links.append(_link(f"body{k + 3}", 0.8, shape, (0, 0, -0.11), inertia))
         w.joint(f"body{k + 2}", f"body{k + 3}", (0, 0, -0.24), (0, 1, 0), (-2.0, 0.0))
         k += 4
     # legs
@@ -169,32 +169,32 @@ def humanoid_urdf(leg: str = "6", *, facing: str = "+x", mirrored: bool = False,
                 axis, lim = tuple(-a for a in axis), (-lim[1], -lim[0])
             elif not mirrored and sy < 0 and kind == "roll":
                 lim = (-lim[1], -lim[0])  # the right hip's roll outward is negative about +x
-            mass, shape, com, I = 0.3, "", (0.0, 0.0, 0.0), None
+            mass, shape, com, inertia = 0.3, "", (0.0, 0.0, 0.0), None
             if kind == "pitch":  # the thigh hangs from the hip pitch
                 mass = 2.5
-                shape, I = _cyl(mass, 0.045, THIGH - 0.06)
+                shape, inertia = _cyl(mass, 0.045, THIGH - 0.06)
                 com = (0, 0, -THIGH / 2)
             elif kind == "knee":
                 mass = 1.5
                 length = shank if sy > 0 or right_shank is None else right_shank
-                shape, I = _cyl(mass, 0.04, 0.1 if "twist" in kinds else length - 0.08)
+                shape, inertia = _cyl(mass, 0.04, 0.1 if "twist" in kinds else length - 0.08)
                 com = (0, 0, -0.05 if "twist" in kinds else -length / 2)
             elif kind == "twist":
                 mass = 0.8
                 length = (shank if sy > 0 or right_shank is None else right_shank) - 0.1
-                shape, I = _cyl(mass, 0.035, length - 0.08)
+                shape, inertia = _cyl(mass, 0.035, length - 0.08)
                 com = (0, 0, -length / 2)
-            w.links.append(_link(child, mass, shape, com, I))
+            w.links.append(_link(child, mass, shape, com, inertia))
             w.joint(parent, child, xyz, axis, lim, from_root=i == 0)
             parent = child
         if len(kinds) < 3:  # a stub leg: its last link carries the foot box
-            shape, I = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
-            w.links.append(_link(f"body{k}", 0.6, shape, (0, 0, -0.3), I))
+            shape, inertia = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
+            w.links.append(_link(f"body{k}", 0.6, shape, (0, 0, -0.3), inertia))
             w.joint(parent, f"body{k}", (0, 0, 0), None)
             k += 1
             continue
-        shape, I = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
-        w.links.append(_link(f"body{k}", 0.6, shape, (0.03, 0, -ANKLE_H + FOOT[2] / 2), I))
+        shape, inertia = _box(0.6, (FOOT[0], foot_width, FOOT[2]))
+        w.links.append(_link(f"body{k}", 0.6, shape, (0.03, 0, -ANKLE_H + FOOT[2] / 2), inertia))
         w.joint(parent, f"body{k}", (0, 0, 0), None)
         k += 1
     return f'<robot name="gen_{leg}">' + "".join(w.links) + "".join(w.joints) + "</robot>"

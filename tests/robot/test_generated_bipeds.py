@@ -15,13 +15,13 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import pytest
+from tests.robot.generated_bipeds import FOOT, NARROW, humanoid_urdf, write_humanoid
 
 from passo.balance import signed_distance, sole_polygons_world, support_polygon
 from passo.errors import InvalidArgument, NotAHumanoid
 from passo.kinematics import LegIK
 from passo.progress import set_quiet
 from passo.robot import load_robot
-from tests.robot.generated_bipeds import FOOT, NARROW, humanoid_urdf, write_humanoid
 
 # class → (leg structure, generator options, the leg IK kind)
 CLASSES: dict[str, tuple[str, dict[str, Any], str]] = {

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import pytest
+from tests.robot.generated_bipeds import write_humanoid
 
 from passo.errors import StepUnreachable
 from passo.progress import set_quiet
@@ -23,7 +24,6 @@ from passo.walking import WalkingParams
 from passo.walking.pelvis_trade import ROLL_MAX, trade_pelvis
 from passo.walking.timeline import LEFT
 from passo.walking.whole_body import ROLL_TOL, WholeBodyIK
-from tests.robot.generated_bipeds import write_humanoid
 
 
 @pytest.fixture(scope="module")

@@ -19,10 +19,10 @@ from passo.robot.humanoid import (
     find_feet,
     find_limbs,
     lateral_tilt_of,
-    walking_separation,
     lowest_point_sole,
     sole_from_points,
     step_limits_for,
+    walking_separation,
 )
 from passo.robot.leg_analysis import (
     FORWARD_KEYS,
@@ -175,9 +175,9 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     knee_list = [(robot.joint_q_index(k), robot.frame_id(feet[s])) for s, k in knees.items() if k]
     if "forward" in overrides:
         f = np.asarray(R_up @ np.r_[forward_of(overrides["forward"]), 0.0], float)
-        forward, cue = np.r_[f[:2] / np.linalg.norm(f[:2]), 0.0], "override"
+        forward = np.r_[f[:2] / np.linalg.norm(f[:2]), 0.0]
     else:
-        forward, cue = forward_direction(model, q0, lateral, knee_list, offsets)
+        forward, _cue = forward_direction(model, q0, lateral, knee_list, offsets)
     R_heading = heading_rotation(forward)  # world ← heading at q0: x forward, y to the left
     if (data.oMf[robot.frame_id(feet["left"])].translation
             - data.oMf[robot.frame_id(feet["right"])].translation) @ R_heading[:, 1] < 0 and not any(given.values()):
@@ -279,8 +279,9 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
         iq = [robot.joint_q_index(j) for j in js]
         tilts.append(lateral_tilt_of([joint_axis_world(robot, data, j) for j in js], list(model.lowerPositionLimit[iq]),
                                      list(model.upperPositionLimit[iq]), list(q[iq]), R_heading[:, 0], sign))
-    tilt: tuple[float, float] | None = (min(t[0] for t in tilts), min(t[1] for t in tilts))
-    if min(tilt) < 1e-6 and not all(_rolls_with_the_pelvis(robot, legs[s], pelvis) for s in SIDES):
+    lean = (min(t[0] for t in tilts), min(t[1] for t in tilts))
+    tilt: tuple[float, float] | None = lean
+    if min(lean) < 1e-6 and not all(_rolls_with_the_pelvis(robot, legs[s], pelvis) for s in SIDES):
         tilt = None  # a leg the walk does not trade the pelvis for: the limits from its length only
     limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range,
                              lateral_tilt=tilt)
