@@ -22,6 +22,7 @@ from passo.errors import InvalidArgument, NotAHumanoid
 from passo.kinematics import LegIK
 from passo.progress import set_quiet
 from passo.robot import load_robot
+from passo.robot.humanoid import step_limits_for
 
 # class → (leg structure, generator options, the leg IK kind)
 CLASSES: dict[str, tuple[str, dict[str, Any], str]] = {
@@ -174,11 +175,16 @@ def test_step_limits_know_what_the_legs_can_lean(robots: dict[str, Any]) -> None
     pin.framesForwardKinematics(r.model, data, r.q_standing)
     y = [data.oMf[r.frame_id(no_roll.legs[s].foot_frame)].translation[1] for s in ("left", "right")]
     assert no_roll.foot_separation == pytest.approx((y[0] - y[1]) * np.cos(0.2), abs=1e-9)
-    # a leg with hip and ankle roll ±0.5 rad leans: wider steps, below the stretched-leg guess
+    # a leg leans by the smaller range of its hip and ankle roll: the far leg at that lean when
+    # the CoM is over the other foot bounds the widest step
     lim = six.step_limits
-    assert six.foot_separation + 0.1 < lim.max_outward < six.foot_separation + 0.3 * six.leg_length
-    lean = np.arcsin((lim.max_outward - six.foot_separation / 2) / six.leg_length)
-    assert lean < 0.5  # the ankle roll's range
+    assert six.foot_separation + 0.1 < lim.max_outward <= six.foot_separation + 0.3 * six.leg_length
+    s, L = 0.14, 0.66
+    narrow = step_limits_for(L, s, 0.1, (-0.3, 0.5), lateral_tilt=(0.2, 0.15))
+    assert narrow.max_outward == pytest.approx(s / 2 + L * np.sin(0.15))
+    assert narrow.max_inward <= s <= narrow.max_outward
+    stiff = step_limits_for(L, s, 0.1, (-0.3, 0.5), lateral_tilt=(0.0, 0.0))
+    assert (stiff.max_inward, stiff.max_outward) == pytest.approx((s * np.cos(0.35), s))
 
 
 def test_the_forward_override(robots: dict[str, Any]) -> None:

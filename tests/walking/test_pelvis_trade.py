@@ -83,7 +83,8 @@ def test_a_double_support_a_hip_width_apart_fails_once_with_the_reason(no_roll: 
 def test_a_straight_walk_at_its_own_separation_keeps_the_multibody_zmp_in(no_roll: Any) -> None:
     """Soles ``foot_separation`` apart (narrower than the hips): the pelvis turns and rolls in
     double support, rolls about the stance hip in single support, and the walk passes the
-    multibody ZMP check within the joint limits with every contact sole flat."""
+    multibody ZMP check within the joint limits with every contact sole flat; in MuJoCo it
+    stays up and ends where it was planned to."""
     from passo.pipeline import walk_footsteps
     from passo.walking.timeline import RIGHT
 
@@ -109,3 +110,9 @@ def test_a_straight_walk_at_its_own_separation_keeps_the_multibody_zmp_in(no_rol
             assert np.linalg.norm(T.translation - plan.feet[side][i, :3]) < 1e-4
             rolled = max(rolled, abs(pin.rpy.matrixToRpy(data.oMf[no_roll.frame_id(no_roll.humanoid.pelvis)].rotation)[0]))
     assert rolled > 0.05  # the pelvis did roll for the legs
+    from passo.simulation import SimulationParams, simulate_trajectory
+
+    res, _ = simulate_trajectory(no_roll, out.body.trajectory, SimulationParams(stabilizer="dcm"),
+                                 com_zmp={"time": plan.time, "com": plan.com, "zmp": plan.zmp},
+                                 phases=list(plan.phases), planned_final_stance=np.array([0.72, 0.0]))
+    assert not res.fell and res.goal_error_m < 0.05

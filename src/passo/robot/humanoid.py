@@ -310,6 +310,10 @@ def find_limbs(
     return arms, head, chains
 
 
+LEAN_SHARE = 1.0
+"""The share of a leg's lean range the widest step may use (1: the far leg at its roll limit
+when the CoM is over the other foot; the length-scaled limit binds first on the built-ins and on
+the example-robot-data humanoids, whose rolls reach ±0.5 rad)."""
 NO_LEAN_ROLL = 0.35
 """[rad] the pelvis roll that the narrowest step of a leg without ankle roll leaves room for."""
 NO_LEAN_STANCE = 0.2
@@ -345,7 +349,7 @@ def step_limits_for(leg_length: float, foot_separation: float, sole_width: float
     outward = foot_separation + 0.3 * L
     if lateral_tilt is not None:
         t_in, t_out = lateral_tilt
-        outward = max(foot_separation, min(outward, 0.5 * foot_separation + L * np.sin(0.75 * t_out)))
+        outward = max(foot_separation, min(outward, 0.5 * foot_separation + L * np.sin(LEAN_SHARE * t_out)))
         if t_in < 1e-6 or t_out < 1e-6:  # the pelvis rolls and yaws instead: a little narrower only
             inward, outward = foot_separation * np.cos(NO_LEAN_ROLL), foot_separation
     turn_in, turn_out = (0.0, 0.0)
