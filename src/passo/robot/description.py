@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid
+from passo.errors import FrameNotFound, InvalidArgument, NotAHumanoid, PassoError
 from passo.robot.geometry import link_points_world
 from passo.robot.humanoid import (
     SIDES,
@@ -18,11 +18,21 @@ from passo.robot.humanoid import (
     common_ancestor,
     find_feet,
     find_limbs,
+    lateral_tilt_of,
     lowest_point_sole,
     sole_from_points,
     step_limits_for,
+    walking_separation,
 )
-from passo.robot.leg_analysis import find_knee, forward_sign, joint_axis_world, knee_bend
+from passo.robot.leg_analysis import (
+    FORWARD_KEYS,
+    find_knee,
+    forward_direction,
+    heading_rotation,
+    joint_axis_world,
+    knee_bend,
+    lateral_axis,
+)
 from passo.robot.self_collision import default_configuration
 from passo.robot.standing import LegChain, solve_standing
 
@@ -40,6 +50,32 @@ def link_tree(robot: Robot) -> Tree:
         children[j.parent].append(j.child)
     actuated = {j.name for j in desc.joints.values() if j.type != "fixed"}
     return Tree(desc.root, parent, pj, children, actuated)
+
+
+def _rolls_with_the_pelvis(robot: Robot, leg: LegSpec, pelvis: str) -> bool:
+    """Whether the walk rolls the pelvis for this leg (the hip yaw, roll, pitch, knee, ankle
+    pitch leg without ankle roll: ``analytic5_yaw``, :mod:`passo.walking.pelvis_trade`)."""
+    from passo.kinematics.leg_structure import leg_geometry
+
+    try:
+        return leg_geometry(robot.model, leg.joints, pelvis, leg.foot_frame).kind == "analytic5_yaw"
+    except PassoError:
+        return False
+
+
+def forward_of(value: Any) -> np.ndarray:
+    """The override's ``forward`` (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"`` or ``[x, y]`` in the root
+    frame) as a horizontal unit vector."""
+    if isinstance(value, str) and value in FORWARD_KEYS:
+        return np.asarray(FORWARD_KEYS[value], float)
+    try:
+        v = np.asarray(value, dtype=float).reshape(2)
+    except (TypeError, ValueError):
+        v = np.zeros(2)
+    if not np.all(np.isfinite(v)) or np.linalg.norm(v) < 1e-9:
+        raise InvalidArgument(f"forward = {value!r} in the robot overrides: give one of "
+                              f"{', '.join(FORWARD_KEYS)} or [x, y] in the root frame")
+    return v / np.linalg.norm(v)
 
 
 def _check_frame(robot: Robot, name: str) -> None:
@@ -77,9 +113,10 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     legs hang down (−z) at the neutral configuration: a model drawn y-up (OpenSim-style
     biomechanics models) is read turned by ``R_x(90°)``.
 
-    The robot's heading (the root's +x or −x, :func:`passo.robot.leg_analysis.forward_sign`)
-    decides which leg is left (+y of the heading) and the soles' x axes; ``q_standing`` turns
-    the root so that the robot faces the world's +x.
+    The robot's heading (any horizontal direction of the root frame, from the knees' bend and
+    the toes, :func:`passo.robot.leg_analysis.forward_direction`, or the override's
+    ``forward``) decides which leg is left (+y of the heading) and the soles' x axes;
+    ``q_standing`` turns the root so that the robot faces the world's +x.
 
     Raises:
         NotAHumanoid: no two legs with feet (the message says what was looked for).
@@ -95,6 +132,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     pts = link_points_world(model, data, robot.collision_model, robot.geometry_link())
     if not pts:  # a URDF with visuals only: find the feet and soles from what it shows
         pts = link_points_world(model, data, robot.visual_model, robot.geometry_link(robot.visual_model))
+    tree.origin = {lk: data.oMf[model.getFrameId(lk, pin.FrameType.BODY)].translation.copy()
+                   for lk in tree.children if model.existFrame(lk, pin.FrameType.BODY)}
     leg_over = dict(overrides.get("legs", {}))
     given = {s: leg_over.get(s, {}).get("foot_frame") for s in SIDES}
     feet = dict(given)
@@ -121,22 +160,29 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
         return joints
 
     # which way the robot faces: from the knees (and the soles' offsets), see leg_analysis
+    lateral = lateral_axis(pts[feet["left"]], pts[feet["right"]]) if all(f in pts for f in feet.values()) \
+        else lateral_axis(*(data.oMf[robot.frame_id(feet[s])].translation[None] for s in SIDES))
     knees: dict[str, str | None] = {}
     offsets = []
     for side in SIDES:
         joints = leg_joints_of(side, feet[side])
         fid = robot.frame_id(feet[side])
-        knees[side] = find_knee(robot, data, joints, fid)
+        knees[side] = find_knee(robot, data, joints, fid, lateral)
         if feet[side] in pts:
             p = pts[feet[side]]
-            sole_x = 0.5 * (p[:, 0].min() + p[:, 0].max())
-            offsets.append(float(sole_x - data.oMi[model.getJointId(joints[-1])].translation[0]))
+            centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
+            offsets.append(centre - data.oMi[model.getJointId(joints[-1])].translation)
     knee_list = [(robot.joint_q_index(k), robot.frame_id(feet[s])) for s, k in knees.items() if k]
-    forward = forward_sign(model, q0, knee_list, offsets)
-    if forward < 0 and not any(given.values()):
+    if "forward" in overrides:
+        f = np.asarray(R_up @ np.r_[forward_of(overrides["forward"]), 0.0], float)
+        forward = np.r_[f[:2] / np.linalg.norm(f[:2]), 0.0]
+    else:
+        forward, _cue = forward_direction(model, q0, lateral, knee_list, offsets)
+    R_heading = heading_rotation(forward)  # world ← heading at q0: x forward, y to the left
+    if (data.oMf[robot.frame_id(feet["left"])].translation
+            - data.oMf[robot.frame_id(feet["right"])].translation) @ R_heading[:, 1] < 0 and not any(given.values()):
         feet = {"left": feet["right"], "right": feet["left"]}
         knees = {"left": knees["right"], "right": knees["left"]}
-    R_heading = pin.utils.rpyToMatrix(0.0, 0.0, 0.0 if forward > 0 else np.pi)  # root → heading
 
     legs: dict[str, LegSpec] = {}
     chains: list[LegChain] = []
@@ -212,8 +258,8 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
     for lk in tree.children:
         if model.existFrame(lk):
             p = data.oMf[model.getFrameId(lk)].translation
-            link_y[lk], link_z[lk] = float((R_heading @ p)[1]), float(p[2])
-    half = 0.25 * abs((R_heading @ (T_sole0["left"].translation - T_sole0["right"].translation))[1])
+            link_y[lk], link_z[lk] = float((R_heading.T @ p)[1]), float(p[2])
+    half = 0.25 * abs((R_heading.T @ (T_sole0["left"].translation - T_sole0["right"].translation))[1])
     arms, head, limb_chains = find_limbs(tree, leg_joints, pelvis, link_y, half, link_z)
     arm_over = dict(overrides.get("arms", {}))
     arms = {s: tuple(arm_over.get(s, arms[s])) for s in SIDES}
@@ -234,7 +280,19 @@ def describe_humanoid(robot: Robot, overrides: dict[str, Any], *,
             sign = np.sign(joint_axis_world(robot, data, yaw_j[0])[2])
             lo, hi = robot.lower[i] * sign, robot.upper[i] * sign
             yaw_range = (float(min(lo, hi)), float(max(lo, hi)))
-    limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range)
+    tilts = []
+    for side, sign in zip(SIDES, (1.0, -1.0), strict=True):
+        js = [j for j in legs[side].joints if robot.description.joints[j].type in ("revolute", "continuous")]
+        iq = [robot.joint_q_index(j) for j in js]
+        tilts.append(lateral_tilt_of([joint_axis_world(robot, data, j) for j in js], list(model.lowerPositionLimit[iq]),
+                                     list(model.upperPositionLimit[iq]), list(q[iq]), R_heading[:, 0], sign))
+    lean = (min(t[0] for t in tilts), min(t[1] for t in tilts))
+    tilt: tuple[float, float] | None = lean
+    if min(lean) < 1e-6 and not all(_rolls_with_the_pelvis(robot, legs[s], pelvis) for s in SIDES):
+        tilt = None  # a leg the walk does not trade the pelvis for: the limits from its length only
+    limits = step_limits_for(leg_length, foot_sep, min(legs[s].sole_size[1] for s in SIDES), yaw_range,
+                             lateral_tilt=tilt)
+    foot_sep = walking_separation(foot_sep, tilt)
     step_over = dict(overrides.get("step_limits", {}))
     if step_over:
         try:

@@ -4,10 +4,11 @@ Nothing here knows a robot by its names. The legs are found from the geometry at
 configuration (every joint at 0, clipped into its limits): the **feet** are the links whose
 collision geometry reaches the lowest point of the robot (within 3 % of its height), reached
 from the root through at least three actuated joints; exactly two such kinematic chains must
-exist, one on the +y side (left) and one on the −y side (right). The **pelvis** is the
+exist, side by side (which is left follows from the robot's heading,
+:mod:`passo.robot.leg_analysis`: whatever way the root frame's axes point). The **pelvis** is the
 deepest link common to both legs. A **sole** is the bottom face of the foot's collision
-geometry: the points within 1 mm of its lowest point give the rectangle (length along x,
-width along y of the world at the neutral configuration) and its centre the sole frame
+geometry: the points within 1 mm of its lowest point give the rectangle (length along the
+robot's heading, width across it, at the neutral configuration) and its centre the sole frame
 ``T_foot_sole``; that face must span at least half the foot's footprint each way (a sphere
 or a rounded foot has no sole: give it in the override file). The **arms** and **head** are the actuated joints that drive only the rigid
 end links of one side (left, right, or the middle, for the head) — see :func:`find_limbs`.
@@ -91,7 +92,7 @@ class HumanoidSpec:
 LOOKED_FOR = (
     "passo looks for two legs: kinematic chains from the root link with at least 3 actuated "
     "joints, ending in links whose collision geometry reaches the lowest point of the robot at "
-    "q = 0, one on the +y side (left) and one on the -y side (right); give them in an override "
+    "q = 0, side by side; give them in an override "
     "file ([legs.left] joints/foot_frame) if the URDF cannot show them"
 )
 
@@ -105,6 +106,7 @@ class Tree:
     parent_joint: dict[str, str]  # link → joint name
     children: dict[str, list[str]]
     actuated: set[str]  # joint names that move (not fixed)
+    origin: dict[str, np.ndarray] = field(default_factory=dict)  # link → its frame's position at q = 0 (world)
 
     def ancestors(self, link: str) -> list[str]:
         """The links from ``link`` up to the root (``link`` first)."""
@@ -140,8 +142,14 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
     zmin = min(float(p[:, 2].min()) for p in link_points.values())
     zmax = max(float(p[:, 2].max()) for p in link_points.values())
     tol = max(0.003, 0.03 * (zmax - zmin))
-    low = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
-    low = [lk for lk in low if len(tree.joints_between(tree.root, lk)) >= 3]
+    lowest = [lk for lk, p in link_points.items() if p[:, 2].min() <= zmin + tol and lk != tree.root]
+    low = [lk for lk in lowest if len(tree.joints_between(tree.root, lk)) >= 3]
+    if lowest and not low:
+        counts = sorted({len(tree.joints_between(tree.root, lk)) for lk in lowest})
+        raise NotAHumanoid(f"the lowest links ({', '.join(sorted(lowest))}) hang from the root link through "
+                           f"{' or '.join(map(str, counts))} actuated joint(s); a leg needs at least 3 (hip, knee, "
+                           "ankle); give the legs in an override file ([legs.left] joints/foot_frame) if they "
+                           "are there")
     # one foot per chain: the lowest candidate, or, within 2 mm of it, the one nearest the
     # root (a toe below a foot belongs to that foot; a shin above an ankle does not)
     bottom = {lk: float(link_points[lk][:, 2].min()) for lk in low}
@@ -153,16 +161,43 @@ def find_feet(tree: Tree, link_points: dict[str, np.ndarray]) -> dict[str, str]:
         best = min(near, key=lambda o: len(tree.ancestors(o)))
         if best not in feet:
             feet.append(best)
+    if len(feet) == 1:
+        _raise_if_out_of_reach(tree, link_points, feet[0], zmin)
     if len(feet) != 2:
         found = ", ".join(sorted(feet)) or "none"
         raise NotAHumanoid(f"found {len(feet)} foot-like chain end(s) ({found}) instead of 2; "
                            + LOOKED_FOR)
-    y = {lk: float(link_points[lk][:, 1].mean()) for lk in feet}
-    left, right = sorted(feet, key=lambda lk: -y[lk])
-    if y[left] - y[right] < 1e-3:
-        raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side in y; "
+    xy = {lk: link_points[lk][:, :2].mean(axis=0) for lk in feet}
+    left, right = sorted(feet, key=lambda lk: -xy[lk][1])
+    if float(np.linalg.norm(xy[left] - xy[right])) < 1e-3:
+        raise NotAHumanoid(f"the two lowest chains ({left}, {right}) are not side by side; "
                            + LOOKED_FOR)
-    return {"left": left, "right": right}
+    return {"left": left, "right": right}  # by root y: the heading decides the sides
+
+
+def _raise_if_out_of_reach(tree: Tree, link_points: dict[str, np.ndarray], foot: str, zmin: float) -> None:
+    """Raise when the chain end nearest the ground besides ``foot``'s chain cannot reach the
+    ground at any configuration (its links, stretched out, are shorter than its first joint's
+    height above the ground ``zmin``)."""
+    chain = set(tree.ancestors(foot)) | set(tree.subtree(foot))
+    others = [lk for lk in link_points if lk not in chain and len(tree.joints_between(tree.root, lk)) >= 3]
+    if not others:
+        return
+    other = min(others, key=lambda lk: float(link_points[lk][:, 2].min()))
+    top = common_ancestor(tree, foot, other)
+    path = tree.ancestors(other)[: tree.ancestors(other).index(top) + 1][::-1]  # top … other
+    origins = [tree.origin[lk] for lk in path[1:] if lk in tree.origin]
+    if len(origins) < 2:
+        return
+    pts = np.asarray(origins)
+    reach = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+    reach += float(np.max(np.linalg.norm(link_points[other] - pts[-1], axis=1)))
+    height = float(pts[0][2] - zmin)
+    if reach < height - 1e-3:
+        raise NotAHumanoid(
+            f"found 1 foot-like chain end ({foot}) instead of 2: the chain to {other!r} reaches at most {reach:.3f} m from its "
+            f"first joint, which is {height:.3f} m above the ground, so the two feet cannot both touch the "
+            "ground at any configuration; check the URDF's leg lengths")
 
 
 def common_ancestor(tree: Tree, a: str, b: str) -> str:
@@ -275,21 +310,78 @@ def find_limbs(
     return arms, head, chains
 
 
+LEAN_SHARE = 1.0
+"""The share of a leg's lean range the widest step may use (1: the far leg at its roll limit
+when the CoM is over the other foot; the length-scaled limit binds first on the built-ins and on
+the example-robot-data humanoids, whose rolls reach ±0.5 rad)."""
+NO_LEAN_ROLL = 0.35
+"""[rad] the pelvis roll that the narrowest step of a leg without ankle roll leaves room for."""
+NO_LEAN_STANCE = 0.2
+"""[rad] the pelvis turn that the stances of legs without ankle roll leave room for: they stand
+and walk with the soles ``cos(0.2)`` of the hips' separation apart (:func:`walking_separation`)."""
+
+
+def walking_separation(standing_separation: float, lateral_tilt: tuple[float, float] | None) -> float:
+    """The lateral sole distance a robot stands and walks at [m]: the standing pose's, or, for
+    legs that cannot lean with a flat sole, :data:`NO_LEAN_STANCE`'s narrower one (with the
+    soles a hip width apart the pelvis could neither roll nor shift sideways in double support,
+    :mod:`passo.walking.pelvis_trade`)."""
+    if lateral_tilt is not None and min(lateral_tilt) < 1e-6:
+        return float(standing_separation * np.cos(NO_LEAN_STANCE))
+    return float(standing_separation)
+
+
 def step_limits_for(leg_length: float, foot_separation: float, sole_width: float,
-                    yaw_range: tuple[float, float] | None) -> StepLimits:
+                    yaw_range: tuple[float, float] | None, *,
+                    lateral_tilt: tuple[float, float] | None = None) -> StepLimits:
     """Step limits scaled from the leg geometry (see module docstring).
 
     ``yaw_range`` is the (inward, outward) range [rad] of the left leg's vertical joint, or
-    ``None`` when the legs cannot turn.
+    ``None`` when the legs cannot turn. ``lateral_tilt`` is how far a leg can lean (inward,
+    outward) [rad] with its sole flat (hip roll and ankle roll together,
+    :func:`lateral_tilt_of`), ``None`` when unknown: when the CoM comes over one foot the other
+    leg leans out by ``asin((w − s/2) / L)`` for a step width ``w`` and a standing separation
+    ``s``, so the width stays below ``s/2 + L sin(¾ tilt)``; a leg that cannot lean with a flat
+    sole (no ankle roll) keeps every step at the standing separation.
     """
     L = leg_length
     inward = min(foot_separation, max(sole_width + 0.01, 0.75 * foot_separation))
+    outward = foot_separation + 0.3 * L
+    if lateral_tilt is not None:
+        t_in, t_out = lateral_tilt
+        outward = max(foot_separation, min(outward, 0.5 * foot_separation + L * np.sin(LEAN_SHARE * t_out)))
+        if t_in < 1e-6 or t_out < 1e-6:  # the pelvis rolls and yaws instead: a little narrower only
+            inward, outward = foot_separation * np.cos(NO_LEAN_ROLL), foot_separation
     turn_in, turn_out = (0.0, 0.0)
     if yaw_range is not None:
         turn_in = float(min(0.3, abs(yaw_range[0])))
         turn_out = float(min(0.5, abs(yaw_range[1])))
     return StepLimits(
-        max_forward=0.35 * L, max_backward=0.18 * L, max_inward=inward,
-        max_outward=foot_separation + 0.3 * L, max_turn_in=turn_in, max_turn_out=turn_out,
+        max_forward=0.35 * L, max_backward=0.18 * L, max_inward=float(inward),
+        max_outward=float(outward), max_turn_in=turn_in, max_turn_out=turn_out,
         max_step_up=0.2 * L, max_step_down=0.2 * L, has_yaw=yaw_range is not None,
     )
+
+
+def lateral_tilt_of(axes: list[np.ndarray], lower: list[float], upper: list[float], values: list[float],
+                    forward: np.ndarray, side_sign: float) -> tuple[float, float]:
+    """How far a leg can lean inward and outward [rad] with its sole flat.
+
+    ``axes`` are the world axes of the leg's joints (hip first) at the neutral configuration,
+    ``forward`` the heading, ``side_sign`` +1 for the left leg, −1 for the right. The roll
+    joints (axes along the heading) nearest the hip and nearest the foot lean the leg and turn
+    the sole back: the lean is the smaller of their ranges in the two senses; a leg with fewer
+    than two roll joints cannot lean with a flat sole (0, 0).
+    """
+    roll = [k for k, a in enumerate(axes) if abs(float(np.asarray(a) @ forward)) > 0.9]
+    if len(roll) < 2:
+        return 0.0, 0.0
+
+    def room(k: int, sense: float) -> float:  # range of joint k turning the leg by sense about forward
+        d = sense * float(np.sign(np.asarray(axes[k]) @ forward))
+        return float(upper[k] - values[k]) if d > 0 else float(values[k] - lower[k])
+
+    hip, ankle = roll[0], roll[-1]
+    out = min(room(hip, side_sign), room(ankle, -side_sign))  # left leg out: + about forward
+    inn = min(room(hip, -side_sign), room(ankle, side_sign))
+    return max(0.0, inn), max(0.0, out)
