@@ -141,6 +141,14 @@ class OutputSet:
     def add_dir(self, tmp: Path, final: Path) -> None:
         self._dirs.append((tmp, final))
 
+    def staged(self, final: Path) -> Path | None:
+        """Where the member that becomes ``final`` is written until the set is published."""
+        want = final.resolve()
+        for tmp, f in (*self._files, *self._dirs):
+            if f.resolve() == want:
+                return tmp
+        return None
+
     def discard(self) -> None:
         """Remove every temporary; no output changes."""
         for tmp, _ in self._files:
@@ -222,6 +230,26 @@ def output_set() -> Iterator[OutputSet]:
     finally:
         if token is not None:
             _SET.reset(token)
+
+
+def staged_path(path: str | os.PathLike[str]) -> Path:
+    """Where ``path`` can be read now: its temporary while the enclosing :func:`output_set`
+    has not been published yet (a command reading back what it wrote), else ``path`` itself."""
+    final = Path(path)
+    s = _SET.get()
+    tmp = s.staged(final) if s is not None else None
+    return final if tmp is None else tmp
+
+
+@contextlib.contextmanager
+def outside_output_set() -> Iterator[None]:
+    """Outputs of the block published as each is written, not with the enclosing command's set:
+    for work that is its own unit (a sweep's jobs in their scratch folders, its resumable rows)."""
+    token = _SET.set(None)
+    try:
+        yield
+    finally:
+        _SET.reset(token)
 
 
 @contextlib.contextmanager

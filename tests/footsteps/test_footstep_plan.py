@@ -11,7 +11,8 @@ import pytest
 from passo.errors import FileMissing, InvalidArgument
 from passo.footsteps import FootstepPlan, FootstepPlanner
 
-TOP_KEYS = {"status", "footsteps", "feet", "cost", "epsilon", "expansions", "planning_time_s", "solutions"}
+TOP_KEYS = {"status", "footsteps", "feet", "cost", "epsilon", "expansions", "planning_time_s", "solutions",
+            "stopped_by", "budget"}
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,9 @@ def test_file_has_the_contract_keys(plan, tmp_path):
     assert all(set(f) == {"side", "x", "y", "z", "yaw"} for f in d["footsteps"])
     assert set(d["feet"]) == {"left", "right"}
     assert all(set(v) == {"frame", "sole"} and len(v["sole"]) == 4 for v in d["feet"].values())
-    assert all(set(s) == {"epsilon", "cost", "time_s"} for s in d["solutions"])
+    assert all(set(s) == {"epsilon", "cost", "time_s", "expansions"} for s in d["solutions"])
+    assert d["stopped_by"] in ("final_epsilon", "first_solution", "exhausted", "max_expansions", "time_limit")
+    assert set(d["budget"]) == {"max_expansions", "time_limit_s"}
     assert [f["side"] for f in d["footsteps"][:2]] in (["left", "right"], ["right", "left"])
 
 

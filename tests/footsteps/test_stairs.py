@@ -165,7 +165,7 @@ def test_cli_3d_onto_the_first_tread(nist_stairs_mesh: Path, tmp_path: Path, cap
 
 @pytest.mark.parametrize(("extra", "needle"), [(("--margin", "-1"), "--margin"),
                                                (("--max-step-height", "nan"), "--max-step-height"),
-                                               (("--flat-tolerance", "0"), "flat_tolerance")])
+                                               (("--flat-tolerance", "0"), "--flat-tolerance")])
 def test_cli_bad_3d_options(nist_stairs_mesh: Path, tmp_path: Path, capsys, extra, needle) -> None:
     out = tmp_path / "bad.json"
     code, _, err = _cli(capsys, nist_stairs_mesh, out, *extra)

@@ -43,7 +43,7 @@ def test_cli_list_and_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     [
         (["--problem", "nowhere"], "narrow_passage"),
         (["--planners", "RRTfoo"], "RRTConnect"),
-        (["--time-limit", "0"], "time limit"),
+        (["--time-limit", "0"], "--time-limit"),
         (["--runs", "0"], "runs"),
         (["--ray", "auto"], "ray"),
     ],

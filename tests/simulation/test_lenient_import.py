@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import pytest
@@ -70,9 +71,19 @@ def test_cli_walk_and_simulate_a_quirky_robot(tmp_path: Path, capsys: pytest.Cap
     """`passo walk … --simulate` of the variant with every quirk: planned, simulated, kept (it
     used to stop at the MuJoCo import with exit 2 and throw the finished walk away); `passo
     simulate DIR` reloads the robot from summary.json and runs again."""
-    import json
-
     from passo.cli import main
+    from passo.progress import is_quiet, set_quiet
+
+    quiet = is_quiet()
+    set_quiet(False)  # the notes are what this test reads (other tests may have silenced them)
+    try:
+        _walk_and_simulate(tmp_path, capsys, main)
+    finally:
+        set_quiet(quiet)
+
+
+def _walk_and_simulate(tmp_path: Path, capsys: pytest.CaptureFixture[str], main: Any) -> None:
+    import json
 
     urdf = write_variant(tmp_path, "all")
     out = tmp_path / "walk"

@@ -29,7 +29,10 @@ def run(args: argparse.Namespace) -> int:
 
     res = export_ros2(args.source, mcap=args.mcap, joint_trajectory=args.joint_trajectory, link_tf=args.link_tf)
     if res.mcap is not None:
-        size = sum(f.stat().st_size for f in ([res.mcap] if res.mcap.is_file() else res.mcap.iterdir()))
+        from passo._io import staged_path
+
+        bag = staged_path(res.mcap)  # published with the YAML at the end of the command
+        size = sum(f.stat().st_size for f in ([bag] if bag.is_file() else bag.iterdir()))
         print(f"wrote {res.mcap}: {len(res.counts)} topics, {sum(res.counts.values())} messages, "
               f"{size / 2**20:.2f} MiB")
     if res.joint_trajectory is not None:

@@ -51,8 +51,11 @@ def run(args: argparse.Namespace) -> int:
         except ImportError as e:
             raise InvalidArgument("--ray needs the optional Ray extra, which is not installed: "
                                   "pip install 'passo[ray]' (or pip install ray)") from e
+    from passo._io import outside_output_set
+
     spec = load_spec(args.spec)
-    res = run_sweep(spec, args.output, workers=args.workers, ray_address=args.ray)
+    with outside_output_set():  # a sweep is resumable: each job's files are kept as it ends
+        res = run_sweep(spec, args.output, workers=args.workers, ray_address=args.ray)
     for s in res.scores:
         print(f"{s['config']:48s} {s['ok']:4d}/{s['jobs']:<4d} {100 * s['rate']:5.1f} % "
               f"[{100 * s['lo']:.1f}, {100 * s['hi']:.1f}]  " + ", ".join(f"{c}: {n}" for c, n in s["causes"].items()))

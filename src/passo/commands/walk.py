@@ -95,9 +95,11 @@ def run(args: argparse.Namespace) -> int:
     outcome = run_scenario(scenario, args.output, simulate=True if args.simulate else None)
     status = report_outcome(outcome)
     if args.mcap:
+        from passo._io import staged_path
         from passo.export import export_ros2
 
-        print(f"wrote {export_ros2(str(outcome.out_dir), mcap=args.mcap).mcap}")
+        # the walk directory is published with the bag, at the end of the command
+        print(f"wrote {export_ros2(str(staged_path(outcome.out_dir)), mcap=args.mcap).mcap}")
     return status
 
 

@@ -299,32 +299,34 @@ def write_bag(topics: list[Topic], out: str | os.PathLike[str]) -> Path:
         raise OutputError(f"output directory does not exist: {parent}; create it first")
     if final.exists() and as_file == final.is_dir():
         raise OutputError(f"{final} exists and is a {'folder' if as_file else 'file'}; choose another output path")
-    tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".part", dir=parent))
+    from passo._io import atomic_dir, atomic_path
+
+    staging = atomic_path(final) if as_file else atomic_dir(final, overwrite=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".part", dir=parent))
     try:
-        bag = tmp / (final.stem if as_file else final.name)
-        w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
-        w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)  # MCAP's zstd chunks
-        with w:
-            events = []
-            for k, tp in enumerate(topics):
-                conn = w.add_connection(tp.name, tp.msgtype, typestore=m.TYPESTORE,
-                                        offered_qos_profiles=[_qos(tp.name in LATCHED)])
-                events += [(m.nanoseconds(t), k, i, conn) for i, (t, _) in enumerate(tp.messages)]
-            events.sort(key=lambda e: (e[0], e[1], e[2]))
-            for ns, k, i, conn in events:
-                msg = topics[k].messages[i][1]
-                w.write(conn, ns, m.TYPESTORE.serialize_cdr(msg, topics[k].msgtype))
-        if as_file:
-            os.replace(bag / f"{bag.name}.mcap", final)
-        else:
-            if final.exists():
-                old = tmp / ".old"
-                os.replace(final, old)
-            os.replace(bag, final)
+        with staging as staged:  # published with the command's other outputs (passo._io)
+            bag = work / (final.stem if as_file else final.name)
+            w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+            w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)  # MCAP's zstd chunks
+            with w:
+                events = []
+                for k, tp in enumerate(topics):
+                    conn = w.add_connection(tp.name, tp.msgtype, typestore=m.TYPESTORE,
+                                            offered_qos_profiles=[_qos(tp.name in LATCHED)])
+                    events += [(m.nanoseconds(t), k, i, conn) for i, (t, _) in enumerate(tp.messages)]
+                events.sort(key=lambda e: (e[0], e[1], e[2]))
+                for ns, k, i, conn in events:
+                    msg = topics[k].messages[i][1]
+                    w.write(conn, ns, m.TYPESTORE.serialize_cdr(msg, topics[k].msgtype))
+            if as_file:
+                os.replace(bag / f"{bag.name}.mcap", staged)
+            else:
+                for f in bag.iterdir():
+                    os.replace(f, staged / f.name)
     except PassoError:
         raise
     except OSError as e:
         raise OutputError(f"cannot write {final}: {e}") from e
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        shutil.rmtree(work, ignore_errors=True)
     return final

@@ -78,10 +78,11 @@ def check_link_values(name: str, link: ET.Element) -> None:
 
 
 def check_joint_origin(name: str, joint: ET.Element) -> None:
-    """A joint's ``<origin>`` and ``<axis>`` finite (the axis also non-zero)."""
+    """A joint's ``<origin>`` finite, and the ``<axis>`` of a moving joint finite and non-zero."""
     check_origin(joint.find("origin"), f"joint {name!r}")
     axis = joint.find("axis")
-    if axis is not None:
+    if axis is not None and joint.get("type") in ("revolute", "continuous", "prismatic", "planar"):
+        # fixed and floating joints ignore <axis> (urdfdom, MuJoCo): a zero one there is harmless
         vals = _numbers(axis.get("xyz"), 3, f"joint {name!r} <axis xyz>")
         if vals is not None and (not all(math.isfinite(v) for v in vals) or not any(vals)):
             raise URDFError(f"joint {name!r} <axis xyz=\"{axis.get('xyz')}\">: must be a finite, "

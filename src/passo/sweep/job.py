@@ -82,7 +82,9 @@ def run_job(job: Job) -> dict[str, Any]:
     row = row_template(job)
     files: dict[str, str] = {}
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="passo-job-") as tmp:
+    from passo._io import outside_output_set
+
+    with tempfile.TemporaryDirectory(prefix="passo-job-") as tmp, outside_output_set():
         path = write_scene_files(Path(tmp), job.scenario_toml, job.world_obj)
         walk = Path(tmp) / "walk"
         try:
