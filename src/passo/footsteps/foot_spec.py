@@ -16,6 +16,12 @@ stance foot is the right one); a right swing foot uses the mirror image ``(dx, -
 * ``dy ∈ [max_inward, max_outward]`` [m] (lateral distance between the sole centres),
 * ``dθ ∈ [-max_turn_in, max_turn_out]`` [rad] (turning the toes outward is positive),
 * height change ``dz ∈ [-max_step_down, max_step_up]`` [m] (3D mode only).
+
+The soles of a valid step do not overlap, and — when the spec carries the robot's
+:class:`~passo.robot.leg_clearance.LegClearanceTable` (``legs``; :meth:`FootSpec.from_humanoid`
+takes it from the robot) — ``dy`` is at least the lateral distance the legs' collision geometry
+needs for that ``dx`` and ``dθ`` (a turned foot's heel or an ankle housing reaching past the
+sole), so that no planned stance brings a leg into the other or into the pelvis.
 """
 
 from __future__ import annotations
@@ -53,6 +59,8 @@ class FootSpec:
         has_yaw: Whether the legs can turn the foot (a robot without hip yaw cannot).
         frames: Foot frame names per side (written into ``footsteps.json``).
         name: The robot's name, for messages.
+        legs: The legs' :class:`~passo.robot.leg_clearance.LegClearanceTable` (least lateral
+            distance per ``dx, dθ``), or ``None`` (the soles alone decide).
     """
 
     sole_length: float
@@ -69,6 +77,7 @@ class FootSpec:
     has_yaw: bool = True
     frames: dict[str, str] = field(default_factory=lambda: {"left": "left_foot", "right": "right_foot"})
     name: str = "robot"
+    legs: Any = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         for n in ("sole_length", "sole_width", "separation", "max_outward"):
@@ -125,7 +134,15 @@ class FootSpec:
             ok &= (dt >= -self.max_turn_in - tol) & (dt <= self.max_turn_out + tol)
         else:
             ok &= np.abs(dt) <= 1e-6
-        return ok if allow_overlap else ok & ~self.soles_overlap(dx, dy, dt)
+        return ok if allow_overlap else ok & ~self.too_close(dx, dy, dt)
+
+    def too_close(self, dx: Any, dy: Any, dtheta: Any) -> NDArray[np.bool_]:
+        """Whether a step (left-swing convention) lands the swing sole on the stance sole, or
+        nearer than the legs' collision geometry allows (:attr:`legs`)."""
+        close = self.soles_overlap(dx, dy, dtheta)
+        if self.legs is not None:
+            close = close | (np.asarray(dy, float) < self.legs.min_lateral(dx, dtheta) - 1e-9)
+        return close
 
     def soles_overlap(self, dx: Any, dy: Any, dtheta: Any) -> NDArray[np.bool_]:
         """Whether the swing sole at ``(dx, dy, dθ)`` in the stance sole's frame overlaps it.
@@ -150,7 +167,9 @@ class FootSpec:
 
     @classmethod
     def from_humanoid(cls, spec: Any, *, name: str | None = None) -> FootSpec:
-        """Build from a :class:`~passo.robot.HumanoidSpec` (legs, soles, step limits)."""
+        """Build from a :class:`~passo.robot.HumanoidSpec` (legs, soles, step limits, and the
+        legs' clearance table, measured here on first use; ``max_inward`` rises to the least
+        lateral distance it allows)."""
         try:
             left, right = spec.legs["left"], spec.legs["right"]
             length, width = (float(v) for v in left.sole_size)
@@ -158,10 +177,16 @@ class FootSpec:
         except (AttributeError, KeyError, TypeError, ValueError) as e:
             raise InvalidArgument(f"not a humanoid spec with two legs, soles and step limits: {e}") from e
         has_yaw = bool(getattr(lim, "has_yaw", True))
+        separation = float(spec.foot_separation)
+        clearance = getattr(spec, "leg_clearance", None)
+        legs = getattr(clearance, "table", clearance)
+        inward = float(lim.max_inward)
+        if legs is not None:  # no step is narrower than the legs allow anywhere
+            inward = min(separation, max(inward, float(np.min(legs.ground))))
         return cls(
-            sole_length=length, sole_width=width, separation=float(spec.foot_separation),
+            sole_length=length, sole_width=width, separation=separation,
             max_forward=float(lim.max_forward), max_backward=float(lim.max_backward),
-            max_inward=float(lim.max_inward), max_outward=float(lim.max_outward),
+            max_inward=inward, max_outward=float(lim.max_outward),
             max_turn_in=float(lim.max_turn_in) if has_yaw else 0.0,
             max_turn_out=float(lim.max_turn_out) if has_yaw else 0.0,
             max_step_up=float(getattr(lim, "max_step_up", 0.0)),
@@ -169,6 +194,7 @@ class FootSpec:
             has_yaw=has_yaw,
             frames={"left": str(left.foot_frame), "right": str(right.foot_frame)},
             name=name or str(getattr(spec, "name", "robot")),
+            legs=legs,
         )
 
     @classmethod

@@ -146,16 +146,17 @@ def footstep_set_from_limits(spec: FootSpec) -> FootstepSet:
 
 
 def _clear_of_stance(spec: FootSpec, steps: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Move each step whose sole would land on the stance sole (a turn at the standing
-    separation) outward to the nearest clear lateral offset; drop it when none is in reach."""
+    """Move each step whose sole would land on the stance sole or nearer than the legs allow (a
+    turn at the standing separation) outward to the nearest clear lateral offset; drop it when
+    none is in reach."""
     dy_grid = np.linspace(spec.max_inward, spec.max_outward, 257)
     out = []
     for dx, dy, dt in steps:
-        if not spec.soles_overlap(dx, dy, dt):
+        if not spec.too_close(dx, dy, dt):
             out.append((dx, dy, dt))
             continue
         cand = dy_grid[dy_grid >= dy]
-        clear = cand[~spec.soles_overlap(dx, cand, dt)]
+        clear = cand[~spec.too_close(dx, cand, dt)]
         if len(clear):
             out.append((dx, float(clear[0]), dt))
     return np.array(out, dtype=float).reshape(-1, 3)

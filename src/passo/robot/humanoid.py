@@ -20,6 +20,7 @@ allowed only when each leg has a joint whose axis is vertical at the neutral con
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -80,6 +81,9 @@ class HumanoidSpec:
     standing: dict[str, float]
     step_limits: StepLimits
     chains: dict[str, tuple[str, str]] = field(default_factory=dict)  # group → (base link, tip link)
+    # how close the feet may come for the legs' collision geometry: a
+    # passo.robot.leg_clearance.LegClearance (measured on first use; None: soles only)
+    leg_clearance: Any = field(default=None, compare=False, repr=False)
 
     def feet(self) -> dict[str, dict[str, object]]:
         """``{"left": {"frame", "sole": [[x, y], …]}, "right": …}`` as the walk files write it."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -285,7 +285,9 @@ def load_robot(
         if error is not None:
             raise error
         assert spec is not None and q is not None
-        robot.humanoid, robot.q_standing = spec, q
+        from passo.robot.leg_clearance import LegClearance
+
+        robot.humanoid, robot.q_standing = replace(spec, leg_clearance=LegClearance(robot)), q
     else:
         robot.q_standing = robot.neutral()
     return robot

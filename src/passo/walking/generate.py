@@ -19,7 +19,7 @@ from passo.walking.lip import G
 from passo.walking.lipm_generator import lipm_pattern
 from passo.walking.params import GENERATOR_NAMES, WalkingParams
 from passo.walking.preview_generator import preview_pattern
-from passo.walking.swing import apex_height, swing_trajectory
+from passo.walking.swing import apex_height, outward_bulge, outward_direction, swing_trajectory
 from passo.walking.timeline import SIDES, build_timeline, footstep_arrays, support_mask, wrap_angle
 
 
@@ -135,7 +135,9 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     support = np.empty(n, dtype=np.int64)
     step = np.empty(n, dtype=np.int64)
     floor_knots_t, floor_knots_z = [], []
-    apexes = []
+    apexes, bulges = [], {}
+    clearance = getattr(spec, "leg_clearance", None)
+    legs = getattr(clearance, "table", clearance)  # the legs' needs (measured on first use)
     previous = None
     for m, ph in zip(slices, phases, strict=True):
         support[m] = support_mask(ph.support)
@@ -149,11 +151,16 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
             feet[s][m] = ph.poses[s]
         if ph.kind == "single" and ph.swing is not None and ph.target is not None:
             src = ph.poses[ph.swing]
+            stance = ph.poses[ph.support[0]]
+            outward = outward_direction(stance, ph.swing)
+            bulge = outward_bulge(stance, ph.swing, src, ph.target, legs) if legs is not None else 0.0
+            if bulge > 0.0:
+                bulges[ph.step] = bulge
             apex = apex_height(src, ph.target, step_height, floor_map=floor_map, sole=soles[ph.swing],
-                               clearance=params.swing_clearance)
+                               clearance=params.swing_clearance, bulge=bulge, outward=outward)
             apexes.append(apex)
             tau = (time[m] - ph.t0) / ph.duration
-            feet[ph.swing][m] = swing_trajectory(src, ph.target, tau, apex)
+            feet[ph.swing][m] = swing_trajectory(src, ph.target, tau, apex, bulge=bulge, outward=outward)
             # the CoM keeps z_c above the lowest foot involved: the lower foot stays in reach
             z = min(ph.poses[ph.support[0]][2], src[2], ph.target[2])
         else:
@@ -187,5 +194,6 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         sides=list(sides), footsteps=poses, generator=params.generator, com_height=float(z_c),
         meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0,
               "step_scale": dict(step_scale or {}), "step_lower": dict(step_lower or {}),
+              "swing_bulge": {k: round(v, 5) for k, v in bulges.items()},
               "zmp_inward": params.zmp_inward},
     )
