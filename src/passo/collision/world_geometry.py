@@ -16,7 +16,7 @@ whose centre lies below a height (the sole plane) so that standing is not a coll
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -35,11 +35,13 @@ class WorldGeometry:
         centers: ``(N, 3)`` voxel centres in the world frame [m].
         resolution: voxel edge [m].
         name: the world's name (for messages).
+        floor_z: the world's floor height [m] (:attr:`passo.world.World.floor_z`), or ``None``.
     """
 
     centers: np.ndarray
     resolution: float
     name: str = "world"
+    floor_z: float | None = None
 
     def __post_init__(self) -> None:
         c = np.asarray(self.centers, dtype=float).reshape(-1, 3)
@@ -93,10 +95,12 @@ class WorldGeometry:
         if isinstance(world, WorldGeometry):
             return world
         name = getattr(world, "name", "world")
+        floor = getattr(world, "floor_z", None)
+        floor = None if floor is None else float(floor)
         if callable(getattr(world, "occupied_centers", None)):
             centers, size = world.occupied_centers()
             if abs(float(size) - float(world.resolution)) < 1e-9:
-                return cls(np.asarray(centers, dtype=float), float(size), name)
+                return cls(np.asarray(centers, dtype=float), float(size), name, floor)
         try:
             boxes = world.occupied_boxes()
             resolution = float(world.resolution)
@@ -104,21 +108,21 @@ class WorldGeometry:
             raise InvalidArgument(
                 f"expected a passo World (with occupied_boxes() and resolution), got {type(world).__name__}"
             ) from e
-        return cls.from_boxes(boxes, resolution, name)
+        return replace(cls.from_boxes(boxes, resolution, name), floor_z=floor)
 
     def above(self, z: float) -> WorldGeometry:
         """The voxels whose centre is at or above height ``z`` [m] (drops the floor below it)."""
         if not np.isfinite(z):
             raise InvalidArgument(f"floor height must be finite, got {z}")
         keep = self.centers[:, 2] >= z
-        return WorldGeometry(self.centers[keep], self.resolution, self.name)
+        return WorldGeometry(self.centers[keep], self.resolution, self.name, self.floor_z)
 
     def within(self, lo: np.ndarray, hi: np.ndarray) -> WorldGeometry:
         """The voxels whose cube meets the box ``[lo, hi]``."""
         h = 0.5 * self.resolution
         c = self.centers
         keep = np.all((c + h >= np.asarray(lo)) & (c - h <= np.asarray(hi)), axis=1)
-        return WorldGeometry(c[keep], self.resolution, self.name)
+        return WorldGeometry(c[keep], self.resolution, self.name, self.floor_z)
 
     @property
     def bounds(self) -> np.ndarray:

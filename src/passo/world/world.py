@@ -21,14 +21,14 @@ from passo.progress import stage
 from passo.world.boxes import cubes_to_boxes
 from passo.world.builtin import BUILTIN_WORLDS, builtin_world_mesh
 from passo.world.floor_map import FloorMap
-from passo.world.floor_projection import SurfaceBand, project_floor
+from passo.world.floor_projection import STAND_DEPTH, SurfaceBand, project_floor
 from passo.world.mesh_io import MESH_FORMATS, check_bbox, crop_mesh, load_mesh
 from passo.world.octree import OccupancyOctree
 from passo.world.voxelize import check_memory, check_resolution, voxelize_surface
 
 DEFAULT_BAND_HEIGHT = 0.4  # [m] the built-in robot's height (0.35 m) and a margin
 _FLOOR_AREA_SHARE = 0.25  # a horizontal layer covering this share of the xy bounds is a floor
-_FLOOR_SLAB = 0.15  # [m] layers this close above the lowest floor layer belong to the same slab
+_FLOOR_SLAB = STAND_DEPTH  # [m] layers this close above the lowest floor layer belong to the same slab
 
 
 @dataclass
@@ -173,9 +173,11 @@ def _detect_floor(octree: OccupancyOctree, bounds: NDArray[np.float64]) -> tuple
 
     The floor is the lowest layer of upward-facing surfaces (occupied leaves with nothing
     occupied on top) covering at least a quarter of the xy bounds; of a floor slab modelled as
-    a hollow box, the top face (the highest such layer within 15 cm). Without one there is no
-    floor in the model and the ground is Gazebo's plane ``z = 0`` (or the lowest point, if the
-    world reaches below it).
+    a hollow box (a building's slab, its top 0.2 m above its bottom at z = 0), the top face:
+    the highest such layer within the floor map's stand depth (0.3 m) above the lowest, so
+    that the lower one stays a standing surface of the floor map while the higher one would
+    be an obstacle in its band. Without one there is no floor in the model and the ground is
+    Gazebo's plane ``z = 0`` (or the lowest point, if the world reaches below it).
     """
     if len(octree.occupied_leaves()[0]) == 0:
         return min(0.0, float(bounds[0, 2])), False
