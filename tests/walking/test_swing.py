@@ -48,3 +48,42 @@ def test_apex_clears_an_obstacle_from_the_height_map() -> None:
     over = (traj[:, 0] + 0.05 > 0.28) & (traj[:, 0] - 0.05 < 0.32)
     assert traj[over, 2].min() >= 0.05 + 0.01 - 1e-3
     assert apex_height(a, b, 0.02) == 0.02  # no map: the step height
+
+
+def _table(need: float) -> object:
+    """A clearance table asking ``need`` [m] of lateral distance everywhere, in the air."""
+    from passo.robot.leg_clearance import LegClearanceTable
+
+    grid = np.array([-0.1, 0.0, 0.1])
+    flat = np.full((3, 3), need)
+    return LegClearanceTable(grid, np.array([-0.5, 0.0, 0.5]), flat, flat, 0.01, 0.02, 0.02)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_swing_bends_outward_past_the_stance_leg(side: str) -> None:
+    from passo.walking.swing import outward_bulge, outward_direction, swing_profile
+
+    sign = 1.0 if side == "left" else -1.0
+    stance = np.array([0.0, 0.0, 0.0, 0.3])
+    c, s = np.cos(0.3), np.sin(0.3)
+
+    def world(dx: float, dy: float) -> np.ndarray:  # a pose in the stance sole's frame
+        return np.array([c * dx - s * sign * dy, s * dx + c * sign * dy, 0.0, 0.3])
+
+    a, b = world(-0.08, 0.07), world(0.08, 0.07)
+    legs = _table(0.09)
+    e = outward_bulge(stance, side, a, b, legs)
+    assert e > 0.02 - 1e-9  # at least the missing 2 cm where the foot is fully lifted
+    n = outward_direction(stance, side)
+    tau = np.linspace(0.0, 1.0, 801)
+    traj = swing_trajectory(a, b, tau, 0.03, bulge=e, outward=n)
+    assert traj[0] == pytest.approx(a) and traj[-1] == pytest.approx(b)  # lifts off and lands as planned
+    rel = traj[:, :2] - stance[:2]
+    dy = sign * (-s * rel[:, 0] + c * rel[:, 1])
+    _, lift = swing_profile(tau)
+    assert dy[lift >= 0.5].min() >= 0.09 - 5e-4  # the legs' need wherever the foot is half lifted
+    assert dy.min() >= 0.07 - 1e-9  # never inside the footholds' own width
+    # a path already wide enough is left straight
+    assert outward_bulge(stance, side, world(-0.08, 0.1), world(0.08, 0.1), legs) == 0.0
+    # no width helps (inf): not the path's business
+    assert outward_bulge(stance, side, a, b, _table(np.inf)) == 0.0

@@ -64,7 +64,7 @@ def outward_direction(stance: np.ndarray, swing_side: str) -> np.ndarray:
 
 
 def outward_bulge(stance: np.ndarray, swing_side: str, p_from: np.ndarray, p_to: np.ndarray, legs: Any,
-                  samples: int = 32, r: float = LIFT_FRACTION) -> float:
+                  samples: int = 101, r: float = LIFT_FRACTION) -> float:
     """The least outward bend ``e`` [m] of a swing path that keeps the legs apart (module docstring).
 
     Args:
