@@ -24,8 +24,9 @@ WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
 OBSTACLE_RGBA = [0.62, 0.55, 0.47, 0.55]  # see-through, so furniture does not hide the robot
 
 
-def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50.0) -> None:
-    """A checkered ground plane at z = 0 with the contact parameters of ``params``, and a sky."""
+def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50.0, z: float = 0.0) -> None:
+    """A checkered ground plane at height ``z`` [m] (the world's floor) with the contact
+    parameters of ``params``, and a sky."""
     spec.add_texture(name="passo_sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
                      builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, width=64, height=64,
                      rgb1=[0.62, 0.76, 0.92], rgb2=[0.95, 0.96, 0.98])
@@ -35,7 +36,7 @@ def add_floor(spec: mujoco.MjSpec, params: SimulationParams, *, size: float = 50
     mat = spec.add_material(name="passo_floor", texrepeat=[20, 20], reflectance=0.0)
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "passo_grid"
     spec.worldbody.add_geom(
-        name="passo_floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[size, size, 0.05],
+        name="passo_floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[size, size, 0.05], pos=[0.0, 0.0, z],
         material="passo_floor", friction=list(params.friction), solref=list(params.solref),
         solimp=list(params.solimp), contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
     )
@@ -141,12 +142,15 @@ def add_mesh_pieces(spec: mujoco.MjSpec, mesh: trimesh.Trimesh, params: Simulati
 def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
               region: np.ndarray | None) -> dict[str, Any]:
     """Floor plus the world's obstacles as ``params.obstacles`` says; returns what was added."""
-    add_floor(spec, params)
+    # the plane is the world's own floor (a building's slab top lies above z = 0); what lies
+    # below it is the slab, left to the plane
+    floor_z = float(getattr(world, "floor_z", 0.0) or 0.0)
+    add_floor(spec, params, z=floor_z)
     info: dict[str, Any] = {"obstacles": params.obstacles if world is not None else "none", "count": 0}
     if world is None or params.obstacles == "none":
         return info
     res = float(getattr(world, "resolution", 0.05))
-    floor_top = 1.01 * res
+    floor_top = floor_z + 1.01 * res
     use_mesh = params.obstacles in ("mesh", "auto") and getattr(world, "mesh", None) is not None
     if use_mesh:
         info["obstacles"] = "mesh"
