@@ -6,7 +6,8 @@ hull. No Python library shipped with passo does approximate convex decomposition
 V-HACD are not dependencies), so :func:`convex_pieces` does a simple one: convex connected
 components as they are, the others clipped into grid cells, each piece replaced by its hull.
 Only obstacles within ``margin`` of the walk are added, and the floor slab itself is left to
-the plane (its voxels would otherwise raise the ground by half a voxel).
+the plane, which lies at the world's floor height (its voxels would otherwise raise the
+ground by half a voxel; a building's slab top lies above z = 0).
 """
 
 from __future__ import annotations
