@@ -87,3 +87,14 @@ def test_swing_bends_outward_past_the_stance_leg(side: str) -> None:
     assert outward_bulge(stance, side, world(-0.08, 0.1), world(0.08, 0.1), legs) == 0.0
     # no width helps (inf): not the path's business
     assert outward_bulge(stance, side, a, b, _table(np.inf)) == 0.0
+
+
+def test_a_lowered_swing_keeps_the_highest_apex_that_clears() -> None:
+    from passo.walking.swing import clear_apex
+
+    # the thigh meets the pelvis above 1.2 cm of lift: the highest tried apex below it
+    assert clear_apex(lambda a: 0.012 - a, 0.03, 0.0) == pytest.approx(0.35 * 0.03)
+    assert clear_apex(lambda a: 1.0, 0.03, 0.0) == 0.03  # clear: unchanged
+    # never below what the floor map asks; nothing clears: the apex stays
+    assert clear_apex(lambda a: -1.0, 0.03, 0.02) == 0.03
+    assert clear_apex(lambda a: 0.021 - a, 0.03, 0.02) == pytest.approx(0.02)

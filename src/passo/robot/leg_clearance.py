@@ -105,20 +105,49 @@ class LegClearance:
     def __init__(self, robot: Any) -> None:
         self._robot: Any = robot
         self._table: LegClearanceTable | None = None
+        self._parts: tuple[Any, _LegHulls] | None = None
+
+    def _measuring(self) -> tuple[Any, _LegHulls] | None:
+        if self._parts is None and self._robot is not None:
+            self._parts = _measuring_parts(self._robot)
+        return self._parts
 
     @property
     def table(self) -> LegClearanceTable:
         """The table, measured on the first call."""
         if self._table is None:
-            self._table = measure_leg_clearance(self._robot)
-            self._robot = None  # measured: the robot is no longer needed
+            self._table = measure_leg_clearance(self._robot, parts=self._measuring())
         return self._table
+
+    def slack(self, feet: dict[str, NDArray[np.float64]], com: NDArray[np.float64],
+              yaw: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``(N,)`` least ``distance − need`` [m] of every judged pair (pelvis included) with the
+        soles at ``feet[side]`` ``(N, 4)`` poses ``x, y, z, yaw``, the CoM at ``com (N, 3)`` and
+        the pelvis turned by ``yaw (N,)`` as the walk holds it (``inf`` on a copy, which has no
+        robot to pose)."""
+        self.table  # noqa: B018 - sets the pairs' needs
+        parts = self._measuring()
+        if parts is None:
+            return np.full(len(com), np.inf)
+        wb, hulls = parts
+        T = {}
+        for s, f in feet.items():
+            f = np.asarray(f, dtype=float)
+            M = np.zeros((len(f), 4, 4))
+            c, si = np.cos(f[:, 3]), np.sin(f[:, 3])
+            M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1], M[:, 2, 2], M[:, 3, 3] = c, -si, si, c, 1, 1
+            M[:, :3, 3] = f[:, :3]
+            T[s] = M @ wb.T_sole_foot[s]
+        q = wb.configurations(_pelvis_at(wb, np.asarray(com, dtype=float), np.asarray(yaw, dtype=float)),
+                              np.asarray(yaw, dtype=float), T)[0]
+        return hulls.slack(q)[0]
 
     def __getstate__(self) -> dict[str, Any]:
         return {"table": self.table}  # a copy carries the data, not the robot
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self._robot = None
+        self._parts = None
         self._table = state["table"]
 
     def __repr__(self) -> str:
@@ -211,17 +240,29 @@ class _LegHulls:
         return every, legs
 
 
-def measure_leg_clearance(robot: Any, *, clearance: float = LEG_CLEARANCE, params: Any = None
-                          ) -> LegClearanceTable:
+def _measuring_parts(robot: Any) -> tuple[Any, _LegHulls]:
+    """The walk's whole-body posing (default parameters) and the legs' hulls."""
+    from passo.walking.whole_body import WholeBodyIK
+
+    return WholeBodyIK(robot), _LegHulls(robot)
+
+
+def _pelvis_at(wb: Any, com: NDArray[np.float64], yaw: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Pelvis positions for CoM positions ``(N, 3)`` and yaws, as the standing pose offsets them."""
+    c, si = np.cos(yaw), np.sin(yaw)
+    off = wb.pelvis_minus_com
+    return com + np.stack([c * off[0] - si * off[1], si * off[0] + c * off[1], np.full(len(yaw), off[2])], -1)
+
+
+def measure_leg_clearance(robot: Any, *, clearance: float = LEG_CLEARANCE, params: Any = None,
+                          parts: tuple[Any, _LegHulls] | None = None) -> LegClearanceTable:
     """Measure the robot's :class:`LegClearanceTable` (see the module docstring)."""
     from passo.walking.params import WalkingParams
-    from passo.walking.whole_body import WholeBodyIK
 
     spec = robot.humanoid
     lim = spec.step_limits
     params = params or WalkingParams()
-    wb = WholeBodyIK(robot, params)
-    hulls = _LegHulls(robot)
+    wb, hulls = parts or _measuring_parts(robot)
     sep = float(spec.foot_separation)
     leg = float(spec.leg_length)
     lift = float(params.step_height or 0.12 * leg)
@@ -248,10 +289,7 @@ def measure_leg_clearance(robot: Any, *, clearance: float = LEG_CLEARANCE, param
             com = np.zeros((n, 3))
             com[:, :2] = pelvis * poses[swing][:, :2]
             com[:, 2] = wb.sole_z + z_c
-            c, si = np.cos(yaw), np.sin(yaw)
-            off = wb.pelvis_minus_com
-            p = com + np.stack([c * off[0] - si * off[1], si * off[0] + c * off[1], np.full(n, off[2])], -1)
-            out.append(wb.configurations(p, yaw, T)[0])
+            out.append(wb.configurations(_pelvis_at(wb, com, yaw), yaw, T)[0])
         return out
 
     def slack(dx: NDArray[np.float64], dy: NDArray[np.float64], dt: NDArray[np.float64],

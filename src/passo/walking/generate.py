@@ -19,7 +19,13 @@ from passo.walking.lip import G
 from passo.walking.lipm_generator import lipm_pattern
 from passo.walking.params import GENERATOR_NAMES, WalkingParams
 from passo.walking.preview_generator import preview_pattern
-from passo.walking.swing import apex_height, outward_bulge, outward_direction, swing_trajectory
+from passo.walking.swing import (
+    apex_height,
+    clear_apex,
+    outward_bulge,
+    outward_direction,
+    swing_trajectory,
+)
 from passo.walking.timeline import SIDES, build_timeline, footstep_arrays, support_mask, wrap_angle
 
 
@@ -135,7 +141,7 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     support = np.empty(n, dtype=np.int64)
     step = np.empty(n, dtype=np.int64)
     floor_knots_t, floor_knots_z = [], []
-    apexes, bulges = [], {}
+    apexes, bulges, lowered_swings = [], {}, []
     clearance = getattr(spec, "leg_clearance", None)
     legs = getattr(clearance, "table", clearance)  # the legs' needs (measured on first use)
     previous = None
@@ -161,6 +167,10 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
             apexes.append(apex)
             tau = (time[m] - ph.t0) / ph.duration
             feet[ph.swing][m] = swing_trajectory(src, ph.target, tau, apex, bulge=bulge, outward=outward)
+            if step_lower and float(step_lower.get(ph.step, 0.0)) > 0.0:
+                least = apex_height(src, ph.target, 0.0, floor_map=floor_map, sole=soles[ph.swing],
+                                    clearance=params.swing_clearance, bulge=bulge, outward=outward)
+                lowered_swings.append((m, ph, tau, apex, least, bulge, outward))
             # the CoM keeps z_c above the lowest foot involved: the lower foot stays in reach
             z = min(ph.poses[ph.support[0]][2], src[2], ph.target[2])
         else:
@@ -188,6 +198,12 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
     acc3 = np.column_stack([acc, az])
     yl, yr = feet["left"][:, 3], feet["right"][:, 3]
     pelvis_yaw = np.unwrap(yl + 0.5 * wrap_angle(yr - yl))
+    lowered_apex = {}
+    if lowered_swings and callable(getattr(clearance, "slack", None)):
+        for m, ph, tau, apex, least, bulge, outward in lowered_swings:
+            a = _apex_clear_of_the_pelvis(clearance, feet, com3, pelvis_yaw, m, ph, tau, apex, least, bulge, outward)
+            if a < apex:
+                lowered_apex[ph.step] = round(a, 5)
     return CentroidalPlan(
         time=time, com=com3, com_vel=vel3, com_acc=acc3, zmp=zmp, zmp_ref=zmp_ref, feet=feet,
         support=support, step=step, pelvis_yaw=pelvis_yaw, phase_list=phases, soles=soles,
@@ -195,5 +211,29 @@ def generate(plan: Any, spec: Any = None, params: WalkingParams | None = None, *
         meta={"step_height": step_height, "swing_apex_max": max(apexes) if apexes else 0.0,
               "step_scale": dict(step_scale or {}), "step_lower": dict(step_lower or {}),
               "swing_bulge": {k: round(v, 5) for k, v in bulges.items()},
+              "swing_apex_lowered": lowered_apex,
               "zmp_inward": params.zmp_inward},
     )
+
+
+def _apex_clear_of_the_pelvis(clearance: Any, feet: dict[str, np.ndarray], com: np.ndarray, yaw: np.ndarray,
+                              m: slice, ph: Any, tau: np.ndarray, apex: float, least: float, bulge: float,
+                              outward: np.ndarray) -> float:
+    """The apex of a swing walked with the CoM lowered that keeps the legs and the pelvis apart
+    (:func:`passo.walking.swing.clear_apex`, judged on a few ticks of the swing's middle, where
+    the hip flexes most); ``feet`` is updated to the swing with that apex."""
+    ticks = np.flatnonzero((tau >= 0.2) & (tau <= 0.85))
+    if not len(ticks):
+        return apex
+    ticks = ticks[np.linspace(0, len(ticks) - 1, min(6, len(ticks))).astype(int)]
+    idx = np.arange(m.start, m.stop)[ticks]
+    other = "right" if ph.swing == "left" else "left"
+
+    def slack(a: float) -> float:
+        swing = swing_trajectory(ph.poses[ph.swing], ph.target, tau[ticks], a, bulge=bulge, outward=outward)
+        return float(np.min(clearance.slack({ph.swing: swing, other: feet[other][idx]}, com[idx], yaw[idx])))
+
+    a = clear_apex(slack, apex, least)
+    if a < apex:
+        feet[ph.swing][m] = swing_trajectory(ph.poses[ph.swing], ph.target, tau, a, bulge=bulge, outward=outward)
+    return a

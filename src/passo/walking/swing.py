@@ -155,3 +155,25 @@ def swing_trajectory(p_from: np.ndarray, p_to: np.ndarray, tau: np.ndarray, apex
         out[:, :2] += bulge * lift[:, None] * np.asarray(outward, dtype=float)[None, :]
     out[:, 3] = p_from[3] + sig * wrap_angle(p_to[3] - p_from[3])
     return out
+
+
+APEX_FACTORS = (1.0, 0.75, 0.5, 0.35, 0.25)
+"""The fractions of the apex :func:`clear_apex` tries, highest first."""
+
+
+def clear_apex(slack: Any, apex: float, least: float) -> float:
+    """The highest apex among ``apex ×`` :data:`APEX_FACTORS` (not below ``least``, what the
+    floor map asks) for which ``slack(apex)`` — the legs' least clearance slack over the swing
+    [m] — is not negative; ``apex`` when none is.
+
+    A swing walked with the CoM lowered (a long or turned step the legs reach only that way)
+    flexes the hip further for the same foot height, and the thigh can meet the pelvis; a lower
+    swing flexes it less (and the fit then needs to lower the CoM less).
+    """
+    for k in APEX_FACTORS:
+        a = max(float(least), k * float(apex))
+        if float(slack(a)) >= 0.0:
+            return a
+        if a <= least:
+            break
+    return float(apex)
