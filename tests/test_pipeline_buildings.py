@@ -65,9 +65,10 @@ def test_the_floor_is_the_slab_top(building: Path, mini: Any) -> None:
 
 @pytest.mark.slow
 def test_a_walk_through_the_doorway_stands_on_the_slab(building: Path, tmp_path: Path) -> None:
+    """Round the cabinet and through the doorway, planned, checked and simulated on the slab."""
     out = tmp_path / "walk"
     scenario = scenario_from_dict({
-        "start": [1.3, 1.5, 0.0], "goal": [2.7, 1.5, 0.0],
+        "start": [0.6, 0.75, 0.0], "goal": [2.6, 1.5, 0.0],
         "world": {"source": str(building), "resolution": 0.02},
         "robot": {"source": "passo-mini"},
         "footsteps": {"until_first_solution": True, "time_limit": 30.0},
