@@ -101,6 +101,16 @@ def test_a_copy_of_the_spec_carries_the_measured_table(mini: Any) -> None:
     again = pickle.loads(pickle.dumps(mini.humanoid.leg_clearance))
     assert np.array_equal(again.table.ground, table.ground)
     assert copy.deepcopy(mini.humanoid.leg_clearance).table.clearance == table.clearance
+    # the copy poses the robot as the original does (the same pairs, the same needs)
+    from passo.walking import WholeBodyIK
+
+    wb = WholeBodyIK(mini)
+    feet = {"left": np.array([[0.0, 0.5 * mini.humanoid.foot_separation, 0.0, 0.0]]),
+            "right": np.array([[0.0, -0.5 * mini.humanoid.foot_separation, 0.0, 0.0]])}
+    com = np.array([[0.0, 0.0, wb.sole_z + wb.default_com_height()]])
+    here = mini.humanoid.leg_clearance.slack(feet, com, np.zeros(1))
+    assert here[0] > 0.0  # standing clears
+    assert again.slack(feet, com, np.zeros(1)) == pytest.approx(here)
     assert set(table.to_dict()) >= {"dx", "dtheta", "ground", "swing", "clearance"}
 
 

@@ -52,6 +52,8 @@ class LegClearanceTable:
         clearance: the distance kept between the legs [m].
         lift: the swing foot's height for ``swing`` [m].
         standing_distance: the legs' distance in the standing stance [m].
+        pair_need, pair_used: per measured pair, the distance kept [m] and whether it is judged
+            (what :meth:`LegClearance.slack` applies again on a copy).
     """
 
     dx: NDArray[np.float64]
@@ -61,6 +63,8 @@ class LegClearanceTable:
     clearance: float
     lift: float
     standing_distance: float
+    pair_need: NDArray[np.float64] | None = None
+    pair_used: NDArray[np.bool_] | None = None
 
     def min_lateral(self, dx: ArrayLike, dtheta: ArrayLike, *, swing: bool = False) -> NDArray[np.float64]:
         """Least lateral distance ``dy`` [m] for steps ``(dx, dθ)`` (left-swing convention),
@@ -110,6 +114,10 @@ class LegClearance:
     def _measuring(self) -> tuple[Any, _LegHulls] | None:
         if self._parts is None and self._robot is not None:
             self._parts = _measuring_parts(self._robot)
+            t = self._table
+            if t is not None and t.pair_need is not None and t.pair_used is not None \
+                    and len(t.pair_need) == len(self._parts[1].need):  # a copy: the needs measured
+                self._parts[1].need, self._parts[1].used = t.pair_need.copy(), t.pair_used.copy()
         return self._parts
 
     @property
@@ -123,8 +131,7 @@ class LegClearance:
               yaw: NDArray[np.float64]) -> NDArray[np.float64]:
         """``(N,)`` least ``distance − need`` [m] of every judged pair (pelvis included) with the
         soles at ``feet[side]`` ``(N, 4)`` poses ``x, y, z, yaw``, the CoM at ``com (N, 3)`` and
-        the pelvis turned by ``yaw (N,)`` as the walk holds it (``inf`` on a copy, which has no
-        robot to pose)."""
+        the pelvis turned by ``yaw (N,)`` as the walk holds it."""
         self.table  # noqa: B018 - sets the pairs' needs
         parts = self._measuring()
         if parts is None:
@@ -143,10 +150,12 @@ class LegClearance:
         return hulls.slack(q)[0]
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"table": self.table}  # a copy carries the data, not the robot
+        # a copy carries the table once measured (and the robot to pose, the hulls rebuilt
+        # on demand), else the robot to measure it with
+        return {"table": self._table, "robot": self._robot}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self._robot = None
+        self._robot = state["robot"]
         self._parts = None
         self._table = state["table"]
 
@@ -321,7 +330,8 @@ def measure_leg_clearance(robot: Any, *, clearance: float = LEG_CLEARANCE, param
         swing = np.minimum(swing, slack(g[:, 0], g[:, 2], g[:, 1], 0.0, z)[1])
     k = _GRID_DY - 1
     return LegClearanceTable(DX, DT, _crossing(DY, ground.reshape(shape), k),
-                             _crossing(DY, swing.reshape(shape), k), float(clearance), lift, standing)
+                             _crossing(DY, swing.reshape(shape), k), float(clearance), lift, standing,
+                             hulls.need.copy(), hulls.used.copy())
 
 
 def _through_zero(lo: float, hi: float, n: int) -> NDArray[np.float64]:
