@@ -35,6 +35,7 @@ from passo.errors import (
 )
 from passo.progress import stage
 from passo.scenario import Scenario
+from passo.walk_status import set_walk_status
 from passo.walking import (
     CentroidalPlan,
     WalkingParams,
@@ -76,15 +77,19 @@ class WalkOutcome:
 
 
 class _Timer:
+    """Wall-clock (``timings``) and CPU (``cpu``: this process, all threads) seconds per stage."""
+
     def __init__(self) -> None:
         self.timings: dict[str, float] = {}
+        self.cpu: dict[str, float] = {}
 
     @contextmanager
     def __call__(self, name: str) -> Iterator[None]:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         with stage(name):
             yield
         self.timings[name] = self.timings.get(name, 0.0) + time.perf_counter() - t0
+        self.cpu[name] = self.cpu.get(name, 0.0) + time.process_time() - c0
 
 
 def load_scenario_world(scenario: Scenario) -> Any:
@@ -405,7 +410,8 @@ def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, 
         "phases": plan.phases,
         "zmp_margin_min_m": round(outcome.zmp.min_margin, 6),
         "collision_free": outcome.collisions.free,
-        "status": "ok" if (outcome.zmp.ok and outcome.collisions.free and outcome.limits.ok) else "checks_failed",
+        "status": "ok",  # set below from the checks (passo.walk_status)
+        "failed_checks": [],
         "robot_name": robot.name,
         "generator": plan.generator,
         "footstep_status": getattr(fp, "status", None),
@@ -431,6 +437,7 @@ def build_summary(outcome: WalkOutcome, scenario: Scenario | None) -> dict[str, 
                             "package_paths": scenario.robot.get("package_path", []),
                             "overrides": scenario.robot.get("overrides")}
         summary["world"] = {k: v for k, v in scenario.world.items() if k not in ("floor_resolution", "package_path")}
+    set_walk_status(summary)
     return summary
 
 
@@ -491,11 +498,15 @@ def run_scenario(scenario: Scenario, out_dir: str | Path | None = None, *, simul
         write_walk_dir(outcome, tmp, plots=scenario.output.plots, report=False)
         if do_sim:
             with tm("simulation"):
-                _simulate(tmp, robot, world, scenario)
+                error = _simulate(tmp, robot, world, scenario)
             outcome.summary = json.loads((tmp / "summary.json").read_text())
+            if error is not None:  # the planning results stay; the summary says what failed
+                outcome.summary["simulation"] = {"error": error}
         if extra is not None:
             extra(outcome, tmp)
         outcome.summary["timings_s"] = {k: round(v, 4) for k, v in tm.timings.items()}
+        outcome.summary["cpu_times_s"] = {k: round(v, 4) for k, v in tm.cpu.items()}
+        set_walk_status(outcome.summary)
         write_json(tmp / "summary.json", outcome.summary)
         if scenario.output.plots:
             from passo.report import plot_stages
@@ -509,12 +520,26 @@ def run_scenario(scenario: Scenario, out_dir: str | Path | None = None, *, simul
     return outcome
 
 
-def _simulate(directory: Path, robot: Any, world: Any, scenario: Scenario) -> None:
+def _simulate(directory: Path, robot: Any, world: Any, scenario: Scenario) -> str | None:
+    """Simulate the walk written in ``directory``; ``None``, or the error that stopped it.
+
+    A simulation that cannot run (MuJoCo rejects the robot, a world mesh it cannot import)
+    does not throw away the walk planned before it: the error is returned, recorded in
+    ``summary.json`` (``simulation.error``, status ``"simulation_failed"``) and the command
+    exits 1.
+    """
+    from passo.errors import PassoError
     from passo.simulation import SimulationParams, simulate_walk_dir
 
     params = SimulationParams.from_dict(scenario.simulation or {})
-    simulate_walk_dir(directory, params, robot=robot, world=world,
-                      package_paths=scenario.robot.get("package_path", ()))
+    try:
+        simulate_walk_dir(directory, params, robot=robot, world=world,
+                          package_paths=scenario.robot.get("package_path", ()))
+    except PassoError as e:
+        return " ".join(str(e).split())
+    except Exception as e:  # a foreign library's crash: say what it was, keep the walk
+        return f"{type(e).__name__}: {' '.join(str(e).split())}"
+    return None
 
 
 DEMO_WORLD = "room"

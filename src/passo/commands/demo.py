@@ -5,8 +5,9 @@ turns through the doorway) walked by the 6-DoF humanoid ``passo-mini``: the worl
 floor map and pictures (:func:`passo.world.report.build_world_demo`), the start and goal
 checked, footsteps (ARA*, first solution: the same on every machine), the LIPM walk, the
 whole-body trajectory at 200 Hz, the checks, the MuJoCo simulation and ``report.html`` —
-everything :func:`passo.pipeline.run_demo` does. Exit 0 when the demo ran (its checks are
-printed and in ``summary.json``), 2 on bad input.
+everything :func:`passo.pipeline.run_demo` does. Exit 0 when every check passed and the robot
+stayed up (``summary.json``'s ``status`` is ``"ok"``), 1 when one failed (the directory is
+written all the same), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import argparse
 import sys
 
 from passo.commands._common import add_seed
+from passo.commands.walk import sim_verdict
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -56,10 +58,13 @@ def run(args: argparse.Namespace) -> int:
           f"{1000 * s['zmp_margin_min_m']:.1f} mm; collision-free: {s['collision_free']}"
           + (f" ({', '.join('–'.join(p) for p in s['checks']['collision_pairs'])})" if not s["collision_free"] else "")
           + f"; joint limits: {s['checks']['joint_limits_ok']}"
-          + (f"; simulation: {'fell' if sim.get('fell') else 'stayed up'}" if isinstance(sim, dict) else ""))
+          + (f"; simulation: {sim_verdict(sim)}" if isinstance(sim, dict) else "")
+          + f"; status: {s['status']}")
     print(f"wrote {outcome.out_dir}/ in {time.perf_counter() - t0:.1f} s (open report.html)")
-    fell = isinstance(sim, dict) and bool(sim.get("fell"))
-    if s["status"] != "ok" or fell:
-        print("passo demo: a check failed; see summary.json and report.html", file=sys.stderr)
+    if s["status"] != "ok":
+        from passo.walk_status import describe_failures
+
+        print(f"passo demo: {s['status']}: {describe_failures(s.get('failed_checks', []), s)}; "
+              "see summary.json and report.html", file=sys.stderr)
         return 1
     return 0

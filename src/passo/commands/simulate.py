@@ -19,7 +19,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "simulate", help="run the MuJoCo simulation of a walk directory",
         description="Play a walk directory's trajectory.csv on the robot in MuJoCo (PD joint servos, "
-        "free base, floor and obstacles); write sim.json, plots and keyframes into DIR.",
+        "free base, floor and obstacles); write sim.json, plots and keyframes into DIR. Exit 0 when "
+        "the robot stayed up and ended within 5 cm (goal_tolerance_m) of the planned final stance, "
+        "1 when it fell or ended further away, 2 on bad input.",
     )
     p.add_argument("dir", metavar="DIR", help="walk directory (from passo walk / passo demo)")
     p.add_argument("--config", metavar="FILE.toml",
@@ -59,6 +61,12 @@ def run(args: argparse.Namespace) -> int:
     result = simulate_walk_dir(args.dir, params, package_paths=args.package_path)
     out = result.to_json()
     out.pop("params", None)
-    print(json.dumps({k: out[k] for k in ("fell", "final_base", "goal_error_m", "max_tilt_rad",
+    print(json.dumps({k: out[k] for k in ("status", "fell", "final_base", "goal_error_m", "max_tilt_rad",
                                           "realtime_factor", "stabilizer", "cop_zmp_error_rms_m")}))
+    if result.status != "ok":
+        from passo.walk_status import describe_failures, simulation_failures
+
+        print(f"passo simulate: {describe_failures(simulation_failures(out), {'simulation': out})}; "
+              f"see {args.dir}/sim.json", file=sys.stderr)
+        return 1
     return 0

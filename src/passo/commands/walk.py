@@ -77,15 +77,26 @@ def run(args: argparse.Namespace) -> int:
 
 def report_outcome(outcome: object) -> int:
     """Print where the walk went and how its checks came out; the exit status."""
+    from passo.walk_status import describe_failures
+
     s = outcome.summary  # type: ignore[attr-defined]
     sim = s.get("simulation")
-    fell = isinstance(sim, dict) and bool(sim.get("fell"))
     print(f"walk: {s['steps']} steps, {s['duration_s']:.2f} s ({s['generator']}); ZMP margin "
           f"{1000 * s['zmp_margin_min_m']:.1f} mm; collision-free: {s['collision_free']}; "
           f"joint limits: {s['checks']['joint_limits_ok']}"
-          + (f"; simulation: {'fell' if fell else 'stayed up'}" if isinstance(sim, dict) else ""))
+          + (f"; simulation: {sim_verdict(sim)}" if isinstance(sim, dict) else "")
+          + f"; status: {s['status']}")
     print(f"wrote {outcome.out_dir}/ (open report.html)")  # type: ignore[attr-defined]
-    ok = s["status"] == "ok" and not fell
-    if not ok:
-        print("passo walk: a check failed; see summary.json and report.html", file=sys.stderr)
-    return 0 if ok else 1
+    if s["status"] != "ok":
+        print(f"passo walk: {s['status']}: {describe_failures(s.get('failed_checks', []), s)}; "
+              "see summary.json and report.html", file=sys.stderr)
+        return 1
+    return 0
+
+
+def sim_verdict(sim: dict) -> str:
+    if sim.get("error"):
+        return "could not run"
+    if sim.get("fell"):
+        return "fell"
+    return f"stayed up, final stance {1000 * float(sim.get('goal_error_m', float('nan'))):.0f} mm from the plan"

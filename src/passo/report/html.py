@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from passo._io import write_text
+from passo.walk_status import describe_failures, simulation_status
 
 CAPTIONS = {
     "floor_map.png": "The world's floor map (obstacles, distance field) and the demo route",
@@ -75,13 +76,31 @@ def _check_rows(s: dict[str, Any]) -> str:
     rows.append(_row("feet on their planned poses", f"max error {1e3 * s.get('foot_error_max_m', 0):.4f} mm"))
     sim = s.get("simulation")
     if isinstance(sim, dict):
+        status = simulation_status(sim)
+        if status == "simulation_failed":
+            rows.append(_row("physics simulation (MuJoCo)", f"FAILED to run: {sim.get('error')}", "bad"))
+            return "".join(rows)
         fell = bool(sim.get("fell"))
+        verdict = f"FELL at t = {_num(sim.get('fall_time_s'), 1.0, 2)} s" if fell else "stayed up"
         rows.append(_row("physics simulation (MuJoCo)",
-                         f"{'FELL' if fell else 'stayed up'}; final stance {_num(sim.get('goal_error_m'), 1e3, 1)} mm "
-                         f"from the plan, max tilt {_num(sim.get('max_tilt_rad'), 57.29578, 1)}°, "
-                         f"{_num(sim.get('realtime_factor'), 1.0, 1)}× real time",
-                         "bad" if fell else "ok"))
+                         f"{verdict}; max tilt {_num(sim.get('max_tilt_rad'), 57.29578, 1)}°, "
+                         f"{_num(sim.get('realtime_factor'), 1.0, 1)}× real time, stabilizer "
+                         f"{sim.get('stabilizer')}", "bad" if fell else "ok"))
+        rows.append(_row("simulated final stance",
+                         f"{_num(sim.get('goal_error_m'), 1e3, 1)} mm from the planned one (allowed "
+                         f"{_num(sim.get('goal_tolerance_m', 0.05), 1e3, 0)} mm)",
+                         "ok" if status == "ok" else "bad"))
+        slip = sim.get("foot_slip_m") or {}
+        rows.append(_row("foot slip (largest drift of a loaded sole)",
+                         ", ".join(f"{k} {_num(v, 1e3, 1)} mm" for k, v in slip.items()) or "?"))
     return "".join(rows)
+
+
+def result_text(s: dict[str, Any]) -> str:
+    """The report's result line: the status, and which checks failed with their figures."""
+    status = str(s.get("status"))
+    failed = list(s.get("failed_checks") or [])
+    return status if status == "ok" or not failed else f"{status}: {describe_failures(failed, s)}"
 
 
 def write_report(outcome: Any, directory: str | os.PathLike[str], pictures: dict[str, str] | None = None) -> Path:
@@ -104,7 +123,7 @@ def write_report(outcome: Any, directory: str | os.PathLike[str], pictures: dict
         _row("generator", s.get("generator")),
         _row("walk", f"{s.get('duration_s')} s, {s.get('ticks')} ticks at {s.get('control_rate_hz')} Hz, "
                      f"CoM height {s.get('com_height_m')} m"),
-        _row("result", s.get("status"), "ok" if s.get("status") == "ok" else "bad"),
+        _row("result", result_text(s), "ok" if s.get("status") == "ok" else "bad"),
     ]
     fit = s.get("fit") or []
     if len(fit) > 1 or s.get("stretched_steps"):

@@ -84,6 +84,8 @@ class SimulationParams:
         fall_height_fraction: a fall when the base is lower than this fraction of its planned
             height above the floor.
         fall_tilt_rad: a fall when the base tilts further than this from its planned attitude.
+        goal_tolerance_m: how far the simulated final stance may end from the planned one [m];
+            further, and the run's ``status`` is ``"off_plan"`` (``passo simulate`` exits 1).
         obstacles: world obstacles as merged octree ``"boxes"`` (conservative: voxels inflate
             obstacles by up to one cell), convex pieces of the ``"mesh"`` (the true surfaces),
             ``"auto"`` (the mesh when the world has one, else the boxes) or ``"none"``.
@@ -115,6 +117,7 @@ class SimulationParams:
     hold_time: float = 1.0
     fall_height_fraction: float = 0.6
     fall_tilt_rad: float = 0.7
+    goal_tolerance_m: float = 0.05
     obstacles: str = "auto"
     sample_dt: float = 0.01
     render: bool = True
@@ -127,7 +130,8 @@ class SimulationParams:
             if not (isinstance(v, (int, float)) and math.isfinite(v) and (v >= 0 if lo_ok else v > 0)):
                 raise ScenarioError(f"simulation.{name} must be a finite number {'>=' if lo_ok else '>'} 0, got {v!r}")
 
-        for n in ("timestep", "control_dt", "sample_dt", "stabilizer_dt", "fall_tilt_rad", "fall_height_fraction"):
+        for n in ("timestep", "control_dt", "sample_dt", "stabilizer_dt", "fall_tilt_rad", "fall_height_fraction",
+                  "goal_tolerance_m"):
             positive(n)
         for n in ("kp", "kd", "armature", "joint_damping", "stabilizer_gain", "dcm_gain",
                   "stabilizer_max_rad", "settle_time", "hold_time"):

@@ -23,6 +23,7 @@ from passo.simulation.params import SimulationParams
 from passo.simulation.reference import Reference
 from passo.simulation.sensing import ContactSensor, quat_to_mat, tilt_angle, yaw_of
 from passo.simulation.stabilizer import AnkleStabilizer
+from passo.walk_status import simulation_status
 
 AFTER_FALL_S = 0.4
 
@@ -88,7 +89,15 @@ class SimResult:
             "wall_time_s": float(self.wall_time_s),
         }
         out.update(self.extra)
+        out["status"] = simulation_status(out)
         return out
+
+    @property
+    def status(self) -> str:
+        """``"ok"`` (stayed up, ended within ``goal_tolerance_m`` of the plan), ``"fell"`` or
+        ``"off_plan"`` (:func:`passo.walk_status.simulation_status`)."""
+        return simulation_status({"fell": self.fell, "goal_error_m": self.goal_error_m,
+                                  "goal_tolerance_m": self.extra.get("goal_tolerance_m", 0.05)})
 
 
 def foot_slip(sole_xy: np.ndarray, loaded: np.ndarray) -> np.ndarray:
@@ -248,5 +257,6 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         final_stance=final_stance.tolist(),
         planned_final_stance=[float(v) for v in np.asarray(planned_final_stance)[:2]],
         stabilizer=params.stabilizer, sim_time_s=sim_time, wall_time_s=wall,
-        samples=samples, keyframes=keyframes, extra={"obstacle_contact": obstacle_contact},
+        samples=samples, keyframes=keyframes,
+        extra={"obstacle_contact": obstacle_contact, "goal_tolerance_m": params.goal_tolerance_m},
     )

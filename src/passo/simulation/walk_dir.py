@@ -4,8 +4,10 @@ Reads (DESIGN.md's walk directory): ``trajectory.csv`` (required), ``summary.jso
 (``robot_urdf``; optionally ``robot`` ``{"source", "package_paths", "overrides"}`` and
 ``world`` ``{"source", …load_world options}``, ``phases``), ``com_zmp.csv`` (planned ZMP and
 CoM) and ``footsteps.json`` (planned final stance). Writes ``sim.json``, ``sim_base.png``,
-``sim_cop_zmp.png``, ``sim_keyframes.png`` and adds ``simulation`` to ``summary.json``; every
-file is written atomically, and only after the run succeeded.
+``sim_cop_zmp.png``, ``sim_keyframes.png``, adds ``simulation`` to ``summary.json`` (and
+updates a walk's ``status`` and ``failed_checks``: :mod:`passo.walk_status`) and rewrites
+``report.html`` when there is one; every file is written atomically, and only after the run
+succeeded.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from passo.simulation.params import SimulationParams
 from passo.simulation.reference import build_reference
 from passo.simulation.run import SimResult, simulate
 from passo.trajectory import JointTrajectory
+from passo.walk_status import set_walk_status
 
 REGION_MARGIN_M = 1.0
 
@@ -205,5 +208,13 @@ def simulate_walk_dir(walk_dir: str | os.PathLike[str], params: SimulationParams
         write_json(d / "sim.json", record)
         if summary:
             summary["simulation"] = {k: record[k] for k in record if k not in ("params",)}
+            if "checks" in summary:  # a walk's summary: its verdict now includes the physics
+                set_walk_status(summary)
             write_json(summary_path, summary)
+            if (d / "report.html").exists():
+                from types import SimpleNamespace
+
+                from passo.report import write_report
+
+                write_report(SimpleNamespace(summary=summary), d, None)
     return result
