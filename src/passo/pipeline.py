@@ -556,8 +556,8 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     every machine, however loaded (an anytime search cut by a time limit is not); the soles
     keep the robot's own body clearance (:func:`body_clearance`) from obstacles, so arms and
     thighs clear the doorway's jambs. The
-    simulation runs with the DCM stabilizer (Englsberger et al. 2015) of
-    :mod:`passo.simulation`.
+    simulation runs with :class:`~passo.simulation.SimulationParams`' defaults (the DCM
+    stabilizer, Englsberger et al. 2015).
     """
     from passo.scenario import OutputOptions
     from passo.world import BUILTIN_WORLDS, builtin_world_route
@@ -570,7 +570,7 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     return Scenario(tuple(start), tuple(goal), {"source": world}, {"source": robot},  # type: ignore[arg-type]
                     {"until_first_solution": True, "time_limit": 20.0, "clearance": "auto"},
                     WalkingParams(generator=generator),
-                    {"stabilizer": "dcm"} if simulate else None, OutputOptions(out_dir), 0,
+                    {} if simulate else None, OutputOptions(out_dir), 0,
                     f"demo-{world}-{robot}")
 
 

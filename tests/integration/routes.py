@@ -2,8 +2,9 @@
 walk: example-robot-data's humanoids and the built-ins, each on a floor, straight 2 m, a 180°
 turn, and 4 m round a box, planned and simulated with passo's defaults.
 
-Only the footstep search is pinned (its first solution, so the plan is the same on a loaded
-machine as on a quiet one); everything else is what ``passo walk --simulate`` does.
+Only the footstep search is pinned (ARA*'s first solution at ε = 2, so the plan is the same on
+a loaded machine as on a quiet one, and close to the optimal one: ε = 8's first solution
+zig-zags); everything else is what ``passo walk --simulate`` does.
 """
 
 from __future__ import annotations
@@ -62,13 +63,20 @@ ROUTES = {
 
 def box_world(directory: Path) -> Path:
     """A 6 m × 3 m floor slab (top at z = 0) with a 0.4 m × 0.4 m × 0.5 m box at (2, 0): the
-    box route walks 4 m round it. Written as STL into ``directory`` (once)."""
-    path = directory / "box_route.stl"
+    box route walks 4 m round it. Written into ``directory`` (once) as an OctoMap ``.bt`` at
+    2 cm (``passo map``), so MuJoCo gets the octree's boxes: the mesh import of the cropped
+    floor slab (a flat piece) crashes in Qhull until ``simulation/world_geoms.py`` handles
+    degenerate pieces."""
+    path = directory / "box_route.bt"
     if not path.exists():
+        from passo.world import load_world
+
         floor = trimesh.creation.box((6.0, 3.0, 0.02), trimesh.transformations.translation_matrix((2.0, 0.0, -0.01)))
         box = trimesh.creation.box((0.4, 0.4, 0.5), trimesh.transformations.translation_matrix((2.0, 0.0, 0.25)))
         directory.mkdir(parents=True, exist_ok=True)
-        trimesh.util.concatenate([floor, box]).export(path)
+        mesh = directory / "box_route.stl"
+        trimesh.util.concatenate([floor, box]).export(mesh)
+        load_world(mesh, resolution=0.02).save(path)
     return path
 
 
@@ -85,7 +93,7 @@ def robot_source(name: str) -> tuple[str, list[str]]:
 def scenario(robot: str, route: Route, world_dir: Path, *, simulation: dict[str, Any] | None = None,
              footsteps: dict[str, Any] | None = None) -> Any:
     """The scenario ``passo walk --world … --robot … --start … --goal … --simulate`` runs for
-    this robot and route (footsteps: ARA*'s first solution; no pictures)."""
+    this robot and route (footsteps: ARA*'s first solution at ε = 2; no pictures)."""
     from passo.scenario import scenario_from_dict
 
     source, packages = robot_source(robot)
@@ -93,7 +101,8 @@ def scenario(robot: str, route: Route, world_dir: Path, *, simulation: dict[str,
     doc: dict[str, Any] = {
         "start": list(route.start), "goal": list(route.goal),
         "world": {"source": world}, "robot": {"source": source, "package_path": packages},
-        "footsteps": {"until_first_solution": True, "time_limit": 60.0, **(footsteps or {})},
+        "footsteps": {"until_first_solution": True, "initial_epsilon": 2.0, "time_limit": 120.0,
+                      **(footsteps or {})},
         "simulation": {"render": False, "keyframes": 0, **(simulation or {})},
         "output": {"plots": False, "report": True},
     }

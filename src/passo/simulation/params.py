@@ -71,9 +71,11 @@ class SimulationParams:
         solimp: MuJoCo contact impedance ``(dmin, dmax, width [m], midpoint, power)``.
         feedforward: ``"torque"`` (inverse dynamics of the plan with the contact wrench split
             over the support feet), ``"velocity"`` (planned joint rates only) or ``"none"``.
-        stabilizer: ``"off"``, ``"zmp"`` (ankle feedback of the measured centre of pressure
-            towards the planned ZMP) or ``"dcm"`` (the same towards a ZMP that also corrects
-            the divergent component of motion, Englsberger et al. 2015).
+        stabilizer: ``"dcm"`` (the default: ankle feedback of the measured centre of pressure
+            towards a ZMP that also corrects the divergent component of motion, Englsberger
+            et al. 2015), ``"zmp"`` (the same towards the planned ZMP moved by the CoM error) or
+            ``"off"``. On a consistent plan of a small robot "off" lands a few mm closer; on the
+            life-size robots the feedback is what keeps G1 up (see docs/simulation.md).
         stabilizer_gain: ZMP feedback gain [rad/(m s)].
         dcm_gain: DCM feedback gain k in ``p = p_ref + (1 + k/omega)(xi - xi_ref)`` [1/s].
         stabilizer_max_rad: bound on the ankle correction [rad].
@@ -108,7 +110,7 @@ class SimulationParams:
     solref: tuple[float, float] = (0.005, 1.0)
     solimp: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
     feedforward: str = "torque"
-    stabilizer: str = "off"
+    stabilizer: str = "dcm"
     stabilizer_gain: float = 2.0
     dcm_gain: float = 1.0
     stabilizer_max_rad: float = 0.15
