@@ -101,6 +101,30 @@ def weight_torque(robot: Any) -> float:
     return total_mass(robot) * 9.81 * max(float(com(robot, robot.q_standing)[2]), 0.0)
 
 
+CHAIN_LINK_MASS = 1e-5
+"""Mass [kg] given to a massless link between two joints (inertia: the compiler's bound)."""
+
+
+def bound_chain_links(spec: mujoco.MjSpec) -> list[str]:
+    """Give the massless links that only carry other links a tiny mass; returns their names.
+
+    URDFs model a joint of two or three axes (a hip, a shoulder) as a chain of one-axis joints
+    through massless "virtual" links, which ROS tools and pinocchio accept; MuJoCo rejects a
+    moving body without mass. Such a link (a joint, at least one child body) gets
+    :data:`CHAIN_LINK_MASS`; the joint's armature keeps its axis well conditioned. A massless
+    leaf link stays an error: nothing says what it should weigh.
+    """
+    bounded = []
+    for b in spec.bodies:
+        if b.name == "world" or b.mass > 0 or not list(b.joints) or not list(b.bodies):
+            continue
+        b.mass = CHAIN_LINK_MASS
+        b.inertia = [1e-9, 1e-9, 1e-9]
+        b.explicitinertial = True
+        bounded.append(b.name)
+    return bounded
+
+
 def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = None, *,
                region: np.ndarray | None = None,
                package_paths: tuple[str, ...] = ()) -> tuple[mujoco.MjSpec, dict[str, Any]]:
@@ -126,6 +150,7 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
     roots = [str(p) for p in getattr(getattr(robot, "description", None), "package_roots", ())]
     spec = urdf_to_spec(robot.urdf_path, (*package_paths, *roots),
                         collada_up_axis=bool(getattr(robot, "collada_up_axis", False)))
+    bound_chain_links(spec)
     roots = list(spec.worldbody.bodies)
     if len(roots) != 1:
         raise SimulationError(
