@@ -190,8 +190,39 @@ def plan_footsteps(floor_map: Any, robot: Any, start: tuple[float, float, float]
 
 def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_map: Any = None,
                    world: Any = None, timer: Callable[[str], Any] | None = None) -> WalkOutcome:
-    """Generator + whole body + checks on a footstep plan (no files)."""
+    """Generator + whole body + checks on a footstep plan (no files).
+
+    Any footstep plan the planner returns must become a walk the robot can do: when the fitted
+    walk (:func:`_fit_walk`, then the multibody-ZMP rounds) still moves a joint faster than its
+    velocity limit, the whole walk is slowed — every single and double support longer by the
+    overshoot ratio (× 1.1, at most ``MAX_SLOWDOWN`` in all) — and fitted again, up to
+    ``SLOW_ROUNDS`` times; the first walk that passes, else the best, is kept.
+    """
     tm = timer or _Timer()
+    p = params
+    best: tuple[tuple[bool, bool, float], tuple[Any, ...]] | None = None
+    for _ in range(SLOW_ROUNDS + 1):
+        got = _balanced_walk(robot, footsteps, p, floor_map, tm)
+        plan, body, limits, zmp, p_used = got
+        key = (limits.ok, zmp.ok, -limits.velocity_ratio)
+        if best is None or key > best[0]:
+            best = (key, got)
+        if limits.ok or not limits.position_ok:
+            break
+        slow = min(MAX_SLOWDOWN * params.single_support / p.single_support, 1.1 * limits.velocity_ratio)
+        if slow <= 1.0 + 1e-6:
+            break
+        p = p.with_(single_support=p.single_support * slow, double_support=p.double_support * slow)
+    assert best is not None
+    plan, body, limits, zmp, p_used = best[1]
+    if p_used.single_support != params.single_support:
+        plan.meta["slowed_walk"] = round(p_used.single_support / params.single_support, 4)
+    return _with_collisions(robot, footsteps, plan, body, limits, zmp, p_used, world, tm)
+
+
+def _balanced_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
+                   tm: Callable[[str], Any]) -> tuple[Any, ...]:
+    """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``."""
     spec = robot.humanoid
     slower: dict[int, float] = {}
     best: tuple[Any, ...] | None = None
@@ -223,8 +254,14 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
         if not grew:
             break
     assert best is not None
-    plan, body, limits, zmp, params = best
-    plan.meta["zmp_stretched_steps"] = {str(k): round(v, 4) for k, v in slower.items()}
+    best[0].meta["zmp_stretched_steps"] = {str(k): round(v, 4) for k, v in slower.items()}
+    return best
+
+
+def _with_collisions(robot: Any, footsteps: Any, plan: CentroidalPlan, body: WholeBodyResult, limits: Any,
+                     zmp: Any, params: WalkingParams, world: Any, tm: Callable[[str], Any]) -> WalkOutcome:
+    """Check the walk for collisions (world and self) and gather the outcome."""
+    spec = robot.humanoid
     with tm("check: collisions"):
         from passo.collision import RobotCollisionChecker
 
@@ -244,12 +281,13 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     return WalkOutcome(footsteps, plan, body, zmp, collisions, limits, params, timings)
 
 
-LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 12
+LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 16
 RAISE_STEP, MAX_RAISE = 0.025, 0.1
 ZMP_ROUNDS, ZMP_STRETCH = 3, 1.25
+SLOW_ROUNDS, MAX_SLOWDOWN = 2, 2.0
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
-most), raises it for a step whose leg is bent against a limit, and how much longer a step's
-single support may become."""
+most), raises it for a step whose leg is bent against a limit, how much longer a step's
+single support may become, and how often and how much the whole walk may be slowed."""
 
 
 def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
@@ -324,6 +362,7 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
     p = params
     best: tuple[Any, ...] | None = None
     first_error: StepUnreachable | None = None
+    unstretched: set[int] = set()  # steps that once lost their stretch for being out of reach
     for _attempt in range(MAX_ATTEMPTS):
         try:
             with tm("walking pattern"):
@@ -342,7 +381,10 @@ def _fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
                     break
                 p = p.with_(com_drop=p.com_drop + 0.05)
                 continue
-            if scale.get(e.step, 1.0) > 1.0:
+            if scale.get(e.step, 1.0) > 1.0 and e.step not in unstretched:
+                # once: a step both too fast when short and out of reach when long keeps its
+                # time from then on, and its CoM height is what changes
+                unstretched.add(e.step)
                 scale[e.step] = max(1.0, scale[e.step] / 1.5)
                 continue
             if e.step not in up_down:  # which way the failing leg gets closer to its target

@@ -303,8 +303,9 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
                 assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
 
 
-SIM_STAND = ("talos", "romeo", "icub", "g1", "alexander")  # life-size (scaled gains); xacro in the temp folder;
-# y-up COLLADA + zero inertias; hip offsets; no collision geometry at all (visuals collide)
+SIM_STAND = ("talos", "romeo", "icub", "g1", "alexander", "human")  # life-size (scaled gains); xacro in the temp
+# folder; y-up COLLADA + zero inertias; hip offsets; no collision geometry at all (visuals collide); massless
+# links between joints (bound_chain_links)
 
 
 @pytest.mark.parametrize("name", SIM_STAND)
@@ -313,7 +314,8 @@ def test_stands_in_mujoco(cache: dict[str, Any], name: str) -> None:
     the feet carry its weight. Before the default servo gains were scaled with the robot's weight
     torque, Talos fell standing still; before zero-inertia links got a bound and passo's turn of
     y-up COLLADA meshes was applied to MuJoCo's copy, iCub could not be simulated; before MuJoCo
-    searched the package folders passo's loader used, Romeo (an expanded xacro) could not."""
+    searched the package folders passo's loader used, Romeo (an expanded xacro) could not; before
+    massless links between two joints got a tiny mass, MuJoCo refused the human model."""
     from passo.simulation import SimulationParams, simulate_trajectory
     from passo.simulation.scenarios import standing
 
