@@ -202,7 +202,12 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     p = params
     best: tuple[tuple[bool, bool, float], tuple[Any, ...]] | None = None
     for _ in range(SLOW_ROUNDS + 1):
-        got = _balanced_walk(robot, footsteps, p, floor_map, tm)
+        try:
+            got = _balanced_walk(robot, footsteps, p, floor_map, tm)
+        except StepUnreachable:
+            if best is None:
+                raise
+            break  # slower swings sway the CoM further: this one is out of reach
         plan, body, limits, zmp, p_used = got
         key = (limits.ok, zmp.ok, -limits.velocity_ratio)
         if best is None or key > best[0]:
