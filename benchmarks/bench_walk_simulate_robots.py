@@ -28,7 +28,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.integration.routes import BUILTINS, ERD_URDFS, ROBOTS, ROUTES, run_route  # noqa: E402
+from tests.integration.routes import BUILTINS, ERD_URDFS, ROBOTS, ROUTES, run_route
 
 STAGES = ("robot", "world", "start/goal check", "footsteps", "walking pattern", "whole-body IK",
           "multibody ZMP correction", "check: multibody ZMP", "check: collisions", "simulation")

@@ -228,7 +228,6 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
 def _balanced_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
                    tm: Callable[[str], Any]) -> tuple[Any, ...]:
     """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``."""
-    spec = robot.humanoid
     slower: dict[int, float] = {}
     best: tuple[Any, ...] | None = None
     for _round in range(ZMP_ROUNDS + 1):

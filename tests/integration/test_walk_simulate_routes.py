@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
 from tests.integration.routes import ERD_URDFS, ROBOTS, ROUTES, robots_dir, run_route
 
 DEFAULT = [

@@ -8,12 +8,12 @@ import json
 from pathlib import Path
 
 import pytest
+from tests.simulation.test_walk_dir import write_walk_dir
 
 from passo.cli import main
 from passo.robot import load_robot
 from passo.simulation.scenarios import leaning
 from passo.walk_status import describe_failures, walk_status
-from tests.simulation.test_walk_dir import write_walk_dir
 
 OK_CHECKS = {"zmp_ok": True, "collision_free": True, "joint_limits_ok": True}
 
