@@ -193,22 +193,26 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     walk (:func:`~passo.walk_fit.fit_walk`, then the multibody-ZMP rounds) still moves a joint faster than its
     velocity limit, the whole walk is slowed — every single and double support longer by the
     overshoot ratio (× 1.1, at most ``MAX_SLOWDOWN`` in all) — and fitted again, up to
-    ``SLOW_ROUNDS`` times; the first walk that passes, else the best, is kept.
+    ``SLOW_ROUNDS`` times; the first walk inside the limits is kept, unless a faster one passed
+    more of the checks (multibody ZMP, collisions — a slower walk sways further — limits).
     """
     tm = timer or _Timer()
     p = params
-    best: tuple[tuple[bool, bool, float], tuple[Any, ...]] | None = None
+    best: tuple[tuple[int, float], WalkOutcome] | None = None
     for _ in range(SLOW_ROUNDS + 1):
         try:
-            got = balanced_walk(robot, footsteps, p, floor_map, tm)
+            plan, body, limits, zmp, p_used = balanced_walk(robot, footsteps, p, floor_map, tm)
         except StepUnreachable:
             if best is None:
                 raise
             break  # slower swings sway the CoM further: this one is out of reach
-        plan, body, limits, zmp, p_used = got
-        key = (limits.ok, zmp.ok, -limits.velocity_ratio)
+        if p_used.single_support != params.single_support:
+            plan.meta["slowed_walk"] = round(p_used.single_support / params.single_support, 4)
+        out = _with_collisions(robot, footsteps, plan, body, limits, zmp, p_used, world, tm)
+        # a slower walk sways further: it may touch what the faster one cleared
+        key = (int(limits.ok) + int(zmp.ok) + int(out.collisions.free), -limits.velocity_ratio)
         if best is None or key > best[0]:
-            best = (key, got)
+            best = (key, out)
         if limits.ok or not limits.position_ok:
             break
         slow = min(MAX_SLOWDOWN * params.single_support / p.single_support, 1.1 * limits.velocity_ratio)
@@ -216,10 +220,7 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
             break
         p = p.with_(single_support=p.single_support * slow, double_support=p.double_support * slow)
     assert best is not None
-    plan, body, limits, zmp, p_used = best[1]
-    if p_used.single_support != params.single_support:
-        plan.meta["slowed_walk"] = round(p_used.single_support / params.single_support, 4)
-    return _with_collisions(robot, footsteps, plan, body, limits, zmp, p_used, world, tm)
+    return best[1]
 
 
 def _with_collisions(robot: Any, footsteps: Any, plan: CentroidalPlan, body: WholeBodyResult, limits: Any,
