@@ -33,7 +33,7 @@ from passo.walking import (
 LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 16
 RAISE_STEP, MAX_RAISE = 0.025, 0.1
 ZMP_ROUNDS, ZMP_STRETCH = 3, 1.25
-SLOW_ROUNDS, MAX_SLOWDOWN = 2, 2.0
+SLOW_ROUNDS, MAX_SLOWDOWN = 1, 2.0
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
 most), raises it for a step whose leg is bent against a limit, how much longer a step's
 single support may become, and how often and how much the whole walk may be slowed."""
@@ -101,12 +101,14 @@ def fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
 
 
 def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, tm: Callable[[str], Any],
-              scale: dict[int, float]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
-    """One fit from an initial stretch (see :func:`fit_walk`); up to twelve attempts."""
+             scale: dict[int, float], lower0: dict[int, float] | None = None
+             ) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
+    """One fit from an initial stretch and CoM lowering per step (see :func:`fit_walk`); up to
+    ``MAX_ATTEMPTS`` attempts."""
     spec = robot.humanoid
     leg = float(spec.leg_length)
     log: list[dict[str, Any]] = []
-    lower: dict[int, float] = {}
+    lower: dict[int, float] = dict(lower0 or {})
     up_down: dict[int, float] = {}  # step → +1 raise / −1 lower the CoM (WholeBodyIK.height_preference)
     p = params
     best: tuple[Any, ...] | None = None
@@ -184,12 +186,23 @@ def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, 
 
 
 def balanced_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
-                   tm: Callable[[str], Any]) -> tuple[Any, ...]:
-    """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``."""
+                  tm: Callable[[str], Any], *,
+                  seed: tuple[dict[int, float], dict[int, float]] | None = None) -> tuple[Any, ...]:
+    """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``.
+
+    ``seed`` (per-step stretch, per-step CoM lowering) starts one fit from where an earlier one
+    ended (:func:`fit_from`) instead of the two fresh fits of :func:`fit_walk`.
+    """
     slower: dict[int, float] = {}
     best: tuple[Any, ...] | None = None
     for _round in range(ZMP_ROUNDS + 1):
-        plan, body, limits, p = fit_walk(robot, footsteps, params, floor_map, tm, slower)
+        if seed is None:
+            plan, body, limits, p = fit_walk(robot, footsteps, params, floor_map, tm, slower)
+        else:
+            start = dict(seed[0])
+            for k, v in slower.items():
+                start[k] = max(start.get(k, 1.0), v)
+            plan, body, limits, p = fit_from(robot, footsteps, params, floor_map, tm, start, seed[1])
         if p.zmp_correction:
             with tm("multibody ZMP correction"):
                 wb = WholeBodyIK(robot, p)
