@@ -10,33 +10,18 @@ found by their files only. Skipped when the package is absent; robots are loaded
 
 from __future__ import annotations
 
-from importlib import metadata
 from itertools import pairwise
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from tests.integration.routes import robots_dir
 
 from passo.balance import signed_distance, sole_polygons_world, support_polygon
 from passo.progress import set_quiet
 
-
-def _robots_dir() -> Path | None:
-    """The package's ``robots`` folder, from its installed-files record (None when absent)."""
-    try:
-        dist = metadata.distribution("example-robot-data")
-    except metadata.PackageNotFoundError:
-        return None
-    for f in dist.files or ():
-        parts = f.parts
-        if "robots" in parts and parts.index("robots") > 0 and parts[parts.index("robots") - 1] == "example-robot-data":
-            return Path(str(dist.locate_file(Path(*parts[: parts.index("robots") + 1]))))
-    return None
-
-
-ROBOTS = _robots_dir()
+ROBOTS = robots_dir()
 pytestmark = pytest.mark.skipif(ROBOTS is None, reason="example-robot-data is not installed")
 
 # name → (URDF inside example-robot-data, the leg IK kind its legs must get)
