@@ -192,17 +192,17 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
     Any footstep plan the planner returns must become a walk the robot can do: when the fitted
     walk (:func:`~passo.walk_fit.fit_walk`, then the multibody-ZMP rounds) still moves a joint faster than its
     velocity limit, the whole walk is slowed — every single and double support longer by the
-    overshoot ratio (× 1.1, at most ``MAX_SLOWDOWN`` in all) — and fitted again from where the
-    fit ended (its per-step stretch, CoM lowering and height), up to ``SLOW_ROUNDS`` times; the first walk inside the limits is kept, unless a faster one passed
+    overshoot ratio (× 1.1, at most ``MAX_SLOWDOWN`` in all) — and fitted afresh (a fit seeded
+    with the faster walk's per-step stretch did not get inside the limits on passo-mini's box
+    route), up to ``SLOW_ROUNDS`` times; the first walk inside the limits is kept, unless a faster one passed
     more of the checks (multibody ZMP, collisions — a slower walk sways further — limits).
     """
     tm = timer or _Timer()
     p = params
     best: tuple[tuple[int, float], WalkOutcome] | None = None
-    seed: tuple[dict[int, float], dict[int, float]] | None = None
     for _ in range(SLOW_ROUNDS + 1):
         try:
-            plan, body, limits, zmp, p_used = balanced_walk(robot, footsteps, p, floor_map, tm, seed=seed)
+            plan, body, limits, zmp, p_used = balanced_walk(robot, footsteps, p, floor_map, tm)
         except StepUnreachable:
             if best is None:
                 raise
@@ -219,9 +219,7 @@ def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_m
         slow = min(MAX_SLOWDOWN * params.single_support / p.single_support, 1.1 * limits.velocity_ratio)
         if slow <= 1.0 + 1e-6:
             break
-        # the slower walk starts from this fit's stretch, CoM lowering and height
-        seed = (dict(plan.meta.get("step_scale", {})), dict(plan.meta.get("step_lower", {})))
-        p = p_used.with_(single_support=p.single_support * slow, double_support=p.double_support * slow)
+        p = p.with_(single_support=p.single_support * slow, double_support=p.double_support * slow)
     assert best is not None
     return best[1]
 

@@ -101,14 +101,12 @@ def fit_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
 
 
 def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, tm: Callable[[str], Any],
-             scale: dict[int, float], lower0: dict[int, float] | None = None
-             ) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
-    """One fit from an initial stretch and CoM lowering per step (see :func:`fit_walk`); up to
-    ``MAX_ATTEMPTS`` attempts."""
+             scale: dict[int, float]) -> tuple[CentroidalPlan, WholeBodyResult, Any, WalkingParams]:
+    """One fit from an initial stretch (see :func:`fit_walk`); up to ``MAX_ATTEMPTS`` attempts."""
     spec = robot.humanoid
     leg = float(spec.leg_length)
     log: list[dict[str, Any]] = []
-    lower: dict[int, float] = dict(lower0 or {})
+    lower: dict[int, float] = {}
     up_down: dict[int, float] = {}  # step → +1 raise / −1 lower the CoM (WholeBodyIK.height_preference)
     p = params
     best: tuple[Any, ...] | None = None
@@ -186,23 +184,12 @@ def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, 
 
 
 def balanced_walk(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any,
-                  tm: Callable[[str], Any], *,
-                  seed: tuple[dict[int, float], dict[int, float]] | None = None) -> tuple[Any, ...]:
-    """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``.
-
-    ``seed`` (per-step stretch, per-step CoM lowering) starts one fit from where an earlier one
-    ended (:func:`fit_from`) instead of the two fresh fits of :func:`fit_walk`.
-    """
+                  tm: Callable[[str], Any]) -> tuple[Any, ...]:
+    """The fit, then the multibody-ZMP rounds: ``(plan, body, limits, zmp, params)``."""
     slower: dict[int, float] = {}
     best: tuple[Any, ...] | None = None
     for _round in range(ZMP_ROUNDS + 1):
-        if seed is None:
-            plan, body, limits, p = fit_walk(robot, footsteps, params, floor_map, tm, slower)
-        else:
-            start = dict(seed[0])
-            for k, v in slower.items():
-                start[k] = max(start.get(k, 1.0), v)
-            plan, body, limits, p = fit_from(robot, footsteps, params, floor_map, tm, start, seed[1])
+        plan, body, limits, p = fit_walk(robot, footsteps, params, floor_map, tm, slower)
         if p.zmp_correction:
             with tm("multibody ZMP correction"):
                 wb = WholeBodyIK(robot, p)
