@@ -9,8 +9,8 @@ exactly as DESIGN.md lists it — atomically, so a failed run leaves nothing beh
 spent in each stage is measured and reported.
 
 When the joint velocities of the swing would exceed the robot's limits, the step timing is
-stretched and the walk regenerated (:mod:`passo.walk_fit`; then the whole walk slower): a
-slower walk the robot can do beats a fast one it cannot. The walk's verdict is
+stretched and the walk regenerated (:mod:`passo.walk_fit`): a slower walk the robot can do
+beats a fast one it cannot. The walk's verdict is
 :mod:`passo.walk_status`'s.
 """
 
@@ -30,12 +30,11 @@ from passo._io import atomic_dir, write_json
 from passo.errors import (
     GoalInCollision,
     StartInCollision,
-    StepUnreachable,
     Unreachable,
 )
 from passo.progress import stage
 from passo.scenario import Scenario
-from passo.walk_fit import MAX_SLOWDOWN, SLOW_ROUNDS, balanced_walk
+from passo.walk_fit import balanced_walk
 from passo.walk_fit import swing_time_scale as swing_time_scale  # re-exported, as before
 from passo.walk_status import set_walk_status
 from passo.walking import (
@@ -187,41 +186,11 @@ def plan_footsteps(floor_map: Any, robot: Any, start: tuple[float, float, float]
 
 def walk_footsteps(robot: Any, footsteps: Any, params: WalkingParams, *, floor_map: Any = None,
                    world: Any = None, timer: Callable[[str], Any] | None = None) -> WalkOutcome:
-    """Generator + whole body + checks on a footstep plan (no files).
-
-    Any footstep plan the planner returns must become a walk the robot can do: when the fitted
-    walk (:func:`~passo.walk_fit.fit_walk`, then the multibody-ZMP rounds) still moves a joint faster than its
-    velocity limit, the whole walk is slowed — every single and double support longer by the
-    overshoot ratio (× 1.1, at most ``MAX_SLOWDOWN`` in all) — and fitted afresh (a fit seeded
-    with the faster walk's per-step stretch did not get inside the limits on passo-mini's box
-    route), up to ``SLOW_ROUNDS`` times; the first walk inside the limits is kept, unless a faster one passed
-    more of the checks (multibody ZMP, collisions — a slower walk sways further — limits).
-    """
+    """Generator + whole body + checks on a footstep plan (no files): the fit and the
+    multibody-ZMP rounds (:func:`passo.walk_fit.balanced_walk`), then the collision check."""
     tm = timer or _Timer()
-    p = params
-    best: tuple[tuple[int, float], WalkOutcome] | None = None
-    for _ in range(SLOW_ROUNDS + 1):
-        try:
-            plan, body, limits, zmp, p_used = balanced_walk(robot, footsteps, p, floor_map, tm)
-        except StepUnreachable:
-            if best is None:
-                raise
-            break  # slower swings sway the CoM further: this one is out of reach
-        if p_used.single_support != params.single_support:
-            plan.meta["slowed_walk"] = round(p_used.single_support / params.single_support, 4)
-        out = _with_collisions(robot, footsteps, plan, body, limits, zmp, p_used, world, tm)
-        # a slower walk sways further: it may touch what the faster one cleared
-        key = (int(limits.ok) + int(zmp.ok) + int(out.collisions.free), -limits.velocity_ratio)
-        if best is None or key > best[0]:
-            best = (key, out)
-        if limits.ok or not limits.position_ok:
-            break
-        slow = min(MAX_SLOWDOWN * params.single_support / p.single_support, 1.1 * limits.velocity_ratio)
-        if slow <= 1.0 + 1e-6:
-            break
-        p = p.with_(single_support=p.single_support * slow, double_support=p.double_support * slow)
-    assert best is not None
-    return best[1]
+    plan, body, limits, zmp, p = balanced_walk(robot, footsteps, params, floor_map, tm)
+    return _with_collisions(robot, footsteps, plan, body, limits, zmp, p, world, tm)
 
 
 def _with_collisions(robot: Any, footsteps: Any, plan: CentroidalPlan, body: WholeBodyResult, limits: Any,

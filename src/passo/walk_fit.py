@@ -6,8 +6,7 @@ out of reach) or a higher one (a leg bent against its ankle or knee limit) — b
 pattern (:func:`passo.walking.generate`) and the whole body (:class:`~passo.walking.WholeBodyIK`)
 and reading what failed (:class:`~passo.errors.StepUnreachable` names the step,
 :func:`~passo.walking.step_velocity_ratios` the too-fast swings). :func:`balanced_walk` adds
-the multibody-ZMP rounds; :func:`passo.pipeline.walk_footsteps` the whole-walk slow-down and
-the checks.
+the multibody-ZMP rounds; :func:`passo.pipeline.walk_footsteps` the collision check.
 """
 
 from __future__ import annotations
@@ -30,13 +29,12 @@ from passo.walking import (
     step_velocity_ratios,
 )
 
-LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 16
+LOWER_STEP, MAX_LOWER, MAX_STRETCH, MAX_ATTEMPTS = 0.05, 0.25, 3.0, 12
 RAISE_STEP, MAX_RAISE = 0.025, 0.1
 ZMP_ROUNDS, ZMP_STRETCH = 3, 1.25
-SLOW_ROUNDS, MAX_SLOWDOWN = 1, 2.0
 """How the fit lowers the CoM for a hard step (fractions of the leg length, per attempt and at
-most), raises it for a step whose leg is bent against a limit, how much longer a step's
-single support may become, and how often and how much the whole walk may be slowed."""
+most), raises it for a step whose leg is bent against a limit, and how much longer a step's
+single support may become."""
 
 
 def swing_time_scale(footsteps: Any, spec: Any) -> dict[int, float]:
@@ -111,7 +109,6 @@ def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, 
     p = params
     best: tuple[Any, ...] | None = None
     first_error: StepUnreachable | None = None
-    unstretched: set[int] = set()  # steps that once lost their stretch for being out of reach
     for _attempt in range(MAX_ATTEMPTS):
         try:
             with tm("walking pattern"):
@@ -130,10 +127,7 @@ def fit_from(robot: Any, footsteps: Any, params: WalkingParams, floor_map: Any, 
                     break
                 p = p.with_(com_drop=p.com_drop + 0.05)
                 continue
-            if scale.get(e.step, 1.0) > 1.0 and e.step not in unstretched:
-                # once: a step both too fast when short and out of reach when long keeps its
-                # time from then on, and its CoM height is what changes
-                unstretched.add(e.step)
+            if scale.get(e.step, 1.0) > 1.0:
                 scale[e.step] = max(1.0, scale[e.step] / 1.5)
                 continue
             if e.step not in up_down:  # which way the failing leg gets closer to its target
