@@ -24,8 +24,8 @@ DEFAULT = [
     ("g1", "straight"), ("alexander", "turn"), ("human", "turn"),
 ]
 """The pairs that pass today (3-8 s of CPU each for the walk, 1-3 s for the simulation). Not
-yet: every box route (passo-mini: its forearm brushes the box once the fit slows the walk to
-keep the joints inside their velocity limits; robovie-x 1.02× its knee's velocity limit;
+yet: every box route (passo-mini: ZMP 2.1 mm and 1.14× a hip's velocity limit after the 22.5°
+turning steps of ε = 2's plan; robovie-x 1.02× its knee's velocity limit;
 Talos falls; Romeo and iCub: a step out of reach; G1 and Alexander: the multibody ZMP), and
 Talos (leg–leg collision, falls on the straight route), Romeo (falls), iCub (multibody ZMP),
 G1's turn (ZMP −8 mm), Alexander's straight route (ZMP 0.9 mm) and the human's (falls).
