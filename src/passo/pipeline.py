@@ -380,8 +380,7 @@ def demo_scenario(world: str = DEMO_WORLD, robot: str = DEMO_ROBOT, *, simulate:
     every machine, however loaded (an anytime search cut by a time limit is not); the soles
     keep the robot's own body clearance (:func:`body_clearance`) from obstacles, so arms and
     thighs clear the doorway's jambs. The
-    simulation runs with :class:`~passo.simulation.SimulationParams`' defaults (the DCM
-    stabilizer, Englsberger et al. 2015).
+    simulation runs with :class:`~passo.simulation.SimulationParams`' defaults.
     """
     from passo.scenario import OutputOptions
     from passo.world import BUILTIN_WORLDS, builtin_world_route

@@ -65,7 +65,7 @@ def test_walks_the_route_and_stays_up_in_physics(robot: str, route: str, worlds:
     assert s["collision_free"], ch["collision_pairs"]
     assert ch["joint_position_ok"] and ch["joint_velocity_ratio_max"] <= 1.0, ch
     assert not sim["fell"], sim
-    assert sim["goal_error_m"] <= 0.05 and sim["stabilizer"] == "dcm"
+    assert sim["goal_error_m"] <= 0.05 and sim["stabilizer"] == ("dcm" if robot in ERD_URDFS else "off")
     assert sim["obstacle_contact"] is None, sim["obstacle_contact"]
     assert s["status"] == "ok" and s["failed_checks"] == []
     # the walk ends where it was asked to: the planned final stance at the route's goal

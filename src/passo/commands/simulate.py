@@ -26,7 +26,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("dir", metavar="DIR", help="walk directory (from passo walk / passo demo)")
     p.add_argument("--config", metavar="FILE.toml",
                    help="a TOML file whose [simulation] table (or top level) sets the options")
-    p.add_argument("--stabilizer", choices=("off", "zmp", "dcm"), help="balance feedback at the ankles")
+    p.add_argument("--stabilizer", choices=("auto", "off", "zmp", "dcm"),
+                   help="balance feedback at the ankles (default auto: dcm for a life-size robot, off for a small one)")
     p.add_argument("--feedforward", choices=("none", "velocity", "torque"), help="servo feed-forward")
     p.add_argument("--timestep", type=float, help="physics step [s] (default 0.001)")
     p.add_argument("--kp", type=float, help="pgain of every joint [N m/rad]")

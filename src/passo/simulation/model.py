@@ -48,6 +48,7 @@ class SimModel:
         mass: total robot mass [kg].
         world_info: what obstacles were added.
         effort_fallback: joints whose URDF gave no torque limit (they got the robot's largest).
+        weight_torque_nm: ``M g h`` of the robot (:func:`weight_torque`) [N m].
     """
 
     model: mujoco.MjModel
@@ -65,6 +66,7 @@ class SimModel:
     leg_dofs: dict[str, np.ndarray] = field(default_factory=dict)
     world_info: dict[str, Any] = field(default_factory=dict)
     effort_fallback: list[str] = field(default_factory=list)
+    weight_torque_nm: float = 0.0
 
     def qpos_from(self, base_xyzquat: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """MuJoCo ``qpos`` from a base pose ``x, y, z, qx, qy, qz, qw`` and joint positions."""
@@ -267,5 +269,5 @@ def build_sim_model(robot: Any, world: Any = None, params: SimulationParams | No
         foot_bodies={s: int(model.site_bodyid[i]) for s, i in sole_sites.items()},
         sole_sites=sole_sites, robot_bodies=robot_bodies,
         mass=float(model.body_subtreemass[root_body]), leg_dofs=leg_dofs, world_info=names["world"],
-        effort_fallback=names["effort_fallback"],
+        effort_fallback=names["effort_fallback"], weight_torque_nm=weight_torque(robot),
     )

@@ -18,7 +18,7 @@ from typing import Any
 from passo.errors import ScenarioError
 
 FEEDFORWARD_MODES = ("none", "velocity", "torque")
-STABILIZERS = ("off", "zmp", "dcm")
+STABILIZERS = ("auto", "off", "zmp", "dcm")
 OBSTACLE_SOURCES = ("auto", "boxes", "mesh", "none")
 
 
@@ -71,11 +71,12 @@ class SimulationParams:
         solimp: MuJoCo contact impedance ``(dmin, dmax, width [m], midpoint, power)``.
         feedforward: ``"torque"`` (inverse dynamics of the plan with the contact wrench split
             over the support feet), ``"velocity"`` (planned joint rates only) or ``"none"``.
-        stabilizer: ``"dcm"`` (the default: ankle feedback of the measured centre of pressure
-            towards a ZMP that also corrects the divergent component of motion, Englsberger
-            et al. 2015), ``"zmp"`` (the same towards the planned ZMP moved by the CoM error) or
-            ``"off"``. On a consistent plan of a small robot "off" lands a few mm closer; on the
-            life-size robots the feedback is what keeps G1 up (see docs/simulation.md).
+        stabilizer: ``"auto"`` (the default: ``"dcm"`` for a robot whose weight torque exceeds
+            :data:`GAIN_REFERENCE_NM`, a life-size one, ``"off"`` for a small one — see
+            :meth:`stabilizer_for`), ``"dcm"`` (ankle feedback of the measured centre of
+            pressure towards a ZMP that also corrects the divergent component of motion,
+            Englsberger et al. 2015), ``"zmp"`` (the same towards the planned ZMP moved by the
+            CoM error) or ``"off"``.
         stabilizer_gain: ZMP feedback gain [rad/(m s)].
         dcm_gain: DCM feedback gain k in ``p = p_ref + (1 + k/omega)(xi - xi_ref)`` [1/s].
         stabilizer_max_rad: bound on the ankle correction [rad].
@@ -110,7 +111,7 @@ class SimulationParams:
     solref: tuple[float, float] = (0.005, 1.0)
     solimp: tuple[float, float, float, float, float] = (0.9, 0.95, 0.001, 0.5, 2.0)
     feedforward: str = "torque"
-    stabilizer: str = "dcm"
+    stabilizer: str = "auto"
     stabilizer_gain: float = 2.0
     dcm_gain: float = 1.0
     stabilizer_max_rad: float = 0.15
@@ -215,6 +216,18 @@ class SimulationParams:
             )
         return (g.kp if g.kp is not None else scale * self.kp,
                 g.kd if g.kd is not None else scale * self.kd, float(effort))
+
+    def stabilizer_for(self, weight_torque: float) -> str:
+        """The stabilizer mode run for a robot of weight torque ``M g h`` [N m].
+
+        ``"auto"`` picks what measured best (docs/simulation.md): on the small built-in robots
+        the plan alone lands closest (passo-mini 1.6 mm with "off", 3.5 mm with "dcm";
+        Robovie-X's room walk 4.6 mm "off", 20 mm and a forearm on the furniture with "dcm"),
+        while G1 (a life-size robot) stays up only with "dcm".
+        """
+        if self.stabilizer != "auto":
+            return self.stabilizer
+        return "dcm" if weight_torque > GAIN_REFERENCE_NM else "off"
 
     def gain_scale(self, weight_torque: float) -> float:
         """The factor on the default gains for a robot of weight torque ``M g h`` [N m]."""

@@ -146,8 +146,9 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     k = max(1, round(params.control_dt / dt))  # physics steps per servo set-point update
     sample_every = max(1, round(params.sample_dt / dt / k)) * k
     stab_every = max(1, round(params.stabilizer_dt / dt / k)) * k
-    stab = None if params.stabilizer == "off" else AnkleStabilizer(
-        sim, params.stabilizer, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
+    mode = params.stabilizer_for(sim.weight_torque_nm)
+    stab = None if mode == "off" else AnkleStabilizer(
+        sim, mode, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
         max_rad=params.stabilizer_max_rad)
     sensor = ContactSensor(sim)
     weight = sim.mass * 9.81
@@ -182,7 +183,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         if stab is not None and step % stab_every == 0:
             contact = sensor.read(d)
             com = d.subtree_com[sim.root_body]
-            if params.stabilizer == "dcm":
+            if mode == "dcm":
                 mujoco.mj_subtreeVel(m, d)
                 com_vel = d.subtree_linvel[sim.root_body]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
@@ -256,7 +257,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         foot_slip_m={"left": float(slip[0]), "right": float(slip[1])},
         final_stance=final_stance.tolist(),
         planned_final_stance=[float(v) for v in np.asarray(planned_final_stance)[:2]],
-        stabilizer=params.stabilizer, sim_time_s=sim_time, wall_time_s=wall,
+        stabilizer=mode, sim_time_s=sim_time, wall_time_s=wall,
         samples=samples, keyframes=keyframes,
         extra={"obstacle_contact": obstacle_contact, "goal_tolerance_m": params.goal_tolerance_m},
     )
