@@ -10,33 +10,18 @@ found by their files only. Skipped when the package is absent; robots are loaded
 
 from __future__ import annotations
 
-from importlib import metadata
 from itertools import pairwise
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from tests.integration.routes import robots_dir
 
 from passo.balance import signed_distance, sole_polygons_world, support_polygon
 from passo.progress import set_quiet
 
-
-def _robots_dir() -> Path | None:
-    """The package's ``robots`` folder, from its installed-files record (None when absent)."""
-    try:
-        dist = metadata.distribution("example-robot-data")
-    except metadata.PackageNotFoundError:
-        return None
-    for f in dist.files or ():
-        parts = f.parts
-        if "robots" in parts and parts.index("robots") > 0 and parts[parts.index("robots") - 1] == "example-robot-data":
-            return Path(str(dist.locate_file(Path(*parts[: parts.index("robots") + 1]))))
-    return None
-
-
-ROBOTS = _robots_dir()
+ROBOTS = robots_dir()
 pytestmark = pytest.mark.skipif(ROBOTS is None, reason="example-robot-data is not installed")
 
 # name → (URDF inside example-robot-data, the leg IK kind its legs must get)
@@ -303,8 +288,9 @@ def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: d
                 assert tilt <= SWING_TILT_MAX + 1e-6, f"swinging {side} sole tilted {tilt:.3f} rad"
 
 
-SIM_STAND = ("talos", "romeo", "icub", "g1", "alexander")  # life-size (scaled gains); xacro in the temp folder;
-# y-up COLLADA + zero inertias; hip offsets; no collision geometry at all (visuals collide)
+SIM_STAND = ("talos", "romeo", "icub", "g1", "alexander", "human")  # life-size (scaled gains); xacro in the temp
+# folder; y-up COLLADA + zero inertias; hip offsets; no collision geometry at all (visuals collide); massless
+# links between joints (bound_chain_links)
 
 
 @pytest.mark.parametrize("name", SIM_STAND)
@@ -313,7 +299,8 @@ def test_stands_in_mujoco(cache: dict[str, Any], name: str) -> None:
     the feet carry its weight. Before the default servo gains were scaled with the robot's weight
     torque, Talos fell standing still; before zero-inertia links got a bound and passo's turn of
     y-up COLLADA meshes was applied to MuJoCo's copy, iCub could not be simulated; before MuJoCo
-    searched the package folders passo's loader used, Romeo (an expanded xacro) could not."""
+    searched the package folders passo's loader used, Romeo (an expanded xacro) could not; before
+    massless links between two joints got a tiny mass, MuJoCo refused the human model."""
     from passo.simulation import SimulationParams, simulate_trajectory
     from passo.simulation.scenarios import standing
 

@@ -19,12 +19,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "simulate", help="run the MuJoCo simulation of a walk directory",
         description="Play a walk directory's trajectory.csv on the robot in MuJoCo (PD joint servos, "
-        "free base, floor and obstacles); write sim.json, plots and keyframes into DIR.",
+        "free base, floor and obstacles); write sim.json, plots and keyframes into DIR. Exit 0 when "
+        "the robot stayed up and ended within 5 cm (goal_tolerance_m) of the planned final stance, "
+        "1 when it fell or ended further away, 2 on bad input.",
     )
     p.add_argument("dir", metavar="DIR", help="walk directory (from passo walk / passo demo)")
     p.add_argument("--config", metavar="FILE.toml",
                    help="a TOML file whose [simulation] table (or top level) sets the options")
-    p.add_argument("--stabilizer", choices=("off", "zmp", "dcm"), help="balance feedback at the ankles")
+    p.add_argument("--stabilizer", choices=("auto", "off", "zmp", "dcm"),
+                   help="balance feedback at the ankles (default auto: dcm for a life-size robot, off for a small one)")
     p.add_argument("--feedforward", choices=("none", "velocity", "torque"), help="servo feed-forward")
     p.add_argument("--timestep", type=cli_type(POSITIVE, "--timestep"), help="physics step [s] (default 0.001)")
     p.add_argument("--kp", type=cli_type(Range(lo=0.0), "--kp"), help="pgain of every joint [N m/rad]")
@@ -70,6 +73,12 @@ def run(args: argparse.Namespace) -> int:
     result = simulate_walk_dir(args.dir, params, package_paths=args.package_path)
     out = result.to_json()
     out.pop("params", None)
-    print(json.dumps({k: out[k] for k in ("fell", "final_base", "goal_error_m", "max_tilt_rad",
+    print(json.dumps({k: out[k] for k in ("status", "fell", "final_base", "goal_error_m", "max_tilt_rad",
                                           "realtime_factor", "stabilizer", "cop_zmp_error_rms_m")}))
+    if result.status != "ok":
+        from passo.walk_status import describe_failures, simulation_failures
+
+        print(f"passo simulate: {describe_failures(simulation_failures(out), {'simulation': out})}; "
+              f"see {args.dir}/sim.json", file=sys.stderr)
+        return 1
     return 0

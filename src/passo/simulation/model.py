@@ -48,6 +48,7 @@ class SimModel:
         mass: total robot mass [kg].
         world_info: what obstacles were added.
         effort_fallback: joints whose URDF gave no torque limit (they got the robot's largest).
+        weight_torque_nm: ``M g h`` of the robot (:func:`weight_torque`) [N m].
     """
 
     model: mujoco.MjModel
@@ -65,6 +66,7 @@ class SimModel:
     leg_dofs: dict[str, np.ndarray] = field(default_factory=dict)
     world_info: dict[str, Any] = field(default_factory=dict)
     effort_fallback: list[str] = field(default_factory=list)
+    weight_torque_nm: float = 0.0
 
     def qpos_from(self, base_xyzquat: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """MuJoCo ``qpos`` from a base pose ``x, y, z, qx, qy, qz, qw`` and joint positions."""
@@ -101,6 +103,30 @@ def weight_torque(robot: Any) -> float:
     return total_mass(robot) * 9.81 * max(float(com(robot, robot.q_standing)[2]), 0.0)
 
 
+CHAIN_LINK_MASS = 1e-5
+"""Mass [kg] given to a massless link between two joints (inertia: the compiler's bound)."""
+
+
+def bound_chain_links(spec: mujoco.MjSpec) -> list[str]:
+    """Give the massless links that only carry other links a tiny mass; returns their names.
+
+    URDFs model a joint of two or three axes (a hip, a shoulder) as a chain of one-axis joints
+    through massless "virtual" links, which ROS tools and pinocchio accept; MuJoCo rejects a
+    moving body without mass. Such a link (a joint, at least one child body) gets
+    :data:`CHAIN_LINK_MASS`; the joint's armature keeps its axis well conditioned. A massless
+    leaf link stays an error: nothing says what it should weigh.
+    """
+    bounded = []
+    for b in spec.bodies:
+        if b.name == "world" or b.mass > 0 or not list(b.joints) or not list(b.bodies):
+            continue
+        b.mass = CHAIN_LINK_MASS
+        b.inertia = [1e-9, 1e-9, 1e-9]
+        b.explicitinertial = True
+        bounded.append(b.name)
+    return bounded
+
+
 def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = None, *,
                region: np.ndarray | None = None,
                package_paths: tuple[str, ...] = ()) -> tuple[mujoco.MjSpec, dict[str, Any]]:
@@ -130,6 +156,7 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
     spec = urdf_to_spec(robot.urdf_path, (*package_paths, *roots),
                         collada_up_axis=bool(getattr(robot, "collada_up_axis", False)),
                         text=getattr(desc, "urdf_xml", None) or None)
+    bound_chain_links(spec)
     roots = list(spec.worldbody.bodies)
     if len(roots) != 1:
         raise SimulationError(
@@ -246,5 +273,5 @@ def build_sim_model(robot: Any, world: Any = None, params: SimulationParams | No
         foot_bodies={s: int(model.site_bodyid[i]) for s, i in sole_sites.items()},
         sole_sites=sole_sites, robot_bodies=robot_bodies,
         mass=float(model.body_subtreemass[root_body]), leg_dofs=leg_dofs, world_info=names["world"],
-        effort_fallback=names["effort_fallback"],
+        effort_fallback=names["effort_fallback"], weight_torque_nm=weight_torque(robot),
     )

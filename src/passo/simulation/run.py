@@ -25,6 +25,7 @@ from passo.simulation.recording import Recorder, TickSchedule, planned_up, tilt_
 from passo.simulation.reference import Reference
 from passo.simulation.sensing import ContactSensor, yaw_of
 from passo.simulation.stabilizer import AnkleStabilizer
+from passo.walk_status import simulation_status
 
 AFTER_FALL_S = 0.4
 
@@ -90,7 +91,15 @@ class SimResult:
             "wall_time_s": float(self.wall_time_s),
         }
         out.update(self.extra)
+        out["status"] = simulation_status(out)
         return out
+
+    @property
+    def status(self) -> str:
+        """``"ok"`` (stayed up, ended within ``goal_tolerance_m`` of the plan), ``"fell"`` or
+        ``"off_plan"`` (:func:`passo.walk_status.simulation_status`)."""
+        return simulation_status({"fell": self.fell, "goal_error_m": self.goal_error_m,
+                                  "goal_tolerance_m": self.extra.get("goal_tolerance_m", 0.05)})
 
 
 def foot_slip(sole_xy: np.ndarray, loaded: np.ndarray) -> np.ndarray:
@@ -142,8 +151,9 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
     k = max(1, round(params.control_dt / dt))  # physics steps per servo set-point update
     sample_every = max(1, round(params.sample_dt / dt / k)) * k
     stab_every = max(1, round(params.stabilizer_dt / dt / k)) * k
-    stab = None if params.stabilizer == "off" else AnkleStabilizer(
-        sim, params.stabilizer, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
+    mode = params.stabilizer_for(sim.weight_torque_nm)
+    stab = None if mode == "off" else AnkleStabilizer(
+        sim, mode, gain=params.stabilizer_gain, dcm_gain=params.dcm_gain,
         max_rad=params.stabilizer_max_rad)
     sensor = ContactSensor(sim)
     weight = sim.mass * 9.81
@@ -177,7 +187,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         if stab is not None and step % stab_every == 0:
             contact = sensor.read(d)
             com = d.subtree_com[rb]
-            if params.stabilizer == "dcm":
+            if mode == "dcm":
                 mujoco.mj_subtreeVel(m, d)
                 com_vel = d.subtree_linvel[rb]
             p_des = stab.target_zmp(zmp_ref[i], com, com_vel, com_ref[i], com_vel_ref[i])
@@ -239,6 +249,7 @@ def simulate(sim: SimModel, ref: Reference, params: SimulationParams, *,
         foot_slip_m={"left": float(slip[0]), "right": float(slip[1])},
         final_stance=final_stance.tolist(),
         planned_final_stance=[float(v) for v in np.asarray(planned_final_stance)[:2]],
-        stabilizer=params.stabilizer, sim_time_s=sim_time, wall_time_s=wall,
-        samples=samples, keyframes=keyframes, extra={"obstacle_contact": obstacle_contact},
+        stabilizer=mode, sim_time_s=sim_time, wall_time_s=wall,
+        samples=samples, keyframes=keyframes,
+        extra={"obstacle_contact": obstacle_contact, "goal_tolerance_m": params.goal_tolerance_m},
     )
