@@ -201,6 +201,9 @@ def run_guarded(args: argparse.Namespace, argv: Sequence[str], *, program: bool 
         print(f"{cmd}: error: the input nests too deeply to be read; simplify it", file=sys.stderr)
         return EXIT_INPUT
     except Exception as e:
+        if _INTERRUPTED:  # Ctrl-C broke something half-way (an import cut short): its outcome
+            print(f"{cmd}: interrupted; nothing was written", file=sys.stderr)
+            return EXIT_INTERRUPTED
         text = traceback.format_exc()
         where = _traceback_file(args.command, text)
         if _debug_wanted(argv):
@@ -232,8 +235,22 @@ def _route_mujoco_warnings() -> None:
     mujoco.set_mju_user_warning(warn)
 
 
+_INTERRUPTED = False  # a Ctrl-C reached this process (see _on_sigint)
+
+
+def _on_sigint(signum: int, frame: object) -> None:
+    """Python's own Ctrl-C (KeyboardInterrupt), remembered: code that turns the interrupt into
+    another error (a module whose import it cut short, a library catching it) still ends the
+    run as interrupted, never as an internal error."""
+    global _INTERRUPTED
+    _INTERRUPTED = True
+    raise KeyboardInterrupt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``passo`` console script; returns the exit status."""
+    if argv is None and hasattr(signal, "SIGINT") and signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, _on_sigint)
     try:
         status = _main(argv)
     except KeyboardInterrupt:  # while the commands were being imported or parsed

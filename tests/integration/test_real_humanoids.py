@@ -44,27 +44,14 @@ def _xfail(reason: str) -> pytest.MarkDecorator:
 NOT_RUN = "(not run: "  # a known failure too slow to repeat in the 60 s budget
 
 
-_STANCE = ("walking.WholeBodyIK: a foot in contact must hold its planned flat pose exactly, and the "
-           "stance leg's ankle pitch passes its limit (swinging legs are clamped into their limits "
-           "since, the sole tilting ≤ 0.5 rad) ")
 WALK_XFAIL = {  # robot → why passo.pipeline.walk_footsteps does not give a valid walk yet
-    # romeo passes since the fit raises the CoM for a leg bent against its ankle limit
-    # (WholeBodyIK.height_preference) and stretches slow-ankled swings up to 3×
-    "icub": _STANCE + "(step 5, t≈3.38 s, the double support before step 5's swing: the right leg, "
-                      "its foot at step 4's pose turned 0.785 rad (the planner's turn), ankle pitch "
-                      "−0.735 < −0.733 limit; the fit's height_preference asks for a higher CoM there "
-                      "while steps 2, 4 and 7 ask for a lower one in the double supports they share, "
-                      "and no mix passes; shorter/less turned steps or a heel lift would be needed)",
-}
-ZMP_XFAIL = {
-    # g1 walks since its numerical leg IK is compiled (walk fit 4 s wall / 2 s CPU, was ≥ 90 s):
-    # limits kept (velocity ratio 0.29), collision-free, feet exact
-    "g1": "walking: the multibody ZMP leaves the support polygon by up to 10.7 mm on 0.4 % of the "
-          "ticks (12 ticks, t≈2.88–3.03 s, early in step 5's swing: the rear foot lifting off with "
-          "its leg clamped into the ankle limits, 24 mm ZMP error) after correct_multibody_zmp; "
-          "slowing that swing (walk_footsteps' ZMP rounds) does not help",
-    # alexander passes since walk_footsteps slows the swings whose multibody ZMP leaves the
-    # polygon (legs-only robot, heavy swing leg: the error grows with the swing's acceleration)
+    # romeo passes since the fit raises the CoM for a leg bent against its ankle limit; g1's
+    # 10.7 mm ZMP excursion at lift-off and iCub's unreachable stance ankle no longer occur
+    # (with the 2026-12-25 changes: legs read on their own, the clearance table, the walk fit)
+    "icub": "walking: the right thigh (r_upper_leg) meets the root link on 258 of 1601 ticks from "
+            "t≈0.99 s (a swing with the CoM lowered: the thigh lifts into the pelvis), and the "
+            "multibody ZMP falls under the 5 mm margin in places (the fit's ZMP rounds stretch "
+            "steps 3, 5, 8 and 10); the apex lowering for lowered swings does not clear it yet",
 }
 COLLISION_XFAIL: dict[str, str] = {}  # Talos: its arms were 12 mm from the thighs; see standing.clear_arms
 
@@ -233,7 +220,7 @@ def test_footstep_plan_stays_within_the_step_limits(cache: dict[str, Any], name:
         assert lim.max_inward - 0.02 <= dy <= lim.max_outward + 1e-6  # lattice rounding inward
 
 
-@pytest.mark.parametrize("name", _params(NAMES, {**WALK_XFAIL, **ZMP_XFAIL}))
+@pytest.mark.parametrize("name", _params(NAMES, WALK_XFAIL))
 def test_walk_keeps_the_multibody_zmp_in_the_support_polygon(cache: dict[str, Any], name: str) -> None:
     from passo.balance import zmp_multibody_trajectory
 
@@ -257,7 +244,7 @@ def test_walk_is_free_of_self_collision(cache: dict[str, Any], name: str) -> Non
     assert out.collisions.free, f"colliding pairs {out.collisions.pairs}"
 
 
-@pytest.mark.parametrize("name", _params(NAMES, WALK_XFAIL))
+@pytest.mark.parametrize("name", NAMES)
 def test_walk_feet_exact_in_contact_and_swinging_soles_above_the_ground(cache: dict[str, Any], name: str) -> None:
     from passo.walking.timeline import LEFT, RIGHT
     from passo.walking.whole_body import SWING_TILT_MAX
