@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+import numpy as np
 import pinocchio as pin
 
 from passo.errors import URDFError
@@ -72,6 +73,7 @@ def compare_with_urdf(desc: URDFDescription, model: pin.Model, collision: pin.Ge
                 ([f"joints {', '.join(missing_joints[:8])}"] if missing_joints else [])
         raise URDFError(f"pinocchio's model of {desc.source} lacks the URDF's {' and '.join(parts)}"
                         f"{_why(noise)}; fix the URDF")
+    check_mesh_vertices(model, collision)
     out: list[str] = []
     for kind, gm in (("collision", collision), ("visual", visual)):
         declared = {n: (link.n_collision if kind == "collision" else link.n_visual)
@@ -91,3 +93,23 @@ def compare_with_urdf(desc: URDFDescription, model: pin.Model, collision: pin.Ge
     if line is not None:
         out.append(line)
     return out
+
+
+def check_mesh_vertices(model: pin.Model, collision: pin.GeometryModel) -> None:
+    """Every collision mesh's vertices finite: a NaN or an infinity in a mesh file (which
+    assimp reads as it is) would make every distance to that link NaN, and a collision check
+    answer "free" where the link is.
+
+    Raises:
+        URDFError: naming the link and the mesh file.
+    """
+    for o in collision.geometryObjects:
+        geom = o.geometry
+        if not callable(getattr(geom, "vertices", None)) or getattr(geom, "num_vertices", 0) == 0:
+            continue
+        v = np.asarray(geom.vertices(), dtype=float)
+        if not np.isfinite(v).all():
+            bad = int((~np.isfinite(v).all(axis=-1)).sum()) if v.ndim == 2 else int((~np.isfinite(v)).sum())
+            raise URDFError(f"link {model.frames[o.parentFrame].name!r}: the collision mesh "
+                            f"{o.meshPath or o.name} has {bad} vertices that are not finite numbers "
+                            "(NaN or inf); fix or re-export the mesh")
