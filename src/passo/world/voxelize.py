@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 
 from passo.errors import InvalidArgument, ResourceLimit
 from passo.progress import progress
+from passo.validate import available_memory
 
 _EPS = 1e-9  # [voxel units] shrinks each box on every side: touching a face is not overlapping
 _INSET = 1e-6  # [voxel units] triangles move this far against their normal (into the solid)
@@ -74,22 +75,10 @@ def estimate_voxels(triangles: NDArray[np.float64], resolution: float) -> int:
     return int(np.sum(1.5 * a_w / r**2 + 2.0 * perim / r + 1.0))
 
 
-def _available_memory() -> int:
-    """Bytes of memory available now (``MemAvailable``), or total physical memory."""
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return int(np.int64(4) << 30)
-
-
 def check_memory(n_voxels: int, resolution: float, what: str, max_bytes: int | None = None) -> None:
     """Raise :class:`ResourceLimit` when ``n_voxels`` would not fit in the memory available."""
     need = int(n_voxels) * BYTES_PER_VOXEL
-    limit = _available_memory() if max_bytes is None else int(max_bytes)
+    limit = available_memory() if max_bytes is None else int(max_bytes)
     if need > limit:
         raise ResourceLimit(
             f"{what} at resolution {resolution:g} m would make about {n_voxels:.3g} voxels and "
