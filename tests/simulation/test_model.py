@@ -64,7 +64,7 @@ def test_obstacle_boxes_near_the_walk_and_not_the_floor_slab(testbot: SimpleName
     region = np.array([[-1.0, -1.0], [1.0, 1.0]])
     sim = build_sim_model(testbot, world, SimulationParams(), region=region)
     m = sim.model
-    assert sim.world_info == {"obstacles": "boxes", "count": 1}
+    assert sim.world_info == {"obstacles": "boxes", "count": 1, "floor_z": 0.0}
     gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "passo_box_0")
     assert np.allclose(m.geom_size[gid], [0.05, 0.05, 0.1])
 

@@ -60,3 +60,23 @@ def test_unloaded_feet_relax_and_targets_follow_the_com(mini_sim) -> None:
     stab.mode = "zmp"
     p = stab.target_zmp(np.zeros(2), c_ref + np.array([0.01, 0, 0]), np.array([0.02, 0, 0]), c_ref, np.zeros(3))
     assert p[0] == pytest.approx((1 + 1 / omega) * 0.01)
+
+
+def test_the_dcm_target_is_over_the_floor_the_robot_walks_on() -> None:
+    """On a building's slab (floor at z = 0.2) the LIP's height is the CoM's height over that
+    floor: the same CoM offset above its floor gives the same DCM target as on z = 0."""
+    from types import SimpleNamespace
+
+    robot = load_robot("passo-mini")
+    targets = []
+    for floor in (0.0, 0.2):
+        world = SimpleNamespace(resolution=0.05, mesh=None, floor_z=floor, occupied_boxes=lambda: np.zeros((0, 6)))
+        sim = build_sim_model(robot, world, SimulationParams(obstacles="none"))
+        assert sim.world_info["floor_z"] == floor
+        stab = AnkleStabilizer(sim, "dcm", gain=2.0, dcm_gain=1.0, max_rad=0.15)
+        assert stab.floor_z == floor
+        up = np.array([0.0, 0.0, floor])
+        com, com_ref = np.array([0.01, 0.0, 0.2]) + up, np.array([0.0, 0.0, 0.2]) + up
+        v, v_ref = np.array([0.05, 0.0, 0.0]), np.zeros(3)
+        targets.append(stab.target_zmp(np.zeros(2), com, v, com_ref, v_ref))
+    assert np.allclose(targets[0], targets[1]) and np.linalg.norm(targets[0]) > 1e-3

@@ -51,7 +51,8 @@ class AnkleStabilizer:
         self.max_rad = max_rad
         self.leak_time = leak_time
         self.whole_leg = whole_leg
-        self.floor_z = 0.0
+        # the LIP's height is over the floor the robot walks on (a building's slab top)
+        self.floor_z = float((getattr(sim, "world_info", None) or {}).get("floor_z", 0.0))
         self.theta = np.zeros((2, 2))  # per foot: rotation about world x, y [rad]
         self._jacp = np.zeros((3, sim.model.nv))
         self._jacr = np.zeros((3, sim.model.nv))

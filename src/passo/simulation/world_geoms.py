@@ -105,7 +105,8 @@ def add_world(spec: mujoco.MjSpec, world: Any, params: SimulationParams,
     # below it is the slab, left to the plane
     floor_z = float(getattr(world, "floor_z", 0.0) or 0.0)
     add_floor(spec, params, z=floor_z)
-    info: dict[str, Any] = {"obstacles": params.obstacles if world is not None else "none", "count": 0}
+    info: dict[str, Any] = {"obstacles": params.obstacles if world is not None else "none", "count": 0,
+                            "floor_z": floor_z}
     if world is None or params.obstacles == "none":
         return info
     res = float(getattr(world, "resolution", 0.05))
