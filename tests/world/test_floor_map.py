@@ -102,3 +102,16 @@ def test_bad_input(kwargs: dict, match: str) -> None:
     args = {"occupancy": np.zeros((2, 2)), "resolution": 0.1, **kwargs}
     with pytest.raises(InvalidArgument, match=match):
         FloorMap.from_occupancy(**args)
+
+
+def test_a_floor_map_too_large_for_memory_is_refused_with_its_size_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Estimated before anything is allocated: the message names the cells and the bytes."""
+    import passo.validate
+    from passo.errors import ResourceLimit
+    from passo.world import load_world
+
+    w = load_world("room")
+    monkeypatch.setattr(passo.validate, "available_memory", lambda: 100 << 20)  # a 100 MiB machine
+    with pytest.raises(ResourceLimit, match=r"4201 × 3201 cells.*MiB of memory.*coarser floor resolution"):
+        w.floor_map(0.001)
+    assert w.floor_map(0.02).distance.shape[0] > 0  # what fits is built as before

@@ -32,6 +32,9 @@ _FLOOR_AREA_SHARE = 0.25  # a horizontal layer covering this share of the xy bou
 _FLOOR_SLAB = STAND_DEPTH  # [m] layers this close above the lowest floor layer belong to the same slab
 
 
+FLOOR_MAP_BYTES_PER_CELL = 64  # a floor map's arrays and the distance transform's scratch [B]
+
+
 @dataclass
 class World:
     """A world model.
@@ -96,6 +99,13 @@ class World:
         if not (np.isfinite(margin) and margin >= 0):
             raise InvalidArgument(f"floor map margin must be a finite distance ≥ 0 [m], got {margin!r}")
         xy = self.bounds[:, :2] + np.array([[-margin], [margin]])
+        shape = np.ceil((xy[1] - xy[0]) / r).astype(np.int64) + 1
+        from passo.validate import check_memory
+
+        # per cell: occupancy, heights and the distance field with its transform's scratch
+        check_memory(FLOOR_MAP_BYTES_PER_CELL * float(np.prod(shape)),
+                     f"a floor map of {shape[0]} × {shape[1]} cells at {r:g} m",
+                     "use a coarser floor resolution (--resolution / [footsteps] resolution)")
         c, s, o = self.octree.leaves()
         return project_floor(c, s, o, resolution=r, xy_bounds=xy, z_band=band,
                              ground_z=None if self.has_floor else self.floor_z, unknown=unknown,
