@@ -99,6 +99,7 @@ def run(args: argparse.Namespace) -> int:
         from passo.export import export_ros2
 
         # the walk directory is published with the bag, at the end of the command
+        assert outcome.out_dir is not None
         print(f"wrote {export_ros2(str(staged_path(outcome.out_dir)), mcap=args.mcap).mcap}")
     return status
 

@@ -381,8 +381,8 @@ class FootstepPlanner:
                 for side in SIDES}
         sols = [SolutionRecord(s.epsilon, s.cost, s.time_s, s.expansions) for s in result.solutions]
         p = self.params
-        budget = {"stopped_by": result.stopped_by, "max_expansions": p.max_expansions,
-                  "time_limit_s": p.time_limit}
+        budget: dict[str, Any] = {"stopped_by": result.stopped_by, "max_expansions": p.max_expansions,
+                                  "time_limit_s": p.time_limit}
         if result.status != "exact":
             if result.status == "infeasible":
                 msg = "no footstep sequence exists: every reachable foothold was expanded"

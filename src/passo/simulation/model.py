@@ -150,10 +150,10 @@ def build_spec(robot: Any, world: Any = None, params: SimulationParams | None = 
     # the folders passo's loader resolved package:// URIs with: an expanded xacro lives in the
     # temp folder, far from the packages its URIs name
     desc = getattr(robot, "description", None)
-    roots = [str(p) for p in getattr(desc, "package_roots", ())]
+    package_roots = [str(p) for p in getattr(desc, "package_roots", ())]
     # the URDF as passo's loader normalized it (meshes found, materials named): the robot
     # MuJoCo builds is the one passo planned for
-    spec = urdf_to_spec(robot.urdf_path, (*package_paths, *roots),
+    spec = urdf_to_spec(robot.urdf_path, (*package_paths, *package_roots),
                         collada_up_axis=bool(getattr(robot, "collada_up_axis", False)),
                         text=getattr(desc, "urdf_xml", None) or None)
     bound_chain_links(spec)
