@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from tests.integration.routes import robots_dir
+from tests.robot.humanoid_checks import check_description
 
 from passo.balance import signed_distance, sole_polygons_world, support_polygon
 from passo.progress import set_quiet
@@ -121,23 +122,11 @@ def _walk(cache: dict[str, Any], name: str) -> Any:
 def test_humanoid_description_is_plausible(cache: dict[str, Any], name: str) -> None:
     robot = _robot(cache, name)
     h = robot.humanoid
-    assert h is not None and set(h.legs) == {"left", "right"}
-    left, right = h.legs["left"], h.legs["right"]
-    assert len(left.joints) == len(right.joints) >= 5 and not set(left.joints) & set(right.joints)
-    assert left.foot_frame != right.foot_frame
-    for leg in (left, right):
-        length, width = leg.sole_size
-        assert length > width > 0.03, f"{leg.side} sole {leg.sole_size}: the sole's x must be its length"
-        assert 0.1 * h.leg_length < length < 0.5 * h.leg_length
-        corners = np.asarray(leg.sole)
-        assert np.ptp(corners, axis=0) == pytest.approx([length, width], abs=1e-9)
-    assert 0.5 * left.sole_size[1] < h.foot_separation < 0.6 * h.leg_length
-    assert h.leg_length < h.height and h.mass > 5.0
+    check_description(h)
     assert robot.collada_up_axis == (name == "icub")  # only iCub's meshes need their declared up axis
     up = robot.q_standing[3:7]  # the root's orientation: only the y-up model is turned
     assert (abs(abs(up[3]) - 1.0) < 1e-9 or abs(abs(up[2]) - 1.0) < 1e-9) == (name != "human")
     lim = h.step_limits
-    assert 0 < lim.max_backward <= lim.max_forward < h.leg_length
     assert lim.max_inward < h.foot_separation < lim.max_outward
 
 

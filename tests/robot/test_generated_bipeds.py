@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from tests.robot.generated_bipeds import FOOT, NARROW, humanoid_urdf, write_humanoid
+from tests.robot.humanoid_checks import check_description
 
 from passo.balance import signed_distance, sole_polygons_world, support_polygon
 from passo.errors import InvalidArgument, NotAHumanoid
@@ -54,24 +55,13 @@ def _robot(robots: dict[str, Any], name: str) -> Any:
 def test_humanoid_description_is_plausible(robots: dict[str, Any], name: str) -> None:
     robot = _robot(robots, name)
     h = robot.humanoid
-    assert h is not None and set(h.legs) == {"left", "right"}
-    left, right = h.legs["left"], h.legs["right"]
-    assert len(left.joints) == len(right.joints) >= 5 and not set(left.joints) & set(right.joints)
-    assert left.foot_frame != right.foot_frame
-    for leg in (left, right):
-        length, width = leg.sole_size
-        assert length > width > 0.03, f"{leg.side} sole {leg.sole_size}: the sole's x must be its length"
-        box = (FOOT[0], NARROW.get(CLASSES[name][0], (0.0, FOOT[1]))[1])  # the foot boxes' own size
-        assert (length, width) == pytest.approx(box, abs=1e-6)
-        assert 0.1 * h.leg_length < length < 0.5 * h.leg_length
-        corners = np.asarray(leg.sole)
-        assert np.ptp(corners, axis=0) == pytest.approx([length, width], abs=1e-9)
-    assert 0.5 * left.sole_size[1] < h.foot_separation < 0.6 * h.leg_length
-    assert h.leg_length < h.height and h.mass > 5.0
+    check_description(h)
+    box = (FOOT[0], NARROW.get(CLASSES[name][0], (0.0, FOOT[1]))[1])  # the foot boxes' own size
+    for leg in h.legs.values():
+        assert leg.sole_size == pytest.approx(box, abs=1e-6)
     up = robot.q_standing[3:7]  # the root is only turned about the vertical (to face +x)
     assert up[:2] == pytest.approx([0.0, 0.0], abs=1e-9)
     lim = h.step_limits
-    assert 0 < lim.max_backward <= lim.max_forward < h.leg_length
     assert lim.max_inward <= h.foot_separation <= lim.max_outward
     # arms and head found whichever way the root faces, on their own sides
     assert len(h.arms["left"]) == len(h.arms["right"]) == 3 and len(h.head) == 2
